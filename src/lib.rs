@@ -13,8 +13,11 @@
 //! - [`report`]: figures, CSV and JSON output.
 //! - [`scene`]: RON input files and their error reporting.
 
+pub mod control;
 pub mod linear;
 pub mod model;
+pub mod plant;
 pub mod report;
 pub mod robot;
 pub mod scene;
+pub mod sim;

@@ -1,0 +1,140 @@
+//! The paper's LPV model as a plant: eq. (3) linearised at an operating point that is refreshed
+//! every `relinearize_period` (default 1/15 s, the paper's outer-loop rate) from the current
+//! (v, omega), and the kinematics of eq. (1) linearised about the heading and speed of that
+//! same operating point, Euler-discretised at the plant step.
+//!
+//! Between refreshes the model is linear: this is what the paper's analysis assumes, and the
+//! difference to the nonlinear and physics plants grows with how far the motion strays from the
+//! operating point within one period. The linear part is integrated by RK4 sub-steps of at most
+//! 0.1 ms (the armature time constant is 0.57 ms).
+
+use super::{ContactForces, Measurement, Plant, PlantEvent};
+use crate::model::{contact_forces, wheel_speeds, LpvKinematics, LpvPlant, Pose};
+use crate::robot::Robot;
+use nalgebra::{Vector2, Vector3, Vector4};
+
+/// The LPV plant.
+#[derive(Clone, Debug)]
+pub struct LpvModelPlant {
+    robot: Robot,
+    /// (v, omega, i_r, i_l).
+    x: Vector4<f64>,
+    pose: Pose,
+    t: f64,
+    model: LpvPlant,
+    /// Heading and speed the kinematics are linearised about.
+    kin_point: (f64, f64),
+    since_relinearize: f64,
+    /// Time between re-linearisations, s.
+    pub relinearize_period: f64,
+    /// Longest RK4 sub-step, s.
+    pub max_substep: f64,
+    last_contact: Option<ContactForces>,
+}
+
+impl LpvModelPlant {
+    /// A plant at rest at `pose`, re-linearised every `relinearize_period` seconds.
+    pub fn new(robot: Robot, pose: Pose, relinearize_period: f64) -> LpvModelPlant {
+        let model = LpvPlant::new(&robot, 0.0, 0.0);
+        LpvModelPlant {
+            robot,
+            x: Vector4::zeros(),
+            pose,
+            t: 0.0,
+            model,
+            kin_point: (pose.theta, 0.0),
+            since_relinearize: 0.0,
+            relinearize_period,
+            max_substep: 1e-4,
+            last_contact: None,
+        }
+    }
+
+    /// Starts from speed `v`, yaw rate `omega` and currents `(i_r, i_l)`.
+    pub fn set_state(&mut self, v: f64, omega: f64, i_r: f64, i_l: f64) {
+        self.x = Vector4::new(v, omega, i_r, i_l);
+        self.relinearize();
+    }
+
+    fn relinearize(&mut self) {
+        self.model = LpvPlant::new(&self.robot, self.x[0], self.x[1]);
+        self.kin_point = (self.pose.theta, self.x[0]);
+        self.since_relinearize = 0.0;
+    }
+
+    /// The linear model in use.
+    pub fn model(&self) -> &LpvPlant {
+        &self.model
+    }
+}
+
+impl Plant for LpvModelPlant {
+    fn name(&self) -> &'static str {
+        "lpv"
+    }
+
+    fn step(&mut self, e_r: f64, e_l: f64, dt: f64) {
+        if self.t == 0.0 || self.since_relinearize >= self.relinearize_period - 1e-12 {
+            self.relinearize();
+        }
+        let mot = &self.robot.motor;
+        let (e_r, e_l) = (mot.clamp_voltage(e_r), mot.clamp_voltage(e_l));
+        let u = Vector2::new(0.5 * (e_r + e_l), e_r - e_l);
+        let (a, b, e) = (self.model.a, self.model.b, self.model.e);
+        let bu = b * u + e;
+        let f = |x: &Vector4<f64>| a * x + bu;
+        let n = (dt / self.max_substep).ceil().max(1.0) as usize;
+        let h = dt / n as f64;
+        let kin = LpvKinematics::new(self.kin_point.0, self.kin_point.1, h);
+        for _ in 0..n {
+            let k1 = f(&self.x);
+            let k2 = f(&(self.x + k1 * (0.5 * h)));
+            let k3 = f(&(self.x + k2 * (0.5 * h)));
+            let k4 = f(&(self.x + k3 * h));
+            let p = Vector3::new(self.pose.x, self.pose.y, self.pose.theta);
+            let p = kin.step(&p, self.x[0], self.x[1]);
+            self.pose = Pose {
+                x: p[0],
+                y: p[1],
+                theta: p[2],
+            };
+            self.x += (k1 + k2 * 2.0 + k3 * 2.0 + k4) * (h / 6.0);
+        }
+        self.t += dt;
+        self.since_relinearize += dt;
+        let rate = f(&self.x);
+        let (wr, wl) = wheel_speeds(&self.robot, self.x[0], self.x[1]);
+        let torques = (
+            mot.wheel_torque(self.x[2], wr),
+            mot.wheel_torque(self.x[3], wl),
+        );
+        self.last_contact = Some(contact_forces(
+            &self.robot,
+            (self.x[0], self.x[1]),
+            (rate[0], rate[1]),
+            torques,
+        ));
+    }
+
+    fn measurement(&self) -> Measurement {
+        let (wr, wl) = wheel_speeds(&self.robot, self.x[0], self.x[1]);
+        Measurement {
+            t: self.t,
+            pose: self.pose,
+            v: self.x[0],
+            omega: self.x[1],
+            i_r: self.x[2],
+            i_l: self.x[3],
+            wheel_speed_r: wr,
+            wheel_speed_l: wl,
+        }
+    }
+
+    fn contact_forces(&self) -> Option<ContactForces> {
+        self.last_contact
+    }
+
+    fn drain_events(&mut self) -> Vec<PlantEvent> {
+        Vec::new()
+    }
+}

@@ -1,0 +1,98 @@
+//! One interface for every plant: armature voltages in, measured state out.
+//!
+//! Three plants implement [`Plant`]: the paper's LPV model, the full nonlinear model, and the
+//! Rapier rigid-body simulation. Controllers see only a [`Measurement`], so the same inner and
+//! outer loops drive all three.
+
+use crate::model::Pose;
+
+/// What a plant exposes to the controllers and to the record.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Measurement {
+    /// Time since the start of the run, s.
+    pub t: f64,
+    /// Pose of the axle centre.
+    pub pose: Pose,
+    /// Forward speed of the axle centre, m/s.
+    pub v: f64,
+    /// Yaw rate, rad/s.
+    pub omega: f64,
+    /// Right armature current, A.
+    pub i_r: f64,
+    /// Left armature current, A.
+    pub i_l: f64,
+    /// Right wheel spin rate, rad/s.
+    pub wheel_speed_r: f64,
+    /// Left wheel spin rate, rad/s.
+    pub wheel_speed_l: f64,
+}
+
+impl Measurement {
+    /// True when every component is finite.
+    pub fn is_finite(&self) -> bool {
+        [
+            self.t,
+            self.pose.x,
+            self.pose.y,
+            self.pose.theta,
+            self.v,
+            self.omega,
+            self.i_r,
+            self.i_l,
+            self.wheel_speed_r,
+            self.wheel_speed_l,
+        ]
+        .iter()
+        .all(|x| x.is_finite())
+    }
+}
+
+/// The forces each wheel contact must carry, in the body frame, and how much of the available
+/// friction they use. Normal loads come from a static balance of the c.g. over the two wheels and
+/// the caster.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct ContactForces {
+    /// Longitudinal (forward) force at the right and left contacts, N.
+    pub longitudinal: [f64; 2],
+    /// Lateral (leftward) force at the right and left contacts, N.
+    pub lateral: [f64; 2],
+    /// Normal load on the right and left wheels, N.
+    pub normal: [f64; 2],
+    /// |F| / (mu N) for the right and left wheels: above 1 a real robot would slip.
+    pub friction_use: [f64; 2],
+}
+
+/// Something that happened inside a plant during a step.
+#[derive(Clone, Debug, PartialEq)]
+pub enum PlantEvent {
+    /// The chassis touched a track wall (physics plant).
+    Collision {
+        /// Time, s.
+        t: f64,
+        /// Position of the axle centre at contact, m.
+        x: f64,
+        /// Position of the axle centre at contact, m.
+        y: f64,
+    },
+}
+
+/// A plant driven by the two armature voltages.
+pub trait Plant: Send {
+    /// Short name (`lpv`, `nonlinear`, `physics`).
+    fn name(&self) -> &'static str;
+    /// Advances by `dt` seconds with the armature voltages (e_r, e_l) held (the plant applies the
+    /// robot's supply clamp itself).
+    fn step(&mut self, e_r: f64, e_l: f64, dt: f64);
+    /// The current measured state.
+    fn measurement(&self) -> Measurement;
+    /// The wheel contact forces over the last step, when the plant can tell.
+    fn contact_forces(&self) -> Option<ContactForces>;
+    /// Takes the events since the last call.
+    fn drain_events(&mut self) -> Vec<PlantEvent>;
+}
+
+mod lpv;
+mod nonlinear;
+
+pub use lpv::LpvModelPlant;
+pub use nonlinear::NonlinearPlant;

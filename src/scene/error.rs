@@ -1,0 +1,178 @@
+//! Errors in user input files: every one names the file, the line:column and the field.
+
+use std::fmt;
+use std::path::{Path, PathBuf};
+
+/// A bad input file: unreadable, malformed RON, an unknown or missing field, or a value that is
+/// not finite or physically impossible. The CLI prints it and exits with status 2.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SceneError {
+    /// The file the problem is in.
+    pub file: PathBuf,
+    /// 1-based line (0 when the problem has no position, e.g. the file is missing).
+    pub line: usize,
+    /// 1-based column (0 when unknown).
+    pub column: usize,
+    /// Dotted path of the offending field, when there is one (e.g. `motor.inductance`).
+    pub field: Option<String>,
+    /// What is wrong.
+    pub message: String,
+}
+
+impl SceneError {
+    /// An error at a known position.
+    pub fn at(
+        file: &Path,
+        (line, column): (usize, usize),
+        field: Option<String>,
+        message: impl Into<String>,
+    ) -> SceneError {
+        SceneError {
+            file: file.to_path_buf(),
+            line,
+            column,
+            field,
+            message: message.into(),
+        }
+    }
+
+    /// An error about a field whose position is looked up in the file's text.
+    pub fn field(file: &Path, src: &str, field: &str, message: impl Into<String>) -> SceneError {
+        let pos = locate_field(src, field).unwrap_or((1, 1));
+        SceneError::at(file, pos, Some(field.to_string()), message)
+    }
+}
+
+impl fmt::Display for SceneError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}", self.file.display())?;
+        if self.line > 0 {
+            write!(f, ":{}:{}", self.line, self.column)?;
+        }
+        write!(f, ": ")?;
+        if let Some(field) = &self.field {
+            write!(f, "field `{field}`: ")?;
+        }
+        write!(f, "{}", self.message)
+    }
+}
+
+impl std::error::Error for SceneError {}
+
+/// Finds the 1-based (line, column) of a dotted field path (`motor.inductance`, `steps[2].v`
+/// is looked up as `steps` then `v`) in RON text: each path element is searched as an identifier
+/// followed by `:` after the position of the previous one. Comments are skipped. Returns `None`
+/// when the field is not written in the file (e.g. it took its default).
+pub fn locate_field(src: &str, dotted: &str) -> Option<(usize, usize)> {
+    let code = blank_comments(src);
+    let mut from = 0usize;
+    let mut found = None;
+    for part in dotted.split('.') {
+        let name = part.split('[').next().unwrap_or(part);
+        let at = find_key(&code[from..], name)? + from;
+        from = at + name.len();
+        found = Some(at);
+    }
+    found.map(|byte| line_col(src, byte))
+}
+
+/// 1-based line and column of a byte offset.
+pub fn line_col(src: &str, byte: usize) -> (usize, usize) {
+    let before = &src[..byte.min(src.len())];
+    let line = before.matches('\n').count() + 1;
+    let col = before
+        .rfind('\n')
+        .map_or(before.len(), |i| before.len() - i - 1)
+        + 1;
+    (line, col)
+}
+
+/// The identifier just before a position (the field being parsed when RON reported an error).
+pub fn field_before(src: &str, line: usize, col: usize) -> Option<String> {
+    let code = blank_comments(src);
+    let mut offset = 0usize;
+    for (i, l) in code.split_inclusive('\n').enumerate() {
+        if i + 1 == line {
+            offset += (col.saturating_sub(1)).min(l.len());
+            break;
+        }
+        offset += l.len();
+    }
+    let head = &code[..offset.min(code.len())];
+    let colon = head.rfind(':')?;
+    let ident: String = head[..colon]
+        .trim_end()
+        .chars()
+        .rev()
+        .take_while(|c| c.is_alphanumeric() || *c == '_')
+        .collect::<Vec<_>>()
+        .into_iter()
+        .rev()
+        .collect();
+    (!ident.is_empty()).then_some(ident)
+}
+
+fn find_key(code: &str, name: &str) -> Option<usize> {
+    let bytes = code.as_bytes();
+    let mut start = 0;
+    while let Some(i) = code[start..].find(name) {
+        let at = start + i;
+        let before_ok = at == 0 || !is_ident(bytes[at - 1]);
+        let after = &code[at + name.len()..];
+        let after_ok = after.bytes().next().is_some_and(|b| !is_ident(b))
+            && after.trim_start().starts_with(':');
+        if before_ok && after_ok {
+            return Some(at);
+        }
+        start = at + name.len();
+    }
+    None
+}
+
+fn is_ident(b: u8) -> bool {
+    b.is_ascii_alphanumeric() || b == b'_'
+}
+
+/// The text with `//` and `/* */` comments replaced by spaces (byte offsets preserved).
+fn blank_comments(src: &str) -> String {
+    let b = src.as_bytes();
+    let mut out = b.to_vec();
+    let mut i = 0;
+    let mut in_str = false;
+    while i < b.len() {
+        if in_str {
+            if b[i] == b'\\' {
+                i += 2;
+                continue;
+            }
+            if b[i] == b'"' {
+                in_str = false;
+            }
+            i += 1;
+        } else if b[i] == b'"' {
+            in_str = true;
+            i += 1;
+        } else if b[i] == b'/' && i + 1 < b.len() && b[i + 1] == b'/' {
+            while i < b.len() && b[i] != b'\n' {
+                out[i] = b' ';
+                i += 1;
+            }
+        } else if b[i] == b'/' && i + 1 < b.len() && b[i + 1] == b'*' {
+            while i < b.len() && !(b[i] == b'*' && i + 1 < b.len() && b[i + 1] == b'/') {
+                if b[i] != b'\n' {
+                    out[i] = b' ';
+                }
+                i += 1;
+            }
+            if i < b.len() {
+                out[i] = b' ';
+                out[i + 1] = b' ';
+                i += 2;
+            }
+        } else {
+            i += 1;
+        }
+    }
+    // Only ASCII bytes were replaced by ASCII spaces, so this is still valid UTF-8.
+    String::from_utf8(out).unwrap_or_else(|_| src.to_string())
+}

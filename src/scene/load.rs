@@ -1,0 +1,56 @@
+//! Reading RON files into typed values, with errors that name file, line:column and field.
+
+use super::error::{field_before, SceneError};
+use serde::de::DeserializeOwned;
+use std::path::Path;
+
+/// A parsed file together with its text, kept so that later validation can point at a field.
+#[derive(Clone, Debug)]
+pub struct Loaded<T> {
+    /// The parsed value.
+    pub value: T,
+    /// The file's text.
+    pub source: String,
+}
+
+/// Reads and parses a RON file. Unknown fields are rejected by the types
+/// (`#[serde(deny_unknown_fields)]`), missing ones reported by name.
+pub fn load_ron<T: DeserializeOwned>(path: &Path) -> Result<Loaded<T>, SceneError> {
+    let source = std::fs::read_to_string(path).map_err(|e| SceneError {
+        file: path.to_path_buf(),
+        line: 0,
+        column: 0,
+        field: None,
+        message: format!("cannot read the file: {e}"),
+    })?;
+    let value = parse_ron(path, &source)?;
+    Ok(Loaded { value, source })
+}
+
+/// Parses RON text (the path is only used in error messages).
+pub fn parse_ron<T: DeserializeOwned>(path: &Path, source: &str) -> Result<T, SceneError> {
+    let options =
+        ron::Options::default().with_default_extension(ron::extensions::Extensions::IMPLICIT_SOME);
+    options.from_str::<T>(source).map_err(|e| {
+        let pos = (e.span.start.line, e.span.start.col);
+        use ron::error::Error as E;
+        let field = match &e.code {
+            E::NoSuchStructField { found, outer, .. } => Some(qualify(outer, found)),
+            E::MissingStructField { field, outer } => Some(qualify(outer, field)),
+            E::DuplicateStructField { field, outer } => Some(qualify(outer, field)),
+            _ => field_before(source, pos.0, pos.1),
+        };
+        let message = match &e.code {
+            E::MissingStructField { field, .. } => format!("missing field `{field}`"),
+            other => other.to_string(),
+        };
+        SceneError::at(path, pos, field, message)
+    })
+}
+
+fn qualify(outer: &Option<String>, name: &str) -> String {
+    match outer {
+        Some(o) if !o.is_empty() => format!("{o}.{name}"),
+        _ => name.to_string(),
+    }
+}
