@@ -1,5 +1,7 @@
 //! Controllers. They see only measurements and commands, never which plant they drive.
 
+pub mod closed_loop;
 pub mod pi;
 
+pub use closed_loop::InnerClosedLoop;
 pub use pi::{Discretization, PiController, PiGains};

@@ -1,0 +1,64 @@
+//! The inner (v, omega) closed loop in continuous time: the LPV plant of eq. (3) under the
+//! decentralised PI controller with roll-off, commands (v_c, omega_c) in, (v, omega) out.
+//!
+//! State order (the paper's x_d = [x_p x_k], eq. 5 and the last 8 states of eq. 16):
+//! (v, omega, i_r, i_l, x1_v, x2_v, x1_omega, x2_omega), where per channel x1 is the integral of
+//! the error and x2 the roll-off output (the voltage e_bar or delta_e):
+//! x1' = e, x2' = p (g (e + z x1) - x2).
+
+use super::pi::PiGains;
+use crate::model::LpvPlant;
+use nalgebra::{SMatrix, SVector};
+
+/// x' = A x + B u_c + E, y = C x, for the 8-state inner closed loop.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct InnerClosedLoop {
+    /// A_cl (8x8).
+    pub a: SMatrix<f64, 8, 8>,
+    /// B_cl (8x2), inputs (v_c, omega_c).
+    pub b: SMatrix<f64, 8, 2>,
+    /// C_cl (2x8), outputs (v, omega).
+    pub c: SMatrix<f64, 2, 8>,
+    /// Affine term E_cl = (E_p, 0).
+    pub e: SVector<f64, 8>,
+}
+
+impl InnerClosedLoop {
+    /// Closes the loop of `plant` with `gains`.
+    pub fn new(plant: &LpvPlant, gains: &PiGains) -> InnerClosedLoop {
+        let mut a = SMatrix::<f64, 8, 8>::zeros();
+        let mut b = SMatrix::<f64, 8, 2>::zeros();
+        a.fixed_view_mut::<4, 4>(0, 0).copy_from(&plant.a);
+        let p = gains.rolloff;
+        for k in 0..2 {
+            let (g, z) = gains.channel(k);
+            let (i1, i2) = (4 + 2 * k, 5 + 2 * k);
+            // The controller output x2 drives the plant input k.
+            for row in 0..4 {
+                a[(row, i2)] = plant.b[(row, k)];
+            }
+            a[(i1, k)] = -1.0;
+            b[(i1, k)] = 1.0;
+            a[(i2, k)] = -p * g;
+            a[(i2, i1)] = p * g * z;
+            a[(i2, i2)] = -p;
+            b[(i2, k)] = p * g;
+        }
+        let mut e = SVector::<f64, 8>::zeros();
+        e.fixed_rows_mut::<4>(0).copy_from(&plant.e);
+        let mut c = SMatrix::<f64, 2, 8>::zeros();
+        c[(0, 0)] = 1.0;
+        c[(1, 1)] = 1.0;
+        InnerClosedLoop { a, b, c, e }
+    }
+
+    /// Closed-loop poles (eigenvalues of A_cl).
+    pub fn poles(&self) -> Vec<nalgebra::Complex<f64>> {
+        self.a.complex_eigenvalues().iter().copied().collect()
+    }
+
+    /// True when every closed-loop pole has a negative real part.
+    pub fn is_stable(&self) -> bool {
+        self.poles().iter().all(|p| p.re < 0.0)
+    }
+}
