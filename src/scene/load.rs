@@ -35,22 +35,18 @@ pub fn parse_ron<T: DeserializeOwned>(path: &Path, source: &str) -> Result<T, Sc
         let pos = (e.span.start.line, e.span.start.col);
         use ron::error::Error as E;
         let field = match &e.code {
-            E::NoSuchStructField { found, outer, .. } => Some(qualify(outer, found)),
-            E::MissingStructField { field, outer } => Some(qualify(outer, field)),
-            E::DuplicateStructField { field, outer } => Some(qualify(outer, field)),
+            E::NoSuchStructField { found, .. } => Some(found.clone()),
+            E::MissingStructField { field, .. } => Some(field.to_string()),
+            E::DuplicateStructField { field, .. } => Some(field.to_string()),
             _ => field_before(source, pos.0, pos.1),
         };
         let message = match &e.code {
-            E::MissingStructField { field, .. } => format!("missing field `{field}`"),
+            E::MissingStructField { field, outer } => match outer {
+                Some(o) => format!("missing field `{field}` in `{o}`"),
+                None => format!("missing field `{field}`"),
+            },
             other => other.to_string(),
         };
         SceneError::at(path, pos, field, message)
     })
-}
-
-fn qualify(outer: &Option<String>, name: &str) -> String {
-    match outer {
-        Some(o) if !o.is_empty() => format!("{o}.{name}"),
-        _ => name.to_string(),
-    }
 }
