@@ -17,6 +17,7 @@ pub mod control;
 pub mod linear;
 pub mod model;
 pub mod plant;
+pub mod reference;
 pub mod report;
 pub mod robot;
 pub mod scene;

@@ -26,7 +26,11 @@ fn c1_zero_offset_decouples_the_plant() {
     let robot = Robot::table1().with_cg_offset(0.0);
     for (v, w) in [(2.0, 1.2), (4.0, -3.0)] {
         let lin = LinearDynamics::new(&robot, v, w);
-        assert_eq!(lin.a, nalgebra::Matrix2::zeros(), "eq. (2) A is zero at d = 0");
+        assert_eq!(
+            lin.a,
+            nalgebra::Matrix2::zeros(),
+            "eq. (2) A is zero at d = 0"
+        );
         assert_eq!(lin.e, nalgebra::Vector2::zeros());
         let p = LpvPlant::new(&robot, v, w);
         // No mechanical cross-coupling: v' does not see omega and omega' does not see v.
@@ -40,7 +44,16 @@ fn c1_zero_offset_decouples_the_plant() {
         );
         let a = t * p.a * t.try_inverse().unwrap();
         let b = t * p.b;
-        for (i, j) in [(0, 1), (0, 3), (1, 0), (1, 2), (2, 1), (2, 3), (3, 0), (3, 2)] {
+        for (i, j) in [
+            (0, 1),
+            (0, 3),
+            (1, 0),
+            (1, 2),
+            (2, 1),
+            (2, 3),
+            (3, 0),
+            (3, 2),
+        ] {
             assert!(a[(i, j)].abs() < 1e-9, "A[{i},{j}] = {}", a[(i, j)]);
         }
         assert!(b[(2, 1)].abs() < 1e-12 && b[(3, 0)].abs() < 1e-12);
@@ -63,7 +76,10 @@ fn c2_closed_form_eigenvalues_match_and_have_the_sign_of_minus_d() {
             }
             let all_left = f.iter().all(|z| z.0 < 0.0);
             let all_right = f.iter().all(|z| z.0 > 0.0);
-            assert!(if d > 0.0 { all_left } else { all_right }, "d={d} v={v} w={w}");
+            assert!(
+                if d > 0.0 { all_left } else { all_right },
+                "d={d} v={v} w={w}"
+            );
         }
     }
 }

@@ -77,7 +77,10 @@ fn eq3_lpv_plant_matches_finite_differences_of_the_full_model() {
         // independent check of the affine term and of `equilibrium`).
         let f0 = rhs(x0, er, el);
         for (i, fi) in f0.iter().enumerate() {
-            assert!(fi.abs() < 1e-8, "rate {i} = {fi} at the equilibrium (d={d})");
+            assert!(
+                fi.abs() < 1e-8,
+                "rate {i} = {fi} at the equilibrium (d={d})"
+            );
         }
         for j in 0..4 {
             let h = 1e-6 * x0[j].abs().max(1.0);

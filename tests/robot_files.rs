@@ -49,7 +49,10 @@ fn syntax_error_has_a_position() {
 
 #[test]
 fn unknown_field_is_named() {
-    let text = good_text().replace("wheel_radius: 0.042,", "wheel_radius: 0.042, wheel_color: 1.0,");
+    let text = good_text().replace(
+        "wheel_radius: 0.042,",
+        "wheel_radius: 0.042, wheel_color: 1.0,",
+    );
     let e = err_of(&text);
     assert_eq!(e.field.as_deref(), Some("wheel_color"));
     assert_eq!(e.line, line_of(&text, "wheel_color"));
@@ -66,12 +69,24 @@ fn missing_field_is_named() {
 #[test]
 fn impossible_values_are_named_with_their_line() {
     for (from, to, field) in [
-        ("chassis_mass: 2.76,", "chassis_mass: -2.76,", "chassis_mass"),
+        (
+            "chassis_mass: 2.76,",
+            "chassis_mass: -2.76,",
+            "chassis_mass",
+        ),
         ("wheel_radius: 0.042,", "wheel_radius: 0.0,", "wheel_radius"),
-        ("inductance: 1.729e-3,", "inductance: -1.0,", "motor.inductance"),
+        (
+            "inductance: 1.729e-3,",
+            "inductance: -1.0,",
+            "motor.inductance",
+        ),
         ("cg_offset: 0.025,", "cg_offset: 0.2,", "cg_offset"),
         ("yaw_inertia: 0.0521,", "yaw_inertia: 0.001,", "yaw_inertia"),
-        ("supply_voltage: None,", "supply_voltage: Some(-3.0),", "motor.supply_voltage"),
+        (
+            "supply_voltage: None,",
+            "supply_voltage: Some(-3.0),",
+            "motor.supply_voltage",
+        ),
     ] {
         let text = good_text().replace(from, to);
         assert_ne!(text, good_text());

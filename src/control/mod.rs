@@ -2,6 +2,8 @@
 
 pub mod closed_loop;
 pub mod pi;
+pub mod tracking;
 
 pub use closed_loop::InnerClosedLoop;
 pub use pi::{Discretization, PiController, PiGains};
+pub use tracking::{TrackingController, TrackingDesign, TrackingGains};
