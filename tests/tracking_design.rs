@@ -44,8 +44,7 @@ fn error_dynamics_are_hurwitz_at_every_study_curvature() {
         }
         // det(sI - A) coefficients: trace, sum of principal 2x2 minors, determinant.
         let (a2, a1, a0) = g.characteristic_polynomial(2.0, omega_r);
-        let minors = a[(0, 0)] * a[(1, 1)] - a[(0, 1)] * a[(1, 0)]
-            + a[(0, 0)] * a[(2, 2)]
+        let minors = a[(0, 0)] * a[(1, 1)] - a[(0, 1)] * a[(1, 0)] + a[(0, 0)] * a[(2, 2)]
             - a[(0, 2)] * a[(2, 0)]
             + a[(1, 1)] * a[(2, 2)]
             - a[(1, 2)] * a[(2, 1)];
@@ -95,7 +94,13 @@ fn reference_geometry_follows_closed_forms() {
     assert!((q.omega_r - 1.0).abs() < 1e-12);
     // Right turn (negative curvature) mirrors it.
     let m = Reference {
-        segments: vec![Segment::Line { length: 1.0 }, Segment::Arc { curvature: -0.5, angle: PI / 2.0 }],
+        segments: vec![
+            Segment::Line { length: 1.0 },
+            Segment::Arc {
+                curvature: -0.5,
+                angle: PI / 2.0,
+            },
+        ],
         ..r.clone()
     };
     let e = m.at_arc_length(1.0 + PI);
@@ -104,8 +109,21 @@ fn reference_geometry_follows_closed_forms() {
     let bad = Reference {
         speed: 0.0,
         start: (0.0, 0.0, 0.0),
-        segments: vec![Segment::Line { length: 0.0 }, Segment::Arc { curvature: f64::INFINITY, angle: 1.0 }],
+        segments: vec![
+            Segment::Line { length: 0.0 },
+            Segment::Arc {
+                curvature: f64::INFINITY,
+                angle: 1.0,
+            },
+        ],
     };
-    let fields: Vec<_> = bad.validate().iter().map(|b| (b.segment, b.field)).collect();
-    assert_eq!(fields, vec![(None, "speed"), (Some(0), "length"), (Some(1), "curvature")]);
+    let fields: Vec<_> = bad
+        .validate()
+        .iter()
+        .map(|b| (b.segment, b.field))
+        .collect();
+    assert_eq!(
+        fields,
+        vec![(None, "speed"), (Some(0), "length"), (Some(1), "curvature")]
+    );
 }

@@ -137,4 +137,8 @@ impl Plant for LpvModelPlant {
     fn drain_events(&mut self) -> Vec<PlantEvent> {
         Vec::new()
     }
+
+    fn set_motion(&mut self, v: f64, omega: f64, i_r: f64, i_l: f64) {
+        self.set_state(v, omega, i_r, i_l);
+    }
 }

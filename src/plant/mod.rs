@@ -6,6 +6,14 @@
 
 use crate::model::Pose;
 
+mod factory;
+mod lpv;
+mod nonlinear;
+
+pub use factory::build_plant;
+pub use lpv::LpvModelPlant;
+pub use nonlinear::NonlinearPlant;
+
 /// What a plant exposes to the controllers and to the record.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Measurement {
@@ -89,10 +97,7 @@ pub trait Plant: Send {
     fn contact_forces(&self) -> Option<ContactForces>;
     /// Takes the events since the last call.
     fn drain_events(&mut self) -> Vec<PlantEvent>;
+    /// Puts the plant in motion at speed `v`, yaw rate `omega` and armature currents
+    /// (`i_r`, `i_l`), keeping its pose (used to start a run at an equilibrium).
+    fn set_motion(&mut self, v: f64, omega: f64, i_r: f64, i_l: f64);
 }
-
-mod lpv;
-mod nonlinear;
-
-pub use lpv::LpvModelPlant;
-pub use nonlinear::NonlinearPlant;

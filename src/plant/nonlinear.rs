@@ -95,4 +95,11 @@ impl Plant for NonlinearPlant {
     fn drain_events(&mut self) -> Vec<PlantEvent> {
         Vec::new()
     }
+
+    fn set_motion(&mut self, v: f64, omega: f64, i_r: f64, i_l: f64) {
+        self.state.v = v;
+        self.state.omega = omega;
+        self.state.i_r = i_r;
+        self.state.i_l = i_l;
+    }
 }

@@ -29,8 +29,10 @@ pub fn load_ron<T: DeserializeOwned>(path: &Path) -> Result<Loaded<T>, SceneErro
 
 /// Parses RON text (the path is only used in error messages).
 pub fn parse_ron<T: DeserializeOwned>(path: &Path, source: &str) -> Result<T, SceneError> {
-    let options =
-        ron::Options::default().with_default_extension(ron::extensions::Extensions::IMPLICIT_SOME);
+    let options = ron::Options::default().with_default_extension(
+        ron::extensions::Extensions::IMPLICIT_SOME
+            | ron::extensions::Extensions::UNWRAP_VARIANT_NEWTYPES,
+    );
     options.from_str::<T>(source).map_err(|e| {
         let pos = (e.span.start.line, e.span.start.col);
         use ron::error::Error as E;

@@ -1,0 +1,5 @@
+//! Studies: running scenes and computing what the reports show.
+
+pub mod run;
+
+pub use run::{run_case, RunResult};

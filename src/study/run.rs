@@ -1,0 +1,193 @@
+//! Running one robot of a scene on one plant: build the plant, the inner loop and the task's
+//! outer loop, simulate, and compute the metrics a report needs.
+
+use crate::control::{PiController, TrackingController};
+use crate::model::{LpvPlant, Pose};
+use crate::plant::build_plant;
+use crate::scene::schema::{sequence_at, PlantKind, Task};
+use crate::scene::Scene;
+use crate::sim::{simulate, Command, OuterLoop, Record, ScriptedCommands, SimConfig};
+use std::collections::BTreeMap;
+
+/// The result of one run.
+#[derive(Clone, Debug)]
+pub struct RunResult {
+    /// Scene name.
+    pub scene: String,
+    /// Robot name (from the scene).
+    pub robot: String,
+    /// Plant it ran on.
+    pub plant: PlantKind,
+    /// The time series.
+    pub record: Record,
+    /// Named metrics in SI units (see [`tracking_metrics`]).
+    pub metrics: BTreeMap<String, f64>,
+    /// `completed`, `diverged`, `aborted`, plus `+saturation` / `+slip` when they happened.
+    pub outcome: String,
+    /// Human-readable notes (divergence time, guideline warnings).
+    pub notes: Vec<String>,
+}
+
+/// Friction use above which a real robot would slip.
+pub const SLIP_THRESHOLD: f64 = 1.0;
+
+/// Runs robot `case` of `scene` on `plant`. `on_tick` gets the simulated time at every outer
+/// tick (for progress bars).
+pub fn run_case(
+    scene: &Scene,
+    case: usize,
+    plant: PlantKind,
+    on_tick: impl FnMut(f64),
+) -> RunResult {
+    let (rc, robot) = &scene.robots[case];
+    let spec = &scene.spec;
+    let gains = rc.gains.gains();
+    let inner_dt = 1.0 / spec.inner.rate_hz;
+    let mut inner = PiController::new(robot, gains, inner_dt, spec.inner.discretization);
+    let (start, v0, outer_rate): (Pose, f64, f64) = match &spec.task {
+        Task::Commands { .. } => (Pose::default(), 0.0, spec.inner.rate_hz),
+        Task::Tracking {
+            reference, rate_hz, ..
+        } => {
+            let (x, y, theta) = reference.start;
+            (Pose { x, y, theta }, reference.speed, *rate_hz)
+        }
+    };
+    let mut p = build_plant(plant, robot, start, &spec.plant, &[]);
+    if v0 != 0.0 {
+        // Start on the reference at its speed, at the equilibrium of a straight run, with the
+        // inner loop's integrators holding the equilibrium voltages (bumpless start).
+        if let Some((x, u)) = LpvPlant::new(robot, v0, 0.0).equilibrium() {
+            p.set_motion(x[0], x[1], x[2], x[3]);
+            inner.preload(u[0], u[1]);
+        }
+    }
+    let mut notes = Vec::new();
+    let mut outer: Box<dyn OuterLoop> = match &spec.task {
+        Task::Commands { sequence } => {
+            let seq = sequence.clone();
+            Box::new(ScriptedCommands(move |t| {
+                let (v_c, omega_c) = sequence_at(&seq, t);
+                Command { v_c, omega_c }
+            }))
+        }
+        Task::Tracking { reference, .. } => {
+            let g = scene.tracking_gains().expect("a tracking task has gains");
+            Box::new(TrackingController::new(reference.clone(), g))
+        }
+    };
+    if let Task::Tracking { reference, .. } = &spec.task {
+        let g = scene.tracking_gains().expect("a tracking task has gains");
+        let w_r = reference.max_curvature() * reference.speed;
+        let (b_v, b_w) = paper_bandwidths(gains);
+        for w in g.guideline_warnings(reference.speed, w_r, b_v, b_w) {
+            notes.push(format!("warning: {w} (B_v, B_omega of Table II)"));
+        }
+    }
+    let cfg = SimConfig {
+        outer_rate_hz: outer_rate,
+        inner_rate_hz: spec.inner.rate_hz,
+        plant_substeps: spec.plant.substeps,
+        t_final: scene.duration(),
+    };
+    let record = simulate(p.as_mut(), &mut inner, outer.as_mut(), &cfg, on_tick);
+    let metrics = match &spec.task {
+        Task::Tracking { reference, .. } => {
+            tracking_metrics(&record, reference.max_curvature() * reference.speed)
+        }
+        Task::Commands { .. } => common_metrics(&record),
+    };
+    let mut outcome = record
+        .outcome
+        .as_ref()
+        .map_or("completed", |o| o.name())
+        .to_string();
+    if let Some(
+        crate::sim::Outcome::Diverged { t, reason } | crate::sim::Outcome::Aborted { t, reason },
+    ) = &record.outcome
+    {
+        notes.push(format!("{outcome} at t = {t:.3} s: {reason}"));
+    }
+    if record.saturated.iter().any(|&s| s) {
+        outcome.push_str("+saturation");
+    }
+    if metrics
+        .get("max_friction_use")
+        .is_some_and(|&f| f > SLIP_THRESHOLD)
+    {
+        outcome.push_str("+slip");
+    }
+    RunResult {
+        scene: spec.name.clone(),
+        robot: rc.name.clone(),
+        plant,
+        record,
+        metrics,
+        outcome,
+        notes,
+    }
+}
+
+/// The inner-loop bandwidths (B_v, B_omega) the paper's Table II gives for its designs, used for
+/// the tracker's guideline check when the gains are D-I or D-II; otherwise those of D-I.
+pub fn paper_bandwidths(gains: crate::control::PiGains) -> (f64, f64) {
+    if gains == crate::control::PiGains::D2 {
+        (9.05, 19.05)
+    } else {
+        (9.02, 18.26)
+    }
+}
+
+fn max_abs(x: &[f64]) -> f64 {
+    x.iter()
+        .fold(0.0, |m: f64, v| if v.is_nan() { m } else { m.max(v.abs()) })
+}
+
+/// Metrics every run has: `max_abs_delta_voltage`, `max_abs_voltage` (V),
+/// `max_friction_use`, `saturated_fraction`, `duration_s`.
+pub fn common_metrics(r: &Record) -> BTreeMap<String, f64> {
+    let delta: Vec<f64> = r.e_r.iter().zip(&r.e_l).map(|(a, b)| a - b).collect();
+    let mut m = BTreeMap::new();
+    m.insert("max_abs_delta_voltage".into(), max_abs(&delta));
+    m.insert(
+        "max_abs_voltage".into(),
+        max_abs(&r.e_r).max(max_abs(&r.e_l)),
+    );
+    m.insert("max_friction_use".into(), max_abs(&r.friction_use));
+    let sat = r.saturated.iter().filter(|&&s| s).count();
+    m.insert(
+        "saturated_fraction".into(),
+        if r.is_empty() {
+            0.0
+        } else {
+            sat as f64 / r.len() as f64
+        },
+    );
+    m.insert("duration_s".into(), r.t.last().copied().unwrap_or(0.0));
+    m
+}
+
+/// Tracking metrics (SI): `max_abs_x_error`, `max_abs_y_error` (m), `max_abs_heading_error`
+/// (rad), `rms_y_error` (m), `omega_overshoot` (% of the largest reference yaw rate
+/// `omega_r_max`, by which the peak |omega| exceeds it), plus [`common_metrics`].
+pub fn tracking_metrics(r: &Record, omega_r_max: f64) -> BTreeMap<String, f64> {
+    let mut m = common_metrics(r);
+    let col = |n: &str| r.extra(n).unwrap_or(&[]);
+    m.insert("max_abs_x_error".into(), max_abs(col("x_e")));
+    m.insert("max_abs_y_error".into(), max_abs(col("y_e")));
+    m.insert("max_abs_heading_error".into(), max_abs(col("theta_e")));
+    let ye = col("y_e");
+    let rms = if ye.is_empty() {
+        0.0
+    } else {
+        (ye.iter().map(|v| v * v).sum::<f64>() / ye.len() as f64).sqrt()
+    };
+    m.insert("rms_y_error".into(), rms);
+    let overshoot = if omega_r_max > 0.0 {
+        ((max_abs(&r.omega) - omega_r_max) / omega_r_max * 100.0).max(0.0)
+    } else {
+        0.0
+    };
+    m.insert("omega_overshoot".into(), overshoot);
+    m
+}
