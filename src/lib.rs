@@ -13,6 +13,7 @@
 //! - [`report`]: figures, CSV and JSON output.
 //! - [`scene`]: RON input files and their error reporting.
 
+pub mod cli;
 pub mod control;
 pub mod linear;
 pub mod model;

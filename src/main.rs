@@ -1,1 +1,5 @@
-fn main() {}
+//! The `diffdrive` binary: see `diffdrive --help`.
+
+fn main() -> std::process::ExitCode {
+    diffdrive::cli::main()
+}

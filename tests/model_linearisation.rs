@@ -1,6 +1,7 @@
 //! Every linearisation in `model` equals central finite differences of the nonlinear right-hand
 //! side it comes from, to 1e-6 (relative to the entry scale), and the affine terms make the
 //! linear models exact at their operating points.
+#![allow(clippy::needless_range_loop)] // index loops mirror the matrix notation
 
 use diffdrive::model::{
     accelerations, nonlinear_rhs, LinearDynamics, LpvKinematics, LpvPlant, NonlinearState, Pose,

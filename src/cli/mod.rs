@@ -1,0 +1,91 @@
+//! The `diffdrive` command line. The binary only parses arguments and calls the library; a bad
+//! input file or parameter is reported with its file, line:column and field, and exit status 2.
+
+use clap::{Parser, Subcommand};
+use std::process::ExitCode;
+
+mod run;
+
+/// What went wrong in a command.
+#[derive(Debug, thiserror::Error)]
+pub enum CliError {
+    /// A bad input file or parameter (exit status 2).
+    #[error("{0}")]
+    Input(String),
+    /// A failure while running (exit status 1).
+    #[error("{0}")]
+    Runtime(String),
+}
+
+impl From<crate::scene::SceneError> for CliError {
+    fn from(e: crate::scene::SceneError) -> Self {
+        CliError::Input(e.to_string())
+    }
+}
+
+impl From<crate::report::ReportError> for CliError {
+    fn from(e: crate::report::ReportError) -> Self {
+        CliError::Runtime(e.to_string())
+    }
+}
+
+/// diffdrive: differential-drive robots with an offset centre of gravity — the paper's models
+/// and controllers on an LPV model, a nonlinear model and a Rapier physics plant.
+#[derive(Debug, Parser)]
+#[command(name = "diffdrive", version, about)]
+pub struct Cli {
+    /// The command.
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// The subcommands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Run a scene on one or all plants; write CSV and figures.
+    Run(run::RunArgs),
+}
+
+/// Parses the arguments, runs the command, and maps errors to exit statuses (2 for bad input).
+pub fn main() -> ExitCode {
+    let cli = match Cli::try_parse() {
+        Ok(c) => c,
+        Err(e) => {
+            let _ = e.print();
+            return if e.use_stderr() {
+                ExitCode::from(2)
+            } else {
+                ExitCode::SUCCESS
+            };
+        }
+    };
+    let result = match cli.command {
+        Command::Run(a) => run::run(a),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(CliError::Input(msg)) => {
+            eprintln!("error: {msg}");
+            ExitCode::from(2)
+        }
+        Err(CliError::Runtime(msg)) => {
+            eprintln!("error: {msg}");
+            ExitCode::from(1)
+        }
+    }
+}
+
+/// A progress bar on stderr for a run of `total` simulated seconds, hidden when `quiet`.
+pub fn progress_bar(total: f64, label: &str, quiet: bool) -> indicatif::ProgressBar {
+    if quiet {
+        return indicatif::ProgressBar::hidden();
+    }
+    let pb = indicatif::ProgressBar::new((total * 1000.0).round().max(1.0) as u64);
+    pb.set_style(
+        indicatif::ProgressStyle::with_template("{prefix:>24} [{bar:30}] {pos}/{len} ms {elapsed}")
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar())
+            .progress_chars("=> "),
+    );
+    pb.set_prefix(label.to_string());
+    pb
+}
