@@ -1,0 +1,29 @@
+//! Registration of the bundled DejaVu Sans font with plotters' `ab_glyph` text support.
+
+use std::sync::OnceLock;
+
+use plotters::style::FontStyle;
+
+use super::error::ReportError;
+
+/// The font family name figures use for all their text.
+pub(crate) const FAMILY: &str = "sans-serif";
+
+static REGISTERED: OnceLock<bool> = OnceLock::new();
+
+/// Register the bundled font once per process; later calls are free.
+pub(crate) fn ensure_font() -> Result<(), ReportError> {
+    let ok = REGISTERED.get_or_init(|| {
+        plotters::style::register_font(
+            FAMILY,
+            FontStyle::Normal,
+            include_bytes!("../../assets/DejaVuSans.ttf"),
+        )
+        .is_ok()
+    });
+    if *ok {
+        Ok(())
+    } else {
+        Err(ReportError::Font)
+    }
+}

@@ -1,0 +1,471 @@
+//! Drawing a [`Figure`] with plotters: grid layout, axes, series, legend and reference lines.
+
+use plotters::coord::ranged1d::{AsRangedCoord, ValueFormatter};
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
+
+use super::clip::Window;
+use super::error::{DrawError, ReportError};
+use super::figure::{Figure, Panel, PanelLayout, SeriesStyle};
+use super::font::FAMILY;
+use super::output::Render;
+use super::palette::tab10;
+use super::range::{equal_aspect_ranges, finite_extent, format_tick, pad_log_range, pad_range};
+
+/// Space between a panel's border and its axes, in pixels.
+const MARGIN_TOP: u32 = 8;
+const MARGIN_BOTTOM: u32 = 8;
+const MARGIN_LEFT: u32 = 8;
+const MARGIN_RIGHT: u32 = 22;
+/// Room for the x tick labels and the x axis label.
+const X_LABEL_AREA: u32 = 52;
+/// Room for the y tick labels and the (rotated) y axis label.
+const Y_LABEL_AREA: u32 = 78;
+/// Font sizes in pixels.
+const FIGURE_TITLE_PX: f64 = 26.0;
+const PANEL_TITLE_PX: f64 = 19.0;
+const AXIS_LABEL_PX: f64 = 16.0;
+const TICK_PX: f64 = 14.0;
+const LEGEND_PX: f64 = 14.0;
+/// Line width of series, in pixels.
+const LINE_WIDTH: u32 = 2;
+/// Marker radius of point series, in pixels.
+const MARKER_RADIUS: i32 = 3;
+/// Smallest grid cell a panel may get, in pixels.
+const MIN_CELL: (u32, u32) = (180, 140);
+
+/// Reject figure descriptions that cannot be drawn meaningfully.
+pub(crate) fn check_figure(fig: &Figure) -> Result<(), ReportError> {
+    let bad = |msg: String| Err(ReportError::InvalidFigure(msg));
+    if fig.panels.is_empty() {
+        return bad("a figure needs at least one panel".into());
+    }
+    let (cols, rows) = grid_shape(fig);
+    let (cell_w, cell_h) = (fig.width / cols as u32, fig.height / rows as u32);
+    if cell_w < MIN_CELL.0 || cell_h < MIN_CELL.1 {
+        return bad(format!(
+            "{} panels in {cols} columns leave {cell_w}x{cell_h} px each on a {}x{} px figure; \
+             at least {}x{} px are needed",
+            fig.panels.len(),
+            fig.width,
+            fig.height,
+            MIN_CELL.0,
+            MIN_CELL.1
+        ));
+    }
+    for p in &fig.panels {
+        let name = &p.title;
+        if p.log_x && p.equal_aspect {
+            return bad(format!(
+                "panel {name:?}: equal aspect cannot be combined with a log x axis"
+            ));
+        }
+        for (axis, r) in [("x", p.x_range), ("y", p.y_range)] {
+            if let Some((lo, hi)) = r {
+                if !(lo.is_finite() && hi.is_finite() && lo < hi) {
+                    return bad(format!(
+                        "panel {name:?}: {axis} range ({lo}, {hi}) must be finite and increasing"
+                    ));
+                }
+            }
+        }
+        if let (true, Some((lo, _))) = (p.log_x, p.x_range) {
+            if lo <= 0.0 {
+                return bad(format!(
+                    "panel {name:?}: a log x range must be positive, got lower bound {lo}"
+                ));
+            }
+        }
+        for s in &p.series {
+            if s.x.len() != s.y.len() {
+                return bad(format!(
+                    "panel {name:?}, series {:?}: x has {} values but y has {}",
+                    s.label,
+                    s.x.len(),
+                    s.y.len()
+                ));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// (columns, rows) of the panel grid.
+fn grid_shape(fig: &Figure) -> (usize, usize) {
+    let n = fig.panels.len().max(1);
+    let cols = fig.columns.clamp(1, n);
+    (cols, n.div_ceil(cols))
+}
+
+impl Render for Figure {
+    type Out = Vec<PanelLayout>;
+
+    fn render<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+    ) -> Result<Vec<PanelLayout>, DrawError> {
+        let area = if self.title.is_empty() {
+            root.clone()
+        } else {
+            root.titled(&self.title, (FAMILY, FIGURE_TITLE_PX))?
+        };
+        let (cols, rows) = grid_shape(self);
+        let cells = area.split_evenly((rows, cols));
+        self.panels
+            .iter()
+            .zip(cells.iter())
+            .map(|(panel, cell)| draw_panel(cell, panel))
+            .collect()
+    }
+}
+
+/// Axis ranges of a panel and whether it has any drawable data.
+struct Plan {
+    x: (f64, f64),
+    y: (f64, f64),
+    has_data: bool,
+}
+
+/// Whether a data point can be drawn on the panel's axes.
+fn drawable(panel: &Panel, x: f64, y: f64) -> bool {
+    x.is_finite() && y.is_finite() && (!panel.log_x || x > 0.0)
+}
+
+/// Choose the axis ranges for a plotting area of `plot_px` pixels.
+fn plan_ranges(panel: &Panel, plot_px: (u32, u32)) -> Plan {
+    let points = || {
+        panel.series.iter().flat_map(|s| {
+            s.x.iter()
+                .zip(&s.y)
+                .map(|(&x, &y)| (x, y))
+                .filter(|&(x, y)| drawable(panel, x, y))
+        })
+    };
+    let has_data = points().next().is_some();
+    let x_pad = if panel.equal_aspect { 0.05 } else { 0.0 };
+    let x = match panel.x_range {
+        Some(r) => r,
+        None => match finite_extent(points().map(|p| p.0)) {
+            Some(r) if panel.log_x => pad_log_range(r, x_pad),
+            Some(r) => pad_range(r, x_pad),
+            None if panel.log_x => (1.0, 10.0),
+            None => (0.0, 1.0),
+        },
+    };
+    let y = match panel.y_range {
+        Some(r) => r,
+        None => {
+            let ys = points()
+                .filter(|&(px, _)| panel.x_range.is_none() || (px >= x.0 && px <= x.1))
+                .map(|p| p.1)
+                .chain(panel.hlines.iter().map(|h| h.0));
+            finite_extent(ys).map_or((0.0, 1.0), |r| pad_range(r, 0.05))
+        }
+    };
+    let (x, y) = if panel.equal_aspect {
+        equal_aspect_ranges(x, y, plot_px.0, plot_px.1)
+    } else {
+        (x, y)
+    };
+    Plan { x, y, has_data }
+}
+
+/// Draw one panel (title, axes, data, legend) into its grid cell.
+fn draw_panel<DB: DrawingBackend>(
+    cell: &DrawingArea<DB, Shift>,
+    panel: &Panel,
+) -> Result<PanelLayout, DrawError> {
+    let area = if panel.title.is_empty() {
+        cell.clone()
+    } else {
+        cell.titled(&panel.title, (FAMILY, PANEL_TITLE_PX))?
+    };
+    let (w, h) = area.dim_in_pixel();
+    let plot_px = (
+        w.saturating_sub(MARGIN_LEFT + MARGIN_RIGHT + Y_LABEL_AREA),
+        h.saturating_sub(MARGIN_TOP + MARGIN_BOTTOM + X_LABEL_AREA),
+    );
+    let plan = plan_ranges(panel, plot_px);
+    if panel.log_x {
+        draw_axes(&area, panel, &plan, (plan.x.0..plan.x.1).log_scale())
+    } else {
+        draw_axes(&area, panel, &plan, plan.x.0..plan.x.1)
+    }
+}
+
+/// A series prepared for drawing: clipped pieces (lines) or visible points, in data space.
+struct Prepared {
+    label: String,
+    style: SeriesStyle,
+    color: RGBColor,
+    pieces: Vec<Vec<(f64, f64)>>,
+}
+
+/// Split each series into finite runs and clip them to the visible window.
+fn prepare(panel: &Panel, plan: &Plan) -> (Vec<Prepared>, Window) {
+    let log = panel.log_x;
+    let to_axis = |x: f64| if log { x.log10() } else { x };
+    let from_axis = |x: f64| if log { 10f64.powf(x) } else { x };
+    let win = Window {
+        x0: to_axis(plan.x.0),
+        x1: to_axis(plan.x.1),
+        y0: plan.y.0,
+        y1: plan.y.1,
+    };
+    let prepared = panel
+        .series
+        .iter()
+        .enumerate()
+        .map(|(i, s)| {
+            let mut runs: Vec<Vec<(f64, f64)>> = vec![Vec::new()];
+            for (&x, &y) in s.x.iter().zip(&s.y) {
+                if drawable(panel, x, y) {
+                    if let Some(run) = runs.last_mut() {
+                        run.push((to_axis(x), y));
+                    }
+                } else if runs.last().is_some_and(|r| !r.is_empty()) {
+                    runs.push(Vec::new());
+                }
+            }
+            let pieces: Vec<Vec<(f64, f64)>> = match s.style {
+                SeriesStyle::Points => vec![runs
+                    .into_iter()
+                    .flatten()
+                    .filter(|&p| win.contains(p))
+                    .collect()],
+                SeriesStyle::Line | SeriesStyle::Dashed => runs
+                    .iter()
+                    .flat_map(|r| win.clip_polyline(r))
+                    .collect(),
+            };
+            let pieces = pieces
+                .into_iter()
+                .map(|p| p.into_iter().map(|(x, y)| (from_axis(x), y)).collect())
+                .collect();
+            Prepared {
+                label: s.label.clone(),
+                style: s.style,
+                color: tab10(s.color.unwrap_or(i)),
+                pieces,
+            }
+        })
+        .collect();
+    (prepared, win)
+}
+
+/// Draw axes, grid, series, reference lines and legend with the given x coordinate kind.
+fn draw_axes<DB, XS>(
+    area: &DrawingArea<DB, Shift>,
+    panel: &Panel,
+    plan: &Plan,
+    x_spec: XS,
+) -> Result<PanelLayout, DrawError>
+where
+    DB: DrawingBackend,
+    XS: AsRangedCoord<Value = f64>,
+    XS::CoordDescType: ValueFormatter<f64>,
+{
+    let mut chart = ChartBuilder::on(area)
+        .margin_top(MARGIN_TOP)
+        .margin_bottom(MARGIN_BOTTOM)
+        .margin_left(MARGIN_LEFT)
+        .margin_right(MARGIN_RIGHT)
+        .x_label_area_size(X_LABEL_AREA)
+        .y_label_area_size(Y_LABEL_AREA)
+        .build_cartesian_2d(x_spec, plan.y.0..plan.y.1)?;
+    let plot_px = chart.plotting_area().dim_in_pixel();
+
+    let x_span = plan.x.1 - plan.x.0;
+    let y_span = plan.y.1 - plan.y.0;
+    let x_fmt = |v: &f64| format_tick(*v, x_span);
+    let y_fmt = |v: &f64| format_tick(*v, y_span);
+    chart
+        .configure_mesh()
+        .x_desc(panel.x_label.as_str())
+        .y_desc(panel.y_label.as_str())
+        .axis_desc_style((FAMILY, AXIS_LABEL_PX))
+        .label_style((FAMILY, TICK_PX))
+        .x_label_formatter(&x_fmt)
+        .y_label_formatter(&y_fmt)
+        .x_labels((plot_px.0 / 90).clamp(3, 10) as usize)
+        .y_labels((plot_px.1 / 45).clamp(3, 10) as usize)
+        .bold_line_style(BLACK.mix(0.16))
+        .light_line_style(BLACK.mix(0.05))
+        .axis_style(BLACK.mix(0.8))
+        .draw()?;
+
+    let (prepared, win) = prepare(panel, plan);
+
+    // Reference lines first, so data is drawn over them.
+    let grey = RGBColor(90, 90, 90);
+    let ref_style = ShapeStyle {
+        color: grey.to_rgba(),
+        filled: false,
+        stroke_width: 1,
+    };
+    let ref_text = (FAMILY, TICK_PX)
+        .into_font()
+        .color(&grey)
+        .pos(Pos::new(HPos::Right, VPos::Bottom));
+    for (y, label) in &panel.hlines {
+        if !(y.is_finite() && *y >= plan.y.0 && *y <= plan.y.1) {
+            continue;
+        }
+        chart.draw_series(DashedLineSeries::new(
+            vec![(plan.x.0, *y), (plan.x.1, *y)],
+            6,
+            4,
+            ref_style,
+        ))?;
+        if !label.is_empty() {
+            chart.draw_series(std::iter::once(
+                EmptyElement::at((plan.x.1, *y))
+                    + Text::new(label.clone(), (-6, -3), ref_text.clone()),
+            ))?;
+        }
+    }
+
+    for s in &prepared {
+        let style = ShapeStyle {
+            color: s.color.to_rgba(),
+            filled: false,
+            stroke_width: LINE_WIDTH,
+        };
+        let filled = s.color.filled();
+        let annotation = match s.style {
+            SeriesStyle::Line => {
+                chart.draw_series(s.pieces.iter().map(|p| PathElement::new(p.clone(), style)))?
+            }
+            SeriesStyle::Dashed => chart.draw_series(
+                s.pieces
+                    .iter()
+                    .flat_map(|p| DashedLineSeries::new(p.clone(), 8, 5, style)),
+            )?,
+            SeriesStyle::Points => chart.draw_series(
+                s.pieces
+                    .iter()
+                    .flatten()
+                    .map(|&p| Circle::new(p, MARKER_RADIUS, filled)),
+            )?,
+        };
+        if s.label.is_empty() {
+            continue;
+        }
+        annotation.label(s.label.as_str());
+        match s.style {
+            SeriesStyle::Line => {
+                annotation.legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 22, y)], style));
+            }
+            SeriesStyle::Dashed => {
+                annotation.legend(move |(x, y)| {
+                    EmptyElement::at((x, y))
+                        + PathElement::new(vec![(0, 0), (8, 0)], style)
+                        + PathElement::new(vec![(13, 0), (22, 0)], style)
+                });
+            }
+            SeriesStyle::Points => {
+                annotation.legend(move |(x, y)| Circle::new((x + 11, y), MARKER_RADIUS, filled));
+            }
+        }
+    }
+
+    if !plan.has_data {
+        let centre_x = if panel.log_x {
+            (plan.x.0 * plan.x.1).sqrt()
+        } else {
+            0.5 * (plan.x.0 + plan.x.1)
+        };
+        let centre = (centre_x, 0.5 * (plan.y.0 + plan.y.1));
+        let style = (FAMILY, AXIS_LABEL_PX)
+            .into_font()
+            .color(&RGBColor(110, 110, 110))
+            .pos(Pos::new(HPos::Center, VPos::Center));
+        chart.draw_series(std::iter::once(Text::new("no data", centre, style)))?;
+    }
+
+    if prepared.iter().any(|s| !s.label.is_empty()) {
+        let position = legend_corner(&prepared, &win, panel.log_x, plot_px);
+        chart
+            .configure_series_labels()
+            .position(position)
+            .margin(10)
+            .label_font((FAMILY, LEGEND_PX))
+            .background_style(WHITE.mix(0.88))
+            .border_style(BLACK.mix(0.45))
+            .draw()?;
+    }
+
+    Ok(PanelLayout {
+        plot_px,
+        x_range: plan.x,
+        y_range: plan.y,
+    })
+}
+
+/// Pick the corner where the legend covers the fewest data samples (upper right on ties).
+fn legend_corner(
+    prepared: &[Prepared],
+    win: &Window,
+    log_x: bool,
+    plot_px: (u32, u32),
+) -> SeriesLabelPosition {
+    let labelled: Vec<&Prepared> = prepared.iter().filter(|s| !s.label.is_empty()).collect();
+    let longest = labelled
+        .iter()
+        .map(|s| s.label.chars().count())
+        .max()
+        .unwrap_or(0);
+    // Legend box estimate in pixels (glyph + text + padding, one row per entry) plus margin.
+    let box_w = 50.0 + 8.5 * longest as f64 + 10.0;
+    let box_h = 14.0 + 20.0 * labelled.len() as f64 + 10.0;
+    let (pw, ph) = (f64::from(plot_px.0.max(1)), f64::from(plot_px.1.max(1)));
+    let (bw, bh) = (box_w / pw, box_h / ph);
+
+    let norm = |(x, y): (f64, f64)| {
+        let ax = if log_x { x.log10() } else { x };
+        (
+            (ax - win.x0) / (win.x1 - win.x0),
+            (y - win.y0) / (win.y1 - win.y0),
+        )
+    };
+    let mut samples: Vec<(f64, f64)> = Vec::new();
+    for s in prepared {
+        for piece in &s.pieces {
+            let pts: Vec<(f64, f64)> = piece.iter().map(|&p| norm(p)).collect();
+            samples.extend(pts.iter().copied());
+            if s.style != SeriesStyle::Points {
+                for pair in pts.windows(2) {
+                    let (a, b) = (pair[0], pair[1]);
+                    let len = (b.0 - a.0).hypot(b.1 - a.1);
+                    let steps = (len / 0.02).ceil().min(100.0) as usize;
+                    for k in 1..steps {
+                        let t = k as f64 / steps as f64;
+                        samples.push((a.0 + t * (b.0 - a.0), a.1 + t * (b.1 - a.1)));
+                    }
+                }
+            }
+        }
+    }
+    let corners = [
+        (SeriesLabelPosition::UpperRight, true, true),
+        (SeriesLabelPosition::UpperLeft, false, true),
+        (SeriesLabelPosition::LowerRight, true, false),
+        (SeriesLabelPosition::LowerLeft, false, false),
+    ];
+    let mut best = (SeriesLabelPosition::UpperRight, usize::MAX);
+    for (pos, right, upper) in corners {
+        let count = samples
+            .iter()
+            .filter(|&&(u, v)| {
+                let in_x = if right { u >= 1.0 - bw } else { u <= bw };
+                let in_y = if upper { v >= 1.0 - bh } else { v <= bh };
+                in_x && in_y
+            })
+            .count();
+        if count < best.1 {
+            best = (pos, count);
+        }
+    }
+    best.0
+}
