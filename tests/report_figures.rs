@@ -1,0 +1,253 @@
+//! Guarantees of the report layer's figures and heatmaps: `save` writes a well-formed SVG (with
+//! the title and axis-label text) and a PNG of exactly the requested size, non-finite data never
+//! fails a save, and equal-aspect ranges give equal metres per pixel.
+
+use std::path::{Path, PathBuf};
+
+use diffdrive::report::{
+    equal_aspect_ranges, Figure, HeatKind, Heatmap, Panel, ReportError, Series, SeriesStyle,
+};
+
+/// A fresh, unique output directory under the system temp dir.
+fn out_dir(name: &str) -> PathBuf {
+    let nanos = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map(|d| d.as_nanos())
+        .unwrap_or(0);
+    let dir = std::env::temp_dir().join(format!(
+        "diffdrive-report-{name}-{}-{nanos}",
+        std::process::id()
+    ));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    dir
+}
+
+/// Width and height from the PNG's IHDR chunk, after checking the signature.
+fn png_size(path: &Path) -> (u32, u32) {
+    let bytes = std::fs::read(path).expect("read png");
+    assert!(bytes.len() > 24, "PNG too short");
+    assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n", "PNG signature");
+    assert_eq!(&bytes[12..16], b"IHDR", "first chunk is IHDR");
+    let be = |b: &[u8]| u32::from_be_bytes([b[0], b[1], b[2], b[3]]);
+    (be(&bytes[16..20]), be(&bytes[20..24]))
+}
+
+fn read_svg(path: &Path) -> String {
+    let svg = std::fs::read_to_string(path).expect("read svg");
+    let start = svg.trim_start();
+    assert!(
+        start.starts_with("<svg") || start.starts_with("<?xml"),
+        "SVG starts with {:?}",
+        &start[..start.len().min(40)]
+    );
+    assert!(svg.contains("<svg"));
+    assert!(svg.trim_end().ends_with("</svg>"), "SVG is closed");
+    svg
+}
+
+fn two_panel_figure() -> Figure {
+    let t: Vec<f64> = (0..=200).map(|i| f64::from(i) * 0.05).collect();
+    let v: Vec<f64> = t.iter().map(|t| 1.0 - (-t / 1.5).exp()).collect();
+    let v_ref: Vec<f64> = t.iter().map(|_| 1.0).collect();
+    let w: Vec<f64> = (0..=120)
+        .map(|i| 10f64.powf(-1.0 + f64::from(i) * 0.025))
+        .collect();
+    let mag: Vec<f64> = w
+        .iter()
+        .map(|w| -10.0 * (1.0 + (w / 2.0).powi(2)).log10())
+        .collect();
+    let step = Panel::new("Step response", "time [s]", "speed [m/s]")
+        .line("measured v", t.clone(), v)
+        .dashed("reference", t, v_ref)
+        .hline(0.95, "95 %");
+    let bode = Panel::new("Bode magnitude", "frequency [rad/s]", "|G| [dB]")
+        .log_x()
+        .line("G(jw)", w, mag);
+    Figure::grid("Speed loop", vec![step, bode], 2)
+}
+
+#[test]
+fn two_panels_one_log_x_save_svg_and_png() {
+    let dir = out_dir("two-panels");
+    let paths = two_panel_figure().save(&dir, "speed").expect("save");
+    assert_eq!(paths, vec![dir.join("speed.svg"), dir.join("speed.png")]);
+    let svg = read_svg(&paths[0]);
+    for text in [
+        "Speed loop",
+        "Step response",
+        "time [s]",
+        "speed [m/s]",
+        "frequency [rad/s]",
+        "|G| [dB]",
+        "measured v",
+    ] {
+        assert!(svg.contains(text), "SVG lacks {text:?}");
+    }
+    assert_eq!(png_size(&paths[1]), (900, 600));
+}
+
+#[test]
+fn requested_size_is_honoured() {
+    let dir = out_dir("size");
+    let fig = Figure::single(Panel::new("p", "x [m]", "y [m]").line("a", [0.0, 1.0], [0.0, 1.0]))
+        .with_size(640, 480);
+    let paths = fig.save(&dir, "small").expect("save");
+    assert_eq!(png_size(&paths[1]), (640, 480));
+}
+
+#[test]
+fn non_finite_points_do_not_fail() {
+    let dir = out_dir("nonfinite");
+    let x = vec![0.0, 1.0, f64::NAN, 3.0, 4.0, f64::INFINITY, 6.0];
+    let y = vec![0.0, f64::NEG_INFINITY, 2.0, 3.0, f64::NAN, 5.0, 6.0];
+    let panel = Panel::new("Gaps", "x [m]", "y [m]")
+        .line("line", x.clone(), y.clone())
+        .points("points", x.clone(), y.clone())
+        .dashed("dashed", x, y)
+        .line("empty", Vec::new(), Vec::new());
+    let all_nan = Panel::new("Nothing finite", "f [Hz]", "gain [-]")
+        .log_x()
+        .line("nan", [f64::NAN, -1.0], [1.0, 2.0]);
+    let fig = Figure::grid("Non-finite data", vec![panel, all_nan], 1);
+    let paths = fig.save(&dir, "gaps").expect("save with NaN/inf");
+    let svg = read_svg(&paths[0]);
+    assert!(svg.contains("no data"));
+    assert_eq!(png_size(&paths[1]), (900, 600));
+}
+
+#[test]
+fn mismatched_series_is_an_error_not_a_panic() {
+    let fig = Figure::single(Panel::new("p", "x", "y").line("bad", [0.0, 1.0], [0.0]));
+    let err = fig.save(&out_dir("mismatch"), "bad").unwrap_err();
+    assert!(matches!(err, ReportError::InvalidFigure(_)), "{err}");
+}
+
+#[test]
+fn equal_aspect_ranges_by_arithmetic() {
+    let ((x0, x1), (y0, y1)) = equal_aspect_ranges((0.0, 10.0), (0.0, 1.0), 900, 600);
+    let (mx, my) = ((x1 - x0) / 900.0, (y1 - y0) / 600.0);
+    assert!((mx - my).abs() <= 1e-15 * mx, "{mx} vs {my} m/px");
+    // x is the binding axis: it is kept, y grows symmetrically about its centre.
+    assert_eq!((x0, x1), (0.0, 10.0));
+    assert!((y1 - y0 - 10.0 * 600.0 / 900.0).abs() < 1e-12);
+    assert!((0.5 * (y0 + y1) - 0.5).abs() < 1e-12);
+    // A tall range widens x instead.
+    let ((a0, a1), (b0, b1)) = equal_aspect_ranges((0.0, 1.0), (0.0, 10.0), 900, 600);
+    assert_eq!((b0, b1), (0.0, 10.0));
+    assert!(((a1 - a0) / 900.0 - (b1 - b0) / 600.0).abs() < 1e-15);
+}
+
+#[test]
+fn equal_aspect_figure_has_equal_metres_per_pixel() {
+    let x: Vec<f64> = (0..=100).map(|i| f64::from(i) * 0.1).collect();
+    let y: Vec<f64> = x.iter().map(|x| 0.5 + 0.5 * (x * 0.6).sin()).collect();
+    let fig = Figure::single(
+        Panel::new("Path", "x [m]", "y [m]")
+            .equal_aspect()
+            .line("robot", x, y)
+            .points("start", [0.0], [0.5]),
+    );
+    let layout = fig.layout().expect("layout");
+    let l = layout[0];
+    let mx = (l.x_range.1 - l.x_range.0) / f64::from(l.plot_px.0);
+    let my = (l.y_range.1 - l.y_range.0) / f64::from(l.plot_px.1);
+    assert!((mx - my).abs() <= 1e-12 * mx, "{mx} vs {my} m/px");
+    assert!(l.x_range.0 <= 0.0 && l.x_range.1 >= 10.0);
+    assert!(l.y_range.0 <= 0.0 && l.y_range.1 >= 1.0);
+    let paths = fig.save(&out_dir("aspect"), "path").expect("save");
+    assert_eq!(png_size(&paths[1]), (900, 600));
+}
+
+#[test]
+fn explicit_ranges_clip_and_styles_render() {
+    let x: Vec<f64> = (0..50).map(f64::from).collect();
+    let y: Vec<f64> = x.iter().map(|x| x * x).collect();
+    let panel = Panel::new("Clipped", "x [m]", "y [m²]")
+        .x_range(10.0, 30.0)
+        .y_range(0.0, 500.0)
+        .series(Series::new("x²", x.clone(), y.clone(), SeriesStyle::Line).with_color(3))
+        .points("samples", x, y);
+    let paths = Figure::single(panel)
+        .save(&out_dir("clip"), "clip")
+        .expect("save");
+    read_svg(&paths[0]);
+}
+
+#[test]
+fn heatmaps_binary_and_continuous_with_nan_save_both_files() {
+    let x: Vec<f64> = (0..201).map(|i| -1.0 + f64::from(i) * 0.01).collect();
+    let y: Vec<f64> = (0..101).map(|i| f64::from(i) * 0.02).collect();
+    let margin: Vec<Vec<f64>> = y
+        .iter()
+        .map(|&yy| x.iter().map(|&xx| 1.0 - xx * xx - 0.5 * yy).collect())
+        .collect();
+    let dir = out_dir("heatmap");
+
+    let binary = Heatmap {
+        title: "Stability region".into(),
+        x_label: "c.g. offset d [m]".into(),
+        y_label: "speed v [m/s]".into(),
+        x: x.clone(),
+        y: y.clone(),
+        z: margin.clone(),
+        colorbar_label: String::new(),
+        kind: HeatKind::Binary {
+            true_label: "stable".into(),
+            false_label: "unstable".into(),
+        },
+        contour_zero: true,
+    };
+    let paths = binary.save(&dir, "stability").expect("binary save");
+    let svg = read_svg(&paths[0]);
+    assert!(svg.contains("stable") && svg.contains("unstable"));
+    assert!(
+        svg.len() < 2_000_000,
+        "binary SVG is {} bytes; runs should be merged",
+        svg.len()
+    );
+    assert_eq!(png_size(&paths[1]), (900, 600));
+
+    let mut gain = margin;
+    for row in gain.iter_mut().take(20) {
+        for v in row.iter_mut().take(30) {
+            *v = f64::NAN;
+        }
+    }
+    let continuous = Heatmap {
+        title: "DC gain".into(),
+        colorbar_label: "gain [-]".into(),
+        kind: HeatKind::Continuous { log: false },
+        ..binary.clone()
+    };
+    let continuous = Heatmap { z: gain.clone(), ..continuous };
+    let paths = continuous.save(&dir, "gain").expect("continuous save");
+    let svg = read_svg(&paths[0]);
+    assert!(svg.contains("undefined") && svg.contains("gain [-]"));
+    assert_eq!(png_size(&paths[1]), (900, 600));
+
+    let log_map = Heatmap {
+        title: "DC gain (log)".into(),
+        kind: HeatKind::Continuous { log: true },
+        z: gain.iter().map(|r| r.iter().map(|v| v.abs() + 1e-3).collect()).collect(),
+        ..continuous
+    };
+    let paths = log_map.save(&dir, "gain_log").expect("log save");
+    assert_eq!(png_size(&paths[1]), (900, 600));
+}
+
+#[test]
+fn heatmap_shape_mismatch_is_an_error() {
+    let map = Heatmap {
+        title: "bad".into(),
+        x_label: "x".into(),
+        y_label: "y".into(),
+        x: vec![0.0, 1.0],
+        y: vec![0.0, 1.0],
+        z: vec![vec![0.0, 1.0]],
+        colorbar_label: String::new(),
+        kind: HeatKind::Continuous { log: false },
+        contour_zero: false,
+    };
+    let err = map.save(&out_dir("bad-heatmap"), "bad").unwrap_err();
+    assert!(matches!(err, ReportError::InvalidHeatmap(_)), "{err}");
+}
