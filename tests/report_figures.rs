@@ -219,7 +219,10 @@ fn heatmaps_binary_and_continuous_with_nan_save_both_files() {
         kind: HeatKind::Continuous { log: false },
         ..binary.clone()
     };
-    let continuous = Heatmap { z: gain.clone(), ..continuous };
+    let continuous = Heatmap {
+        z: gain.clone(),
+        ..continuous
+    };
     let paths = continuous.save(&dir, "gain").expect("continuous save");
     let svg = read_svg(&paths[0]);
     assert!(svg.contains("undefined") && svg.contains("gain [-]"));
@@ -228,7 +231,10 @@ fn heatmaps_binary_and_continuous_with_nan_save_both_files() {
     let log_map = Heatmap {
         title: "DC gain (log)".into(),
         kind: HeatKind::Continuous { log: true },
-        z: gain.iter().map(|r| r.iter().map(|v| v.abs() + 1e-3).collect()).collect(),
+        z: gain
+            .iter()
+            .map(|r| r.iter().map(|v| v.abs() + 1e-3).collect())
+            .collect(),
         ..continuous
     };
     let paths = log_map.save(&dir, "gain_log").expect("log save");

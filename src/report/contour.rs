@@ -99,6 +99,9 @@ mod tests {
         let ex = [0.0, 1.0, 2.0];
         let ey = [0.0, 1.0];
         let class = vec![vec![Some(true), Some(false)]];
-        assert_eq!(class_boundary(&ex, &ey, &class), vec![((1.0, 0.0), (1.0, 1.0))]);
+        assert_eq!(
+            class_boundary(&ex, &ey, &class),
+            vec![((1.0, 0.0), (1.0, 1.0))]
+        );
     }
 }

@@ -130,7 +130,11 @@ impl Heatmap {
 
     /// Range of the colour values (log10 for log maps), widened if degenerate.
     fn colour_range(&self) -> (f64, f64) {
-        let values = self.z.iter().flatten().filter_map(|&z| self.colour_value(z));
+        let values = self
+            .z
+            .iter()
+            .flatten()
+            .filter_map(|&z| self.colour_value(z));
         let extent = values.fold(None, |acc: Option<(f64, f64)>, v| match acc {
             None => Some((v, v)),
             Some((lo, hi)) => Some((lo.min(v), hi.max(v))),
@@ -224,7 +228,9 @@ impl Render for Heatmap {
         let area = if self.title.is_empty() {
             root.clone()
         } else {
-            root.titled(&self.title, (FAMILY, TITLE_PX))?
+            // The bitmap text renderer draws glyphs a little above their layout box: leave room.
+            root.margin(6, 0, 0, 0)
+                .titled(&self.title, (FAMILY, TITLE_PX))?
         };
         let range = self.colour_range();
         let cells = self.classify(range);
@@ -325,10 +331,7 @@ impl Heatmap {
         cells: &[Vec<Cell>],
         contour: &[Segment],
     ) -> Result<(), DrawError> {
-        let (x_range, y_range) = (
-            (ex[0], ex[ex.len() - 1]),
-            (ey[0], ey[ey.len() - 1]),
-        );
+        let (x_range, y_range) = ((ex[0], ex[ex.len() - 1]), (ey[0], ey[ey.len() - 1]));
         let mut chart = ChartBuilder::on(area)
             .margin_top(MARGIN_TOP)
             .margin_bottom(MARGIN_BOTTOM)
@@ -372,6 +375,10 @@ impl Heatmap {
             .axis_style(BLACK.mix(0.8))
             .draw()?;
 
+        chart.draw_series(std::iter::once(Rectangle::new(
+            [(x_range.0, y_range.0), (x_range.1, y_range.1)],
+            BLACK.mix(0.8),
+        )))?;
         let style = ShapeStyle {
             color: BLACK.to_rgba(),
             filled: false,
@@ -400,12 +407,13 @@ impl Heatmap {
         YS::CoordDescType: ValueFormatter<f64>,
     {
         let (w, _) = side.dim_in_pixel();
-        let label_area = w.saturating_sub(BAR_PX + 12);
+        // Tick labels plus the rotated colour-bar label; the rest of the column stays empty.
+        let label_area = 78u32.min(w.saturating_sub(BAR_PX + 4));
         let mut chart = ChartBuilder::on(side)
             .margin_top(MARGIN_TOP)
             .margin_bottom(bottom)
             .margin_left(4)
-            .margin_right(8)
+            .margin_right(w.saturating_sub(4 + BAR_PX + label_area))
             .right_y_label_area_size(label_area)
             .build_cartesian_2d(0f64..1f64, y_spec.clone())?
             .set_secondary_coord(0f64..1f64, y_spec);
@@ -434,6 +442,7 @@ impl Heatmap {
             .label_style((FAMILY, TICK_PX))
             .y_label_formatter(&fmt)
             .y_labels(8)
+            .set_all_tick_mark_size(6)
             .draw()?;
         Ok(())
     }
@@ -460,7 +469,10 @@ fn draw_legend_rows<DB: DrawingBackend>(
         match colour {
             Some(c) => {
                 area.draw(&Rectangle::new([(x0, y - 8), (x0 + 16, y + 8)], c.filled()))?;
-                area.draw(&Rectangle::new([(x0, y - 8), (x0 + 16, y + 8)], BLACK.mix(0.5)))?;
+                area.draw(&Rectangle::new(
+                    [(x0, y - 8), (x0 + 16, y + 8)],
+                    BLACK.mix(0.5),
+                ))?;
             }
             None => {
                 let style = ShapeStyle {

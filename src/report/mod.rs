@@ -9,13 +9,17 @@ mod font;
 mod output;
 mod render;
 
+pub mod csv;
 pub mod error;
 pub mod figure;
 pub mod heatmap;
+pub mod json;
 pub mod palette;
 pub mod range;
 
+pub use csv::{format_value, write_rows, CsvTable};
 pub use error::ReportError;
 pub use figure::{Figure, Panel, PanelLayout, Series, SeriesStyle, DEFAULT_HEIGHT, DEFAULT_WIDTH};
-pub use range::equal_aspect_ranges;
 pub use heatmap::{HeatKind, Heatmap, CONTINUOUS_LEVELS};
+pub use json::{finite_array, finite_or_null, write_json, write_json_value};
+pub use range::equal_aspect_ranges;

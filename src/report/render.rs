@@ -21,13 +21,15 @@ const MARGIN_RIGHT: u32 = 22;
 /// Room for the x tick labels and the x axis label.
 const X_LABEL_AREA: u32 = 52;
 /// Room for the y tick labels and the (rotated) y axis label.
-const Y_LABEL_AREA: u32 = 78;
+const Y_LABEL_AREA: u32 = 72;
 /// Font sizes in pixels.
 const FIGURE_TITLE_PX: f64 = 26.0;
 const PANEL_TITLE_PX: f64 = 19.0;
 const AXIS_LABEL_PX: f64 = 16.0;
 const TICK_PX: f64 = 14.0;
 const LEGEND_PX: f64 = 14.0;
+/// Space above a figure title, in pixels.
+const TITLE_TOP_PX: u32 = 6;
 /// Line width of series, in pixels.
 const LINE_WIDTH: u32 = 2;
 /// Marker radius of point series, in pixels.
@@ -108,7 +110,9 @@ impl Render for Figure {
         let area = if self.title.is_empty() {
             root.clone()
         } else {
-            root.titled(&self.title, (FAMILY, FIGURE_TITLE_PX))?
+            // The bitmap text renderer draws glyphs a little above their layout box: leave room.
+            root.margin(TITLE_TOP_PX, 0, 0, 0)
+                .titled(&self.title, (FAMILY, FIGURE_TITLE_PX))?
         };
         let (cols, rows) = grid_shape(self);
         let cells = area.split_evenly((rows, cols));
@@ -188,7 +192,10 @@ fn draw_panel<DB: DrawingBackend>(
     );
     let plan = plan_ranges(panel, plot_px);
     if panel.log_x {
-        draw_axes(&area, panel, &plan, (plan.x.0..plan.x.1).log_scale())
+        // Widen by a hair so that decades at the very ends still get a tick label despite
+        // rounding in plotters' decade search.
+        let (lo, hi) = (plan.x.0 * (1.0 - 1e-9), plan.x.1 * (1.0 + 1e-9));
+        draw_axes(&area, panel, &plan, (lo..hi).log_scale())
     } else {
         draw_axes(&area, panel, &plan, plan.x.0..plan.x.1)
     }
@@ -234,10 +241,9 @@ fn prepare(panel: &Panel, plan: &Plan) -> (Vec<Prepared>, Window) {
                     .flatten()
                     .filter(|&p| win.contains(p))
                     .collect()],
-                SeriesStyle::Line | SeriesStyle::Dashed => runs
-                    .iter()
-                    .flat_map(|r| win.clip_polyline(r))
-                    .collect(),
+                SeriesStyle::Line | SeriesStyle::Dashed => {
+                    runs.iter().flat_map(|r| win.clip_polyline(r)).collect()
+                }
             };
             let pieces = pieces
                 .into_iter()
@@ -383,6 +389,12 @@ where
             .pos(Pos::new(HPos::Center, VPos::Center));
         chart.draw_series(std::iter::once(Text::new("no data", centre, style)))?;
     }
+
+    // Frame the plotting area (plotters only draws the left and bottom axes).
+    chart.draw_series(std::iter::once(Rectangle::new(
+        [(plan.x.0, plan.y.0), (plan.x.1, plan.y.1)],
+        BLACK.mix(0.8),
+    )))?;
 
     if prepared.iter().any(|s| !s.label.is_empty()) {
         let position = legend_corner(&prepared, &win, panel.log_x, plot_px);
