@@ -1,1 +1,25 @@
-//! report layer.
+//! Report layer: figures (SVG + PNG), heatmaps, CSV tables and JSON files.
+//!
+//! Figures are described declaratively ([`Figure`], [`Panel`], [`Series`], [`Heatmap`]) and drawn
+//! by plotters with the bundled DejaVu Sans font, so no system font library is needed.
+
+mod clip;
+mod contour;
+mod font;
+mod output;
+mod render;
+
+pub mod csv;
+pub mod error;
+pub mod figure;
+pub mod heatmap;
+pub mod json;
+pub mod palette;
+pub mod range;
+
+pub use csv::{format_value, write_rows, CsvTable};
+pub use error::ReportError;
+pub use figure::{Figure, Panel, PanelLayout, Series, SeriesStyle, DEFAULT_HEIGHT, DEFAULT_WIDTH};
+pub use heatmap::{HeatKind, Heatmap, CONTINUOUS_LEVELS};
+pub use json::{finite_array, finite_or_null, write_json, write_json_value};
+pub use range::equal_aspect_ranges;
