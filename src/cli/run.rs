@@ -81,7 +81,13 @@ pub fn run(a: RunArgs) -> Result<(), CliError> {
             });
             println!("{obj}");
         } else {
-            println!("{} / {} on {}: {}", r.scene, r.robot, r.plant.name(), r.outcome);
+            println!(
+                "{} / {} on {}: {}",
+                r.scene,
+                r.robot,
+                r.plant.name(),
+                r.outcome
+            );
             for n in &r.notes {
                 println!("  {n}");
             }

@@ -16,6 +16,7 @@ pub mod heatmap;
 pub mod json;
 pub mod palette;
 pub mod range;
+pub mod run_report;
 
 pub use csv::{format_value, write_rows, CsvTable};
 pub use error::ReportError;

@@ -1,0 +1,100 @@
+//! Writing one run to disk: the time series as CSV and the figures people would rather look at
+//! than read: path against reference, tracking errors, voltages and velocities against time (the
+//! paper's Figure 6).
+
+use super::{CsvTable, Figure, Panel, ReportError};
+use crate::study::RunResult;
+use std::path::{Path, PathBuf};
+
+/// Writes `<robot>-<plant>.csv` and `<robot>-<plant>-{path,errors,voltages,velocities}` figures
+/// (SVG and PNG) into `dir`; returns the files written.
+pub fn write_run(r: &RunResult, dir: &Path) -> Result<Vec<PathBuf>, ReportError> {
+    std::fs::create_dir_all(dir).map_err(|e| ReportError::CreateDir {
+        path: dir.to_path_buf(),
+        source: e,
+    })?;
+    let rec = &r.record;
+    let stem = format!("{}-{}", r.robot, r.plant.name());
+    let delta: Vec<f64> = rec.e_r.iter().zip(&rec.e_l).map(|(a, b)| a - b).collect();
+    let mut table = CsvTable::new(
+        [
+            "t", "x", "y", "theta", "v", "omega", "v_c", "omega_c", "e_r", "e_l", "delta_e",
+        ]
+        .iter()
+        .map(|s| s.to_string())
+        .collect(),
+        vec![
+            rec.t.clone(),
+            rec.x.clone(),
+            rec.y.clone(),
+            rec.theta.clone(),
+            rec.v.clone(),
+            rec.omega.clone(),
+            rec.v_c.clone(),
+            rec.omega_c.clone(),
+            rec.e_r.clone(),
+            rec.e_l.clone(),
+            delta.clone(),
+        ],
+    );
+    table.push_column("i_r", rec.i_r.clone());
+    table.push_column("i_l", rec.i_l.clone());
+    table.push_column("friction_use", rec.friction_use.clone());
+    for (name, col) in &rec.extra {
+        table.push_column(name.clone(), col.clone());
+    }
+    let csv = dir.join(format!("{stem}.csv"));
+    table.write(&csv)?;
+    let mut files = vec![csv];
+    let title = format!("{} — {} on the {} plant", r.scene, r.robot, r.plant.name());
+    let t = &rec.t;
+    let mut path = Panel::new("Path", "x (m)", "y (m)").equal_aspect();
+    if let (Some(xr), Some(yr)) = (rec.extra("x_ref"), rec.extra("y_ref")) {
+        path = path.dashed("reference", xr.to_vec(), yr.to_vec());
+    }
+    path = path.line("robot", rec.x.clone(), rec.y.clone());
+    files.extend(Figure::grid(title.clone(), vec![path], 1).save(dir, &format!("{stem}-path"))?);
+    if let (Some(xe), Some(ye), Some(te)) =
+        (rec.extra("x_e"), rec.extra("y_e"), rec.extra("theta_e"))
+    {
+        let panels = vec![
+            Panel::new("Longitudinal error", "t (s)", "x_e (m)").line(
+                "x_e",
+                t.clone(),
+                xe.to_vec(),
+            ),
+            Panel::new("Lateral error", "t (s)", "y_e (m)").line("y_e", t.clone(), ye.to_vec()),
+            Panel::new("Heading error", "t (s)", "theta_e (rad)").line(
+                "theta_e",
+                t.clone(),
+                te.to_vec(),
+            ),
+        ];
+        files.extend(
+            Figure::grid(title.clone(), panels, 1)
+                .with_size(900, 900)
+                .save(dir, &format!("{stem}-errors"))?,
+        );
+    }
+    let volts = Panel::new("Armature voltages", "t (s)", "voltage (V)")
+        .line("e_r", t.clone(), rec.e_r.clone())
+        .line("e_l", t.clone(), rec.e_l.clone())
+        .line("delta_e = e_r - e_l", t.clone(), delta);
+    files.extend(
+        Figure::grid(title.clone(), vec![volts], 1).save(dir, &format!("{stem}-voltages"))?,
+    );
+    let vel = vec![
+        Panel::new("Speed", "t (s)", "v (m/s)")
+            .dashed("v_c", t.clone(), rec.v_c.clone())
+            .line("v", t.clone(), rec.v.clone()),
+        Panel::new("Yaw rate", "t (s)", "omega (rad/s)")
+            .dashed("omega_c", t.clone(), rec.omega_c.clone())
+            .line("omega", t.clone(), rec.omega.clone()),
+    ];
+    files.extend(
+        Figure::grid(title, vel, 1)
+            .with_size(900, 800)
+            .save(dir, &format!("{stem}-velocities"))?,
+    );
+    Ok(files)
+}
