@@ -1,0 +1,86 @@
+//! Small dense linear-algebra helpers shared by the toolkit (checked solves, finiteness).
+
+use nalgebra::{Complex, DMatrix};
+
+use super::error::{LinearError, Result};
+
+/// Returns an error naming `what` if any entry of `m` is NaN or infinite.
+pub fn check_finite(m: &DMatrix<f64>, what: &str) -> Result<()> {
+    if m.iter().all(|v| v.is_finite()) {
+        Ok(())
+    } else {
+        Err(LinearError::NonFinite(format!("{what} has a NaN or infinite entry")))
+    }
+}
+
+/// Returns an error naming `what` if `x` is NaN or infinite.
+pub fn check_finite_scalar(x: f64, what: &str) -> Result<()> {
+    if x.is_finite() {
+        Ok(())
+    } else {
+        Err(LinearError::NonFinite(format!("{what} = {x} is not finite")))
+    }
+}
+
+/// Solves `a x = b` by LU with partial pivoting; reports [`LinearError::Singular`] when a
+/// pivot is zero or negligible relative to the 1-norm of `a` (relative size below
+/// `n * f64::EPSILON`), or when the result is not finite.
+pub fn solve(a: &DMatrix<f64>, b: &DMatrix<f64>, what: &str) -> Result<DMatrix<f64>> {
+    let n = a.nrows();
+    if a.ncols() != n || b.nrows() != n {
+        return Err(LinearError::DimensionMismatch(format!(
+            "{what}: cannot solve a {}x{} system with a {}x{} right-hand side",
+            a.nrows(),
+            a.ncols(),
+            b.nrows(),
+            b.ncols()
+        )));
+    }
+    if n == 0 {
+        return Ok(b.clone());
+    }
+    let norm = one_norm(a);
+    let lu = a.clone().lu();
+    let u = lu.u();
+    let tol = (n as f64) * f64::EPSILON * norm;
+    if norm == 0.0 || (0..n).any(|i| u[(i, i)].abs() <= tol) {
+        return Err(LinearError::Singular(what.to_string()));
+    }
+    match lu.solve(b) {
+        Some(x) if x.iter().all(|v| v.is_finite()) => Ok(x),
+        _ => Err(LinearError::Singular(what.to_string())),
+    }
+}
+
+/// Complex version of [`solve`]; returns `None` if the matrix is (numerically) singular.
+pub fn solve_complex(
+    a: DMatrix<Complex<f64>>,
+    b: &DMatrix<Complex<f64>>,
+) -> Option<DMatrix<Complex<f64>>> {
+    let n = a.nrows();
+    if n == 0 {
+        return Some(b.clone());
+    }
+    let norm = (0..n)
+        .map(|j| a.column(j).iter().map(|v| v.norm()).sum::<f64>())
+        .fold(0.0, f64::max);
+    let lu = a.lu();
+    let u = lu.u();
+    let tol = (n as f64) * f64::EPSILON * norm;
+    if norm == 0.0 || (0..n).any(|i| u[(i, i)].norm() <= tol) {
+        return None;
+    }
+    lu.solve(b)
+}
+
+/// Matrix 1-norm (maximum absolute column sum).
+pub fn one_norm(a: &DMatrix<f64>) -> f64 {
+    (0..a.ncols())
+        .map(|j| a.column(j).iter().map(|v| v.abs()).sum::<f64>())
+        .fold(0.0, f64::max)
+}
+
+/// Converts a real matrix to a complex one.
+pub fn to_complex(a: &DMatrix<f64>) -> DMatrix<Complex<f64>> {
+    a.map(|v| Complex::new(v, 0.0))
+}
