@@ -62,3 +62,58 @@ impl InnerClosedLoop {
         self.poles().iter().all(|p| p.re < 0.0)
     }
 }
+
+/// The discrete inner closed loop of eq. (5): x_d(k+1) = A_d x_d(k) + B_d u_c(k) + E_d,
+/// y_d = C_d x_d, with commands held over the sample (zero-order hold, exact for held commands)
+/// or by Tustin's method.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DiscreteInnerLoop {
+    /// A_d (8x8).
+    pub a: SMatrix<f64, 8, 8>,
+    /// B_d (8x2).
+    pub b: SMatrix<f64, 8, 2>,
+    /// C_d (2x8).
+    pub c: SMatrix<f64, 2, 8>,
+    /// E_d (8).
+    pub e: SVector<f64, 8>,
+    /// Sample time, s.
+    pub dt: f64,
+}
+
+impl InnerClosedLoop {
+    /// The closed loop as a continuous state-space system (v_c, omega_c) -> (v, omega), without
+    /// the affine term.
+    pub fn to_state_space(&self) -> crate::linear::StateSpace {
+        use nalgebra::DMatrix;
+        crate::linear::StateSpace {
+            a: DMatrix::from_column_slice(8, 8, self.a.as_slice()),
+            b: DMatrix::from_column_slice(8, 2, self.b.as_slice()),
+            c: DMatrix::from_column_slice(2, 8, self.c.as_slice()),
+            d: DMatrix::zeros(2, 2),
+            dt: None,
+        }
+    }
+
+    /// Eq. (5) at sample time `dt` by `method` (`Zoh` or `Tustin`).
+    pub fn discretize(
+        &self,
+        dt: f64,
+        method: crate::linear::C2dMethod,
+    ) -> Result<DiscreteInnerLoop, crate::linear::LinearError> {
+        use nalgebra::{DMatrix, DVector};
+        let (ad, bd, ed) = crate::linear::c2d_affine(
+            &DMatrix::from_column_slice(8, 8, self.a.as_slice()),
+            &DMatrix::from_column_slice(8, 2, self.b.as_slice()),
+            &DVector::from_column_slice(self.e.as_slice()),
+            dt,
+            method,
+        )?;
+        Ok(DiscreteInnerLoop {
+            a: SMatrix::from_column_slice(ad.as_slice()),
+            b: SMatrix::from_column_slice(bd.as_slice()),
+            c: self.c,
+            e: SVector::from_column_slice(ed.as_slice()),
+            dt,
+        })
+    }
+}

@@ -4,6 +4,6 @@ pub mod closed_loop;
 pub mod pi;
 pub mod tracking;
 
-pub use closed_loop::InnerClosedLoop;
+pub use closed_loop::{DiscreteInnerLoop, InnerClosedLoop};
 pub use pi::{Discretization, PiController, PiGains};
 pub use tracking::{TrackingController, TrackingDesign, TrackingGains};

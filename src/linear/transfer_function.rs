@@ -30,11 +30,7 @@ impl TransferFunction {
             ));
         }
         match den.first() {
-            None => {
-                return Err(LinearError::InvalidArgument(
-                    "empty denominator".into(),
-                ))
-            }
+            None => return Err(LinearError::InvalidArgument("empty denominator".into())),
             Some(&d0) if d0 == 0.0 => {
                 return Err(LinearError::InvalidArgument(
                     "the leading denominator coefficient must be non-zero".into(),
@@ -104,6 +100,7 @@ impl TransferFunction {
 
 /// Horner evaluation of a polynomial with coefficients in descending powers.
 fn horner(p: &[f64], s: Complex<f64>) -> Complex<f64> {
-    p.iter()
-        .fold(Complex::new(0.0, 0.0), |acc, &c| acc * s + Complex::new(c, 0.0))
+    p.iter().fold(Complex::new(0.0, 0.0), |acc, &c| {
+        acc * s + Complex::new(c, 0.0)
+    })
 }

@@ -89,3 +89,18 @@ impl LpvPlant {
         Some((Vector4::new(v, w, i[0], i[1]), u))
     }
 }
+
+impl LpvPlant {
+    /// The plant P(e_bar, delta_e) -> (v, omega) as a continuous state-space system (the affine
+    /// term E_p is not part of it: it shifts the equilibrium, not the dynamics).
+    pub fn to_state_space(&self) -> crate::linear::StateSpace {
+        use nalgebra::DMatrix;
+        crate::linear::StateSpace {
+            a: DMatrix::from_column_slice(4, 4, self.a.as_slice()),
+            b: DMatrix::from_column_slice(4, 2, self.b.as_slice()),
+            c: DMatrix::from_column_slice(2, 4, self.c.as_slice()),
+            d: DMatrix::zeros(2, 2),
+            dt: None,
+        }
+    }
+}
