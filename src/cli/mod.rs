@@ -4,6 +4,7 @@
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
 
+mod analyze;
 mod run;
 
 /// What went wrong in a command.
@@ -42,6 +43,8 @@ pub struct Cli {
 /// The subcommands.
 #[derive(Debug, Subcommand)]
 pub enum Command {
+    /// Poles, stability, DC gain and singular values of the LPV plant; or the paper's maps.
+    Analyze(analyze::AnalyzeArgs),
     /// Run a scene on one or all plants; write CSV and figures.
     Run(run::RunArgs),
 }
@@ -60,6 +63,7 @@ pub fn main() -> ExitCode {
         }
     };
     let result = match cli.command {
+        Command::Analyze(a) => analyze::run(a),
         Command::Run(a) => run::run(a),
     };
     match result {
