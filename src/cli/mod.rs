@@ -6,6 +6,7 @@ use std::process::ExitCode;
 
 mod analyze;
 mod run;
+mod study;
 
 /// What went wrong in a command.
 #[derive(Debug, thiserror::Error)]
@@ -47,6 +48,8 @@ pub enum Command {
     Analyze(analyze::AnalyzeArgs),
     /// Run a scene on one or all plants; write CSV and figures.
     Run(run::RunArgs),
+    /// Run a study over the bundled scenes (tracking) and give verdicts on the paper's claims.
+    Study(study::StudyArgs),
 }
 
 /// Parses the arguments, runs the command, and maps errors to exit statuses (2 for bad input).
@@ -65,6 +68,7 @@ pub fn main() -> ExitCode {
     let result = match cli.command {
         Command::Analyze(a) => analyze::run(a),
         Command::Run(a) => run::run(a),
+        Command::Study(a) => study::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

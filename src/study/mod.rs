@@ -2,5 +2,7 @@
 
 pub mod maps;
 pub mod run;
+pub mod tracking;
+pub mod verdict;
 
 pub use run::{run_case, RunResult};

@@ -1,0 +1,190 @@
+//! The tracking study behind claims C12 and C13: the six bundled scenes (P1 with D-I and P2
+//! with D-II at corner curvatures pi/5, pi/4, pi/3 rad/m) on each plant, and a verdict per claim
+//! per plant.
+
+use super::run::{run_case, RunResult};
+use super::verdict::Verdict;
+use crate::scene::{load_scene, PlantKind, SceneError};
+use rayon::prelude::*;
+use std::path::{Path, PathBuf};
+
+/// The curvature tags of the bundled scenes and their values, rad/m.
+pub const CURVATURES: [(&str, f64); 3] = [
+    ("pi5", std::f64::consts::PI / 5.0),
+    ("pi4", std::f64::consts::PI / 4.0),
+    ("pi3", std::f64::consts::PI / 3.0),
+];
+
+/// The designs compared: (robot, design, scene-file prefix).
+pub const DESIGNS: [(&str, &str, &str); 2] = [("P1", "D-I", "p1-d1"), ("P2", "D-II", "p2-d2")];
+
+/// One row of the study table.
+#[derive(Clone, Debug)]
+pub struct TrackingRow {
+    /// `D-I` or `D-II`.
+    pub design: &'static str,
+    /// Corner curvature, rad/m.
+    pub curvature: f64,
+    /// The run.
+    pub result: RunResult,
+}
+
+/// A claim's verdict on one plant, with the reasons.
+#[derive(Clone, Debug)]
+pub struct ClaimVerdict {
+    /// `C12` or `C13`.
+    pub claim: &'static str,
+    /// The plant.
+    pub plant: PlantKind,
+    /// The verdict.
+    pub verdict: Verdict,
+    /// One line per sub-check.
+    pub reasons: Vec<String>,
+}
+
+/// Runs the six scenes found in `dir` on `plants`, in parallel; `on_done` is called after each.
+pub fn run_tracking_study(
+    dir: &Path,
+    plants: &[PlantKind],
+    on_done: impl Fn() + Sync,
+) -> Result<Vec<(PlantKind, Vec<TrackingRow>)>, SceneError> {
+    let mut jobs = Vec::new();
+    for &(_, design, prefix) in &DESIGNS {
+        for &(tag, kappa) in &CURVATURES {
+            let path: PathBuf = dir.join(format!("{prefix}-{tag}.ron"));
+            let scene = load_scene(&path)?;
+            for &p in plants {
+                jobs.push((design, kappa, scene.clone(), p));
+            }
+        }
+    }
+    let rows: Vec<(PlantKind, TrackingRow)> = jobs
+        .into_par_iter()
+        .map(|(design, curvature, scene, p)| {
+            let result = run_case(&scene, 0, p, |_| {});
+            on_done();
+            (
+                p,
+                TrackingRow {
+                    design,
+                    curvature,
+                    result,
+                },
+            )
+        })
+        .collect();
+    Ok(plants
+        .iter()
+        .map(|&p| {
+            let mine = rows
+                .iter()
+                .filter(|(q, _)| *q == p)
+                .map(|(_, r)| r.clone())
+                .collect();
+            (p, mine)
+        })
+        .collect())
+}
+
+fn metric(rows: &[TrackingRow], design: &str, kappa: f64, name: &str) -> f64 {
+    rows.iter()
+        .find(|r| r.design == design && (r.curvature - kappa).abs() < 1e-12)
+        .and_then(|r| r.result.metrics.get(name).copied())
+        .unwrap_or(f64::NAN)
+}
+
+/// Verdicts on C12 (lateral errors smaller for D-II at every curvature and growing more slowly;
+/// x_e unaffected, here: within 25 % between the designs) and C13 (delta_e smaller for D-II
+/// while cornering; omega overshoot larger for D-II) for one plant's rows.
+pub fn verdicts(plant: PlantKind, rows: &[TrackingRow]) -> Vec<ClaimVerdict> {
+    let all_completed = rows
+        .iter()
+        .all(|r| r.result.outcome.starts_with("completed"));
+    let ks: Vec<f64> = CURVATURES.iter().map(|c| c.1).collect();
+    let mut c12 = Vec::new();
+    let mut reasons12 = Vec::new();
+    for name in ["max_abs_y_error", "max_abs_heading_error"] {
+        let smaller = ks
+            .iter()
+            .filter(|&&k| metric(rows, "D-II", k, name) < metric(rows, "D-I", k, name))
+            .count();
+        reasons12.push(format!(
+            "{name} smaller for D-II at {smaller} of {} curvatures",
+            ks.len()
+        ));
+        c12.push(Verdict::from_counts(smaller, ks.len()));
+        let slope = |d: &str| {
+            (metric(rows, d, ks[2], name) - metric(rows, d, ks[0], name)) / (ks[2] - ks[0])
+        };
+        let (s1, s2) = (slope("D-I"), slope("D-II"));
+        reasons12.push(format!(
+            "{name} growth with curvature: D-I {s1:.4}, D-II {s2:.4} per rad/m"
+        ));
+        c12.push(if s2 < s1 {
+            Verdict::Holds
+        } else {
+            Verdict::DoesNotHold
+        });
+    }
+    let x_same = ks
+        .iter()
+        .filter(|&&k| {
+            let (a, b) = (
+                metric(rows, "D-I", k, "max_abs_x_error"),
+                metric(rows, "D-II", k, "max_abs_x_error"),
+            );
+            (a - b).abs() <= 0.25 * a.max(b)
+        })
+        .count();
+    reasons12.push(format!(
+        "max |x_e| within 25 % between designs at {x_same} of {} curvatures",
+        ks.len()
+    ));
+    c12.push(Verdict::from_counts(x_same, ks.len()));
+    let mut c13 = Vec::new();
+    let mut reasons13 = Vec::new();
+    let de = ks
+        .iter()
+        .filter(|&&k| {
+            metric(rows, "D-II", k, "max_abs_delta_voltage")
+                < metric(rows, "D-I", k, "max_abs_delta_voltage")
+        })
+        .count();
+    reasons13.push(format!(
+        "max |delta_e| smaller for D-II at {de} of {} curvatures",
+        ks.len()
+    ));
+    c13.push(Verdict::from_counts(de, ks.len()));
+    let os = ks
+        .iter()
+        .filter(|&&k| {
+            metric(rows, "D-II", k, "omega_overshoot") > metric(rows, "D-I", k, "omega_overshoot")
+        })
+        .count();
+    reasons13.push(format!(
+        "omega overshoot larger for D-II at {os} of {} curvatures",
+        ks.len()
+    ));
+    c13.push(Verdict::from_counts(os, ks.len()));
+    let finish = |v: Verdict| {
+        if all_completed {
+            v
+        } else {
+            Verdict::NotChecked
+        }
+    };
+    vec![
+        ClaimVerdict {
+            claim: "C12",
+            plant,
+            verdict: finish(Verdict::combine(&c12)),
+            reasons: reasons12,
+        },
+        ClaimVerdict {
+            claim: "C13",
+            plant,
+            verdict: finish(Verdict::combine(&c13)),
+            reasons: reasons13,
+        },
+    ]
+}
