@@ -7,6 +7,7 @@ use std::process::ExitCode;
 mod analyze;
 mod run;
 mod study;
+mod validate;
 
 /// What went wrong in a command.
 #[derive(Debug, thiserror::Error)]
@@ -50,6 +51,8 @@ pub enum Command {
     Run(run::RunArgs),
     /// Run a study over the bundled scenes (tracking) and give verdicts on the paper's claims.
     Study(study::StudyArgs),
+    /// Drive all three plants with the same inner loop and commands; compare them.
+    Validate(validate::ValidateArgs),
 }
 
 /// Parses the arguments, runs the command, and maps errors to exit statuses (2 for bad input).
@@ -69,6 +72,7 @@ pub fn main() -> ExitCode {
         Command::Analyze(a) => analyze::run(a),
         Command::Run(a) => run::run(a),
         Command::Study(a) => study::run(a),
+        Command::Validate(a) => validate::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

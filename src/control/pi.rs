@@ -228,11 +228,18 @@ impl PiController {
             None => (er, el),
         };
         self.saturated = er_c != er || el_c != el;
+        if !self.saturated {
+            for (ch, e) in self.channels.iter_mut().zip(err) {
+                ch.update(e);
+            }
+            return (er_c, el_c);
+        }
         let achieved = [0.5 * (er_c + el_c), er_c - el_c];
         for k in 0..2 {
             let excess = demand[k] - achieved[k];
             // Integrate unless the output is limited and the error drives it further out.
-            let winding = excess != 0.0 && excess.signum() == err[k].signum();
+            let winding = excess.abs() > 1e-12 * demand[k].abs().max(1.0)
+                && excess.signum() == err[k].signum();
             if !winding {
                 self.channels[k].update(err[k]);
             }

@@ -3,6 +3,7 @@
 pub mod maps;
 pub mod run;
 pub mod tracking;
+pub mod validate;
 pub mod verdict;
 
 pub use run::{run_case, RunResult};
