@@ -61,7 +61,7 @@ fn awkward_values() -> Vec<f64> {
         f64::MAX,
         f64::MIN,
         1e21,
-        123456789.123456789,
+        123_456_789.123_456_79,
         f64::EPSILON,
         f64::NAN,
         f64::INFINITY,

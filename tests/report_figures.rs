@@ -257,3 +257,56 @@ fn heatmap_shape_mismatch_is_an_error() {
     let err = map.save(&out_dir("bad-heatmap"), "bad").unwrap_err();
     assert!(matches!(err, ReportError::InvalidHeatmap(_)), "{err}");
 }
+
+#[test]
+fn extreme_and_degenerate_data_do_not_panic() {
+    let dir = out_dir("extreme");
+    let panels = vec![
+        Panel::new("huge", "x", "y").line("h", [-1e308, 1e308], [f64::MAX, -f64::MAX]),
+        Panel::new("single point", "x", "y").points("p", [2.0], [3.0]),
+        Panel::new("tiny span", "x", "y").line("t", [1.0, 1.0 + 1e-15], [5.0, 5.0 + 1e-15]),
+        Panel::new("wide log", "f", "g")
+            .log_x()
+            .line("w", [1e-300, 1e300], [0.0, 1.0]),
+        Panel::new("constant", "x", "y")
+            .equal_aspect()
+            .line("c", [0.0, 0.0], [0.0, 0.0]),
+        Panel::new("", "", "").hline(f64::NAN, "nan line"),
+    ];
+    let fig = Figure::grid("", panels, 3).with_size(1200, 700);
+    fig.save(&dir, "extreme").expect("save extreme data");
+}
+
+#[test]
+fn degenerate_heatmaps_do_not_panic() {
+    let dir = out_dir("heatmap-degenerate");
+    let base = Heatmap {
+        title: "degenerate".into(),
+        x_label: "x [m]".into(),
+        y_label: "y [m]".into(),
+        x: vec![0.0, 1.0, 2.0],
+        y: vec![0.0, 1.0],
+        z: vec![vec![f64::MAX, -f64::MAX, 0.0], vec![1e99, -1e99, f64::NAN]],
+        colorbar_label: "z [-]".into(),
+        kind: HeatKind::Continuous { log: false },
+        contour_zero: true,
+    };
+    base.save(&dir, "huge").expect("huge values");
+    let all_nan = Heatmap {
+        z: vec![vec![f64::NAN; 3]; 2],
+        kind: HeatKind::Continuous { log: true },
+        ..base.clone()
+    };
+    all_nan.save(&dir, "all_nan").expect("all NaN");
+    let single = Heatmap {
+        x: vec![5.0],
+        y: vec![0.0],
+        z: vec![vec![1.0]],
+        kind: HeatKind::Binary {
+            true_label: "stable".into(),
+            false_label: "unstable".into(),
+        },
+        ..base
+    };
+    single.save(&dir, "single").expect("single cell");
+}

@@ -43,8 +43,8 @@ fn square_segments(c: [((f64, f64), f64); 4], out: &mut Vec<Segment>) {
     let n_pos = pos.iter().filter(|&&p| p).count();
     if n_pos == 2 && pos[0] == pos[2] {
         // Saddle: corners 0 and 2 share a sign, 1 and 3 the other.
-        for k in 0..4 {
-            if pos[k] != centre_pos {
+        for (k, &corner_pos) in pos.iter().enumerate() {
+            if corner_pos != centre_pos {
                 out.push((crossing((k + 3) % 4), crossing(k)));
             }
         }

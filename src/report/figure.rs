@@ -23,7 +23,8 @@ pub enum SeriesStyle {
 pub struct Series {
     /// Legend text; an empty label keeps the series out of the legend.
     pub label: String,
-    /// Abscissae; must have the same length as `y`. Non-finite points are skipped.
+    /// Abscissae; must have the same length as `y`. Non-finite points (and points beyond
+    /// ±1e100, or outside [1e-100, 1e100] on a log axis) are skipped; lines break there.
     pub x: Vec<f64>,
     /// Ordinates; must have the same length as `x`. Non-finite points are skipped.
     pub y: Vec<f64>,

@@ -13,7 +13,7 @@ use super::figure::{DEFAULT_HEIGHT, DEFAULT_WIDTH};
 use super::font::FAMILY;
 use super::output::{self, Render};
 use super::palette::{viridis, BINARY_FALSE, BINARY_TRUE, UNDEFINED_GREY};
-use super::range::{format_tick, pad_range};
+use super::range::{format_tick, on_linear_axis, on_log_axis, pad_range, AXIS_MAX_ABS};
 
 /// Number of colour levels of a continuous map (cells are quantised to these, which keeps the
 /// SVG small because runs of equal colour merge into one rectangle).
@@ -23,7 +23,8 @@ pub const CONTINUOUS_LEVELS: usize = 64;
 #[derive(Debug, Clone, PartialEq)]
 pub enum HeatKind {
     /// A viridis-like colour scale with a colour bar; `log` colours by `log10(z)` (cells with
-    /// `z <= 0` are then undefined). Non-finite cells are grey and labelled "undefined".
+    /// `z <= 0` are then undefined). Non-finite cells (and |z| > 1e100, or z outside
+    /// [1e-100, 1e100] for `log`) are grey and labelled "undefined".
     Continuous {
         /// Logarithmic colour scale.
         log: bool,
@@ -94,8 +95,10 @@ impl Heatmap {
             if c.is_empty() {
                 return bad(format!("{axis} has no cell centres"));
             }
-            if c.iter().any(|v| !v.is_finite()) || c.windows(2).any(|w| w[1] <= w[0]) {
-                return bad(format!("{axis} must be finite and strictly increasing"));
+            if c.iter().any(|&v| !on_linear_axis(v)) || c.windows(2).any(|w| w[1] <= w[0]) {
+                return bad(format!(
+                    "{axis} must be strictly increasing and within ±{AXIS_MAX_ABS:e}"
+                ));
             }
         }
         if self.z.len() != self.y.len() {
@@ -123,8 +126,8 @@ impl Heatmap {
     /// Value used for colouring (log10 for log maps), `None` when undefined.
     fn colour_value(&self, z: f64) -> Option<f64> {
         match self.kind {
-            HeatKind::Continuous { log: true } => (z > 0.0 && z.is_finite()).then(|| z.log10()),
-            _ => z.is_finite().then_some(z),
+            HeatKind::Continuous { log: true } => on_log_axis(z).then(|| z.log10()),
+            _ => on_linear_axis(z).then_some(z),
         }
     }
 

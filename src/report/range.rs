@@ -1,5 +1,22 @@
 //! Axis ranges: finite data extents, padding, equal aspect and tick-label formatting.
 
+/// Largest magnitude drawn on an axis: larger values are skipped like non-finite ones (plotters'
+/// tick arithmetic overflows on spans near `f64::MAX`).
+pub const AXIS_MAX_ABS: f64 = 1e100;
+
+/// Smallest positive value drawn on a logarithmic axis; smaller values are skipped.
+pub const LOG_AXIS_MIN: f64 = 1e-100;
+
+/// Whether `v` can be placed on a linear axis.
+pub fn on_linear_axis(v: f64) -> bool {
+    v.is_finite() && v.abs() <= AXIS_MAX_ABS
+}
+
+/// Whether `v` can be placed on a logarithmic axis.
+pub fn on_log_axis(v: f64) -> bool {
+    (LOG_AXIS_MIN..=AXIS_MAX_ABS).contains(&v)
+}
+
 /// The (min, max) of the finite values, or `None` when there are none.
 pub fn finite_extent<I: IntoIterator<Item = f64>>(values: I) -> Option<(f64, f64)> {
     values

@@ -11,7 +11,10 @@ use super::figure::{Figure, Panel, PanelLayout, SeriesStyle};
 use super::font::FAMILY;
 use super::output::Render;
 use super::palette::tab10;
-use super::range::{equal_aspect_ranges, finite_extent, format_tick, pad_log_range, pad_range};
+use super::range::{
+    equal_aspect_ranges, finite_extent, format_tick, on_linear_axis, on_log_axis, pad_log_range,
+    pad_range, AXIS_MAX_ABS, LOG_AXIS_MIN,
+};
 
 /// Space between a panel's border and its axes, in pixels.
 const MARGIN_TOP: u32 = 8;
@@ -65,17 +68,19 @@ pub(crate) fn check_figure(fig: &Figure) -> Result<(), ReportError> {
         }
         for (axis, r) in [("x", p.x_range), ("y", p.y_range)] {
             if let Some((lo, hi)) = r {
-                if !(lo.is_finite() && hi.is_finite() && lo < hi) {
+                if !(on_linear_axis(lo) && on_linear_axis(hi) && lo < hi) {
                     return bad(format!(
-                        "panel {name:?}: {axis} range ({lo}, {hi}) must be finite and increasing"
+                        "panel {name:?}: {axis} range ({lo}, {hi}) must be increasing and \
+                         within ±{AXIS_MAX_ABS:e}"
                     ));
                 }
             }
         }
         if let (true, Some((lo, _))) = (p.log_x, p.x_range) {
-            if lo <= 0.0 {
+            if !on_log_axis(lo) {
                 return bad(format!(
-                    "panel {name:?}: a log x range must be positive, got lower bound {lo}"
+                    "panel {name:?}: a log x range must start at or above {LOG_AXIS_MIN:e}, \
+                     got lower bound {lo}"
                 ));
             }
         }
@@ -133,7 +138,12 @@ struct Plan {
 
 /// Whether a data point can be drawn on the panel's axes.
 fn drawable(panel: &Panel, x: f64, y: f64) -> bool {
-    x.is_finite() && y.is_finite() && (!panel.log_x || x > 0.0)
+    on_linear_axis(y)
+        && if panel.log_x {
+            on_log_axis(x)
+        } else {
+            on_linear_axis(x)
+        }
 }
 
 /// Choose the axis ranges for a plotting area of `plot_px` pixels.
@@ -163,7 +173,13 @@ fn plan_ranges(panel: &Panel, plot_px: (u32, u32)) -> Plan {
             let ys = points()
                 .filter(|&(px, _)| panel.x_range.is_none() || (px >= x.0 && px <= x.1))
                 .map(|p| p.1)
-                .chain(panel.hlines.iter().map(|h| h.0));
+                .chain(
+                    panel
+                        .hlines
+                        .iter()
+                        .map(|h| h.0)
+                        .filter(|&h| on_linear_axis(h)),
+                );
             finite_extent(ys).map_or((0.0, 1.0), |r| pad_range(r, 0.05))
         }
     };
@@ -315,7 +331,7 @@ where
         .color(&grey)
         .pos(Pos::new(HPos::Right, VPos::Bottom));
     for (y, label) in &panel.hlines {
-        if !(y.is_finite() && *y >= plan.y.0 && *y <= plan.y.1) {
+        if !(on_linear_axis(*y) && *y >= plan.y.0 && *y <= plan.y.1) {
             continue;
         }
         chart.draw_series(DashedLineSeries::new(
