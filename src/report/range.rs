@@ -28,11 +28,12 @@ pub fn finite_extent<I: IntoIterator<Item = f64>>(values: I) -> Option<(f64, f64
         })
 }
 
-/// Widen `(lo, hi)` by `frac` of its span on each side; a zero-width range is widened to a
-/// visible one (±10 % of the value, or ±1 around zero).
+/// Widen `(lo, hi)` by `frac` of its span on each side; a (nearly) zero-width range, narrower
+/// than 1e-12 of its magnitude, is widened to a visible one (±10 % of the value, or ±1 around
+/// zero).
 pub fn pad_range((lo, hi): (f64, f64), frac: f64) -> (f64, f64) {
     let span = hi - lo;
-    if span > 0.0 && span.is_finite() {
+    if span > 1e-12 * lo.abs().max(hi.abs()) && span.is_finite() {
         (lo - frac * span, hi + frac * span)
     } else {
         let half = if lo.abs() > 0.0 { 0.1 * lo.abs() } else { 1.0 };
@@ -76,25 +77,34 @@ pub fn equal_aspect_ranges(
     ((cx - hx, cx + hx), (cy - hy, cy + hy))
 }
 
-/// Format a tick value compactly: values within `span * 1e-9` of zero print as `0`, very large
-/// or small magnitudes in scientific notation, others with at most six decimals and no trailing
-/// zeros.
+/// Format a tick value compactly for an axis spanning `span`: values within `span * 1e-9` of
+/// zero print as `0`; the number of digits follows the tick spacing (about `span / 5`, at most
+/// 10 digits); very large or small magnitudes use scientific notation; trailing zeros are
+/// dropped.
 pub(crate) fn format_tick(v: f64, span: f64) -> String {
     if !v.is_finite() {
         return String::new();
     }
     let a = v.abs();
-    if a <= span.abs() * 1e-9 || a == 0.0 {
+    let span = span.abs();
+    if a <= span * 1e-9 || a == 0.0 {
         return "0".to_string();
     }
+    let step = if span > 0.0 && span.is_finite() {
+        span / 5.0
+    } else {
+        a
+    };
     if !(1e-3..1e5).contains(&a) {
-        let s = format!("{v:.2e}");
+        let digits = ((a / step).log10().ceil() + 1.0).clamp(2.0, 10.0) as usize;
+        let s = format!("{v:.digits$e}");
         match s.split_once('e') {
             Some((mantissa, exp)) => format!("{}e{}", trim_zeros(mantissa), exp),
             None => s,
         }
     } else {
-        trim_zeros(&format!("{v:.6}")).to_string()
+        let decimals = ((-step.log10()).ceil() + 1.0).clamp(0.0, 10.0) as usize;
+        trim_zeros(&format!("{v:.decimals$}")).to_string()
     }
 }
 
@@ -118,6 +128,11 @@ mod tests {
         assert_eq!(format_tick(100.0, 1.0), "100");
         assert_eq!(format_tick(1e-4, 1e-3), "1e-4");
         assert_eq!(format_tick(2.5e6, 1e7), "2.5e6");
+        assert_eq!(format_tick(1e6, 1e6), "1e6");
+        assert_eq!(format_tick(1.25, 1.0), "1.25");
+        assert_eq!(format_tick(1.0005, 0.001), "1.0005");
+        assert_eq!(format_tick(100_000.5, 2.0), "1.000005e5");
+        assert_eq!(pad_range((1.0, 1.0 + 1e-15), 0.0), (0.9, 1.1 + 1e-15));
     }
 
     #[test]
