@@ -83,6 +83,10 @@ fn two_panels_one_log_x_save_svg_and_png() {
     ] {
         assert!(svg.contains(text), "SVG lacks {text:?}");
     }
+    // Decade tick labels of the log axis, including the lowest decade.
+    for tick in ["0.1", "1", "10", "100"] {
+        assert!(svg.contains(&format!("\n{tick}\n")), "no tick label {tick}");
+    }
     assert_eq!(png_size(&paths[1]), (900, 600));
 }
 

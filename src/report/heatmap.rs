@@ -13,7 +13,9 @@ use super::figure::{DEFAULT_HEIGHT, DEFAULT_WIDTH};
 use super::font::FAMILY;
 use super::output::{self, Render};
 use super::palette::{viridis, BINARY_FALSE, BINARY_TRUE, UNDEFINED_GREY};
-use super::range::{format_tick, on_linear_axis, on_log_axis, pad_range, AXIS_MAX_ABS};
+use super::range::{
+    format_log_tick, format_tick, on_linear_axis, on_log_axis, pad_range, AXIS_MAX_ABS,
+};
 
 /// Number of colour levels of a continuous map (cells are quantised to these, which keeps the
 /// SVG small because runs of equal colour merge into one rectangle).
@@ -437,7 +439,13 @@ impl Heatmap {
         )))?;
 
         let span = to_value(range.1) - to_value(range.0);
-        let fmt = |v: &f64| format_tick(*v, span);
+        let fmt = |v: &f64| {
+            if log {
+                format_log_tick(*v)
+            } else {
+                format_tick(*v, span)
+            }
+        };
         chart
             .configure_secondary_axes()
             .y_desc(self.colorbar_label.as_str())

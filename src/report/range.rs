@@ -108,6 +108,24 @@ pub(crate) fn format_tick(v: f64, span: f64) -> String {
     }
 }
 
+/// Format a tick value of a logarithmic axis with three significant digits (scientific
+/// notation outside [1e-3, 1e5)), trailing zeros dropped.
+pub(crate) fn format_log_tick(v: f64) -> String {
+    if !(v.is_finite() && v > 0.0) {
+        return format_tick(v, 1.0);
+    }
+    if (1e-3..1e5).contains(&v) {
+        let decimals = (2.0 - v.log10().floor()).clamp(0.0, 10.0) as usize;
+        trim_zeros(&format!("{v:.decimals$}")).to_string()
+    } else {
+        let s = format!("{v:.2e}");
+        match s.split_once('e') {
+            Some((mantissa, exp)) => format!("{}e{}", trim_zeros(mantissa), exp),
+            None => s,
+        }
+    }
+}
+
 /// Strip trailing zeros (and a then-trailing decimal point) from a decimal number.
 fn trim_zeros(s: &str) -> &str {
     if s.contains('.') {
@@ -133,6 +151,15 @@ mod tests {
         assert_eq!(format_tick(1.0005, 0.001), "1.0005");
         assert_eq!(format_tick(100_000.5, 2.0), "1.000005e5");
         assert_eq!(pad_range((1.0, 1.0 + 1e-15), 0.0), (0.9, 1.1 + 1e-15));
+    }
+
+    #[test]
+    fn log_ticks_keep_small_decades() {
+        assert_eq!(format_log_tick(0.1), "0.1");
+        assert_eq!(format_log_tick(0.001), "0.001");
+        assert_eq!(format_log_tick(100.0), "100");
+        assert_eq!(format_log_tick(2e-7), "2e-7");
+        assert_eq!(format_log_tick(3e6), "3e6");
     }
 
     #[test]

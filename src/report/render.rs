@@ -12,8 +12,8 @@ use super::font::FAMILY;
 use super::output::Render;
 use super::palette::tab10;
 use super::range::{
-    equal_aspect_ranges, finite_extent, format_tick, on_linear_axis, on_log_axis, pad_log_range,
-    pad_range, AXIS_MAX_ABS, LOG_AXIS_MIN,
+    equal_aspect_ranges, finite_extent, format_log_tick, format_tick, on_linear_axis, on_log_axis,
+    pad_log_range, pad_range, AXIS_MAX_ABS, LOG_AXIS_MIN,
 };
 
 /// Space between a panel's border and its axes, in pixels.
@@ -300,7 +300,14 @@ where
 
     let x_span = plan.x.1 - plan.x.0;
     let y_span = plan.y.1 - plan.y.0;
-    let x_fmt = |v: &f64| format_tick(*v, x_span);
+    let log_x = panel.log_x;
+    let x_fmt = |v: &f64| {
+        if log_x {
+            format_log_tick(*v)
+        } else {
+            format_tick(*v, x_span)
+        }
+    };
     let y_fmt = |v: &f64| format_tick(*v, y_span);
     chart
         .configure_mesh()
