@@ -353,24 +353,43 @@ fn hqr(a: &mut [f64], n: usize, wr: &mut [f64], wi: &mut [f64]) -> Result<()> {
                     z = r / s;
                     q /= p;
                     r /= p;
-                    for j in k..=nn {
-                        p = a[at(k, j)] + q * a[at(k + 1, j)];
+                    // Row operations on rows k, k+1 (, k+2), columns k..=nn, on disjoint
+                    // row slices (no per-element bounds checks).
+                    {
+                        let (head, tail) = a.split_at_mut((k + 1) * n1);
+                        let rk = &mut head[k * n1 + k..k * n1 + nn + 1];
+                        let (r1, r2) = tail.split_at_mut(n1);
+                        let rk1 = &mut r1[k..nn + 1];
                         if k != nn - 1 {
-                            p += r * a[at(k + 2, j)];
-                            a[at(k + 2, j)] -= p * z;
+                            let rk2 = &mut r2[k..nn + 1];
+                            for ((e0, e1), e2) in rk.iter_mut().zip(rk1.iter_mut()).zip(rk2) {
+                                let pp = *e0 + q * *e1 + r * *e2;
+                                *e2 -= pp * z;
+                                *e1 -= pp * y;
+                                *e0 -= pp * x;
+                            }
+                        } else {
+                            for (e0, e1) in rk.iter_mut().zip(rk1.iter_mut()) {
+                                let pp = *e0 + q * *e1;
+                                *e1 -= pp * y;
+                                *e0 -= pp * x;
+                            }
                         }
-                        a[at(k + 1, j)] -= p * y;
-                        a[at(k, j)] -= p * x;
                     }
                     let mmin = if nn < k + 3 { nn } else { k + 3 };
                     for i in l..=mmin {
-                        p = x * a[at(i, k)] + y * a[at(i, k + 1)];
-                        if k != nn - 1 {
-                            p += z * a[at(i, k + 2)];
-                            a[at(i, k + 2)] -= p * r;
+                        let width = if k != nn - 1 { 3 } else { 2 };
+                        let row = &mut a[i * n1 + k..i * n1 + k + width];
+                        if width == 3 {
+                            let pp = x * row[0] + y * row[1] + z * row[2];
+                            row[2] -= pp * r;
+                            row[1] -= pp * q;
+                            row[0] -= pp;
+                        } else {
+                            let pp = x * row[0] + y * row[1];
+                            row[1] -= pp * q;
+                            row[0] -= pp;
                         }
-                        a[at(i, k + 1)] -= p * q;
-                        a[at(i, k)] -= p;
                     }
                 }
                 k += 1;

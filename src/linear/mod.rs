@@ -8,6 +8,7 @@ pub mod discretize;
 pub mod eigen;
 pub mod error;
 pub mod expm;
+mod freq_eval;
 pub mod frequency;
 pub mod interconnect;
 mod linalg;

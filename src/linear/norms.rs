@@ -25,8 +25,8 @@ use nalgebra::{Complex, DMatrix};
 
 use super::eigen::EigenWorkspace;
 use super::error::{LinearError, Result};
-use super::frequency::sigma_max;
-use super::linalg::{solve, solve_complex};
+use super::freq_eval::FreqEvaluator;
+use super::linalg::solve;
 use super::state_space::StateSpace;
 
 /// Relative gap of the level-set test: the returned `gamma` is within a factor `1 + 2 TOL` of
@@ -138,37 +138,51 @@ fn bilinear_to_continuous(sys: &StateSpace, dt: f64) -> Result<Abcd> {
     Ok((ac, bc, cc, dc))
 }
 
-/// Gain `sigma_max(C (j w I - A)^-1 B + D)` (infinite at a pole).
-struct Evaluator {
-    a: DMatrix<Complex<f64>>,
-    b: DMatrix<Complex<f64>>,
-    c: DMatrix<Complex<f64>>,
-    d: DMatrix<Complex<f64>>,
-}
-
-impl Evaluator {
-    fn new(a: &DMatrix<f64>, b: &DMatrix<f64>, c: &DMatrix<f64>, d: &DMatrix<f64>) -> Self {
-        let cx = |m: &DMatrix<f64>| m.map(|v| Complex::new(v, 0.0));
-        Evaluator {
-            a: cx(a),
-            b: cx(b),
-            c: cx(c),
-            d: cx(d),
-        }
+/// Golden-section search for a local maximum of the gain on `[lo, hi]` (in log-frequency
+/// when `lo > 0`), updating `best` / `w_best` with every evaluation that improves on them.
+/// Any evaluated value is a valid lower bound of the norm, so the result is safe even when
+/// the gain is not unimodal on the interval.
+fn golden_max(ev: &mut FreqEvaluator, lo: f64, hi: f64, best: &mut f64, w_best: &mut f64) {
+    if !(lo.is_finite() && hi.is_finite() && hi > lo && lo >= 0.0) {
+        return;
     }
-
-    fn gain(&self, w: f64) -> f64 {
-        let n = self.a.nrows();
-        if n == 0 {
-            return sigma_max(&self.d);
+    let log = lo > 0.0;
+    let (to_w, mut a, mut b): (fn(f64) -> f64, f64, f64) = if log {
+        (f64::exp, lo.ln(), hi.ln())
+    } else {
+        (|x| x, lo, hi)
+    };
+    const INV_PHI: f64 = 0.618_033_988_749_894_9;
+    let tol = if log { 1e-8 } else { 1e-8 * hi };
+    let mut x1 = b - INV_PHI * (b - a);
+    let mut x2 = a + INV_PHI * (b - a);
+    let mut eval = |x: f64, best: &mut f64, w_best: &mut f64| {
+        let w = to_w(x);
+        let g = ev.gain(w);
+        if g > *best {
+            *best = g;
+            *w_best = w;
         }
-        let mut m = -self.a.clone();
-        for i in 0..n {
-            m[(i, i)] += Complex::new(0.0, w);
+        g
+    };
+    let mut f1 = eval(x1, best, w_best);
+    let mut f2 = eval(x2, best, w_best);
+    for _ in 0..80 {
+        if b - a <= tol {
+            break;
         }
-        match solve_complex(m, &self.b) {
-            Some(x) => sigma_max(&(&self.c * x + &self.d)),
-            None => f64::INFINITY,
+        if f1 < f2 {
+            a = x1;
+            x1 = x2;
+            f1 = f2;
+            x2 = a + INV_PHI * (b - a);
+            f2 = eval(x2, best, w_best);
+        } else {
+            b = x2;
+            x2 = x1;
+            f2 = f1;
+            x1 = b - INV_PHI * (b - a);
+            f1 = eval(x1, best, w_best);
         }
     }
 }
@@ -201,7 +215,7 @@ fn continuous_peak(
     let n = a.nrows();
     let (p, m) = (c.nrows(), b.ncols());
     let gain_inf = sigma_max_real(d);
-    let ev = Evaluator::new(a, b, c, d);
+    let mut ev = FreqEvaluator::new(a, b, c, d);
     if n == 0 || p == 0 || m == 0 {
         return Ok((gain_inf, 0.0));
     }
@@ -209,7 +223,7 @@ fn continuous_peak(
     // Initial lower bound: DC, pole-derived frequencies, then infinity.
     let mut lb = ev.gain(0.0);
     let mut w_lb = 0.0;
-    let try_w = |w: f64, lb: &mut f64, w_lb: &mut f64| {
+    let mut try_w = |w: f64, lb: &mut f64, w_lb: &mut f64| {
         if w.is_finite() && w > 0.0 {
             let g = ev.gain(w);
             if g > *lb {
@@ -237,6 +251,13 @@ fn continuous_peak(
     }
     if lb == 0.0 {
         return Ok((0.0, 0.0));
+    }
+    // Polish the best candidate locally: the Hamiltonian test is far more expensive than a
+    // gain evaluation, and a near-exact lower bound usually leaves a single (certifying)
+    // Hamiltonian eigenvalue problem.
+    if w_lb.is_finite() && w_lb > 0.0 {
+        let w0 = w_lb;
+        golden_max(&mut ev, w0 / 3.0, w0 * 3.0, &mut lb, &mut w_lb);
     }
 
     let dt = d.transpose();
@@ -286,6 +307,11 @@ fn continuous_peak(
             if g > best {
                 best = g;
                 w_best = wm;
+            }
+            if g > gamma {
+                // The gain exceeds gamma on the whole interval between the two crossings, so
+                // a peak lies inside it: polish it.
+                golden_max(&mut ev, pair[0], pair[1], &mut best, &mut w_best);
             }
         }
         if best <= gamma {
