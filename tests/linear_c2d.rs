@@ -24,7 +24,11 @@ fn zoh_scalar_closed_form() {
     .unwrap();
     let d = c2d(&sys, t, C2dMethod::Zoh).unwrap();
     assert_relative_eq!(d.a[(0, 0)], (a * t).exp(), max_relative = 1e-14);
-    assert_relative_eq!(d.b[(0, 0)], ((a * t).exp() - 1.0) / a * b, max_relative = 1e-13);
+    assert_relative_eq!(
+        d.b[(0, 0)],
+        ((a * t).exp() - 1.0) / a * b,
+        max_relative = 1e-13
+    );
     assert_eq!(d.c, sys.c);
     assert_eq!(d.d, sys.d);
     assert_eq!(d.dt, Some(t));
@@ -63,22 +67,42 @@ fn tustin_matches_matlab() {
     let d = c2d(&matlab_sys(), 0.01, C2dMethod::Tustin { prewarp: None }).unwrap();
     assert_mat(
         &d.a,
-        &[0.95094630230333, -0.02800401390866, 0.018669342605773, 0.913607617091783],
+        &[
+            0.95094630230333,
+            -0.02800401390866,
+            0.018669342605773,
+            0.913607617091783,
+        ],
         1e-12,
     );
     assert_mat(
         &d.b,
-        &[0.009754731511517, -0.000280040139087, 9.3346713029e-5, 0.019136076170918],
+        &[
+            0.009754731511517,
+            -0.000280040139087,
+            9.3346713029e-5,
+            0.019136076170918,
+        ],
         1e-12,
     );
     assert_mat(
         &d.c,
-        &[0.975473151151665, -0.01400200695433, 0.009334671302887, 0.956803808545892],
+        &[
+            0.975473151151665,
+            -0.01400200695433,
+            0.009334671302887,
+            0.956803808545892,
+        ],
         1e-12,
     );
     assert_mat(
         &d.d,
-        &[1.004877365755758, -0.000140020069543, 4.6673356514e-5, 1.009568038085459],
+        &[
+            1.004877365755758,
+            -0.000140020069543,
+            4.6673356514e-5,
+            1.009568038085459,
+        ],
         1e-12,
     );
 }
@@ -94,10 +118,26 @@ fn tustin_prewarp_matches_at_the_prewarp_frequency() {
     let gd = d.freq_response(w);
     assert!((&gc - &gd).iter().all(|e| e.norm() < 1e-12), "{gc} vs {gd}");
     let plain = c2d(&sys, t, C2dMethod::Tustin { prewarp: None }).unwrap();
-    assert!((&gc - plain.freq_response(w)).iter().any(|e| e.norm() > 1e-3));
+    assert!((&gc - plain.freq_response(w))
+        .iter()
+        .any(|e| e.norm() > 1e-3));
     // Invalid prewarp frequencies (beyond Nyquist, negative).
-    assert!(c2d(&sys, t, C2dMethod::Tustin { prewarp: Some(40.0) }).is_err());
-    assert!(c2d(&sys, t, C2dMethod::Tustin { prewarp: Some(-1.0) }).is_err());
+    assert!(c2d(
+        &sys,
+        t,
+        C2dMethod::Tustin {
+            prewarp: Some(40.0)
+        }
+    )
+    .is_err());
+    assert!(c2d(
+        &sys,
+        t,
+        C2dMethod::Tustin {
+            prewarp: Some(-1.0)
+        }
+    )
+    .is_err());
 }
 
 #[test]

@@ -67,8 +67,13 @@ fn poles_are_sorted_by_real_then_imaginary_part() {
             0.0, 2.0, 0.0, 0.0, -2.0, 0.0, 0.0, 0.0, 0.0, 0.0, 3.0, 0.0, 0.0, 0.0, 0.0, -1.0,
         ],
     );
-    let sys = StateSpace::new(a, DMatrix::zeros(4, 1), DMatrix::zeros(1, 4), DMatrix::zeros(1, 1))
-        .unwrap();
+    let sys = StateSpace::new(
+        a,
+        DMatrix::zeros(4, 1),
+        DMatrix::zeros(1, 4),
+        DMatrix::zeros(1, 1),
+    )
+    .unwrap();
     let p = sys.poles();
     assert_relative_eq!(p[0].re, -1.0, epsilon = 1e-14);
     assert!(p[1].re.abs() < 1e-14 && (p[1].im + 2.0).abs() < 1e-14);
@@ -95,7 +100,13 @@ fn non_normal_triangular_matrix() {
         }
     });
     // A similarity with a fixed well-conditioned matrix hides the triangular structure.
-    let t = DMatrix::from_fn(n, n, |i, j| if i == j { 2.0 } else { 0.1 * ((i * n + j) as f64).cos() });
+    let t = DMatrix::from_fn(n, n, |i, j| {
+        if i == j {
+            2.0
+        } else {
+            0.1 * ((i * n + j) as f64).cos()
+        }
+    });
     let ti = t.clone().try_inverse().unwrap();
     let m = &t * a * ti;
     let want: Vec<Complex<f64>> = diag.iter().map(|&d| Complex::new(d, 0.0)).collect();
@@ -136,14 +147,19 @@ fn defective_jordan_block() {
 fn invariants_of_a_dense_matrix() {
     // Sum of eigenvalues = trace, product = determinant, conjugate pairs (independent checks).
     let n = 12;
-    let a = DMatrix::from_fn(n, n, |i, j| ((3 * i + 7 * j + 1) as f64).sin() * 2.0 + if i == j { -1.0 } else { 0.0 });
+    let a = DMatrix::from_fn(n, n, |i, j| {
+        ((3 * i + 7 * j + 1) as f64).sin() * 2.0 + if i == j { -1.0 } else { 0.0 }
+    });
     let e = eigenvalues(&a).unwrap();
     let sum: Complex<f64> = e.iter().sum();
     let prod: Complex<f64> = e.iter().product();
     assert_relative_eq!(sum.re, a.trace(), epsilon = 1e-10 * a.norm());
     assert!(sum.im.abs() < 1e-10 * a.norm());
     let det = a.clone().determinant();
-    assert!((prod.re - det).abs() < 1e-9 * det.abs().max(1.0), "{prod} vs {det}");
+    assert!(
+        (prod.re - det).abs() < 1e-9 * det.abs().max(1.0),
+        "{prod} vs {det}"
+    );
     // Each eigenvalue makes A - lambda I singular (smallest singular value tiny).
     for l in &e {
         let m = a.map(|v| Complex::new(v, 0.0)) - DMatrix::<Complex<f64>>::identity(n, n) * *l;

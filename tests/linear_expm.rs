@@ -44,7 +44,10 @@ fn nilpotent() {
         let n = DMatrix::from_row_slice(3, 3, &[0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0]) * t;
         let want = DMatrix::identity(3, 3) + &n + &n * &n * 0.5;
         let e = expm(&n).unwrap();
-        assert!(max_abs_diff(&e, &want) < 1e-14 * want.norm(), "t = {t}: {e}");
+        assert!(
+            max_abs_diff(&e, &want) < 1e-14 * want.norm(),
+            "t = {t}: {e}"
+        );
     }
 }
 
@@ -56,7 +59,11 @@ fn upper_triangular_two_by_two() {
     let e = expm(&m).unwrap();
     assert_relative_eq!(e[(0, 0)], a.exp(), max_relative = 1e-14);
     assert_relative_eq!(e[(1, 1)], c.exp(), max_relative = 1e-14);
-    assert_relative_eq!(e[(0, 1)], b * (a.exp() - c.exp()) / (a - c), max_relative = 1e-14);
+    assert_relative_eq!(
+        e[(0, 1)],
+        b * (a.exp() - c.exp()) / (a - c),
+        max_relative = 1e-14
+    );
     assert_eq!(e[(1, 0)], 0.0);
 }
 
@@ -66,5 +73,8 @@ fn errors_and_empty() {
     assert!(expm(&DMatrix::from_element(2, 2, f64::NAN)).is_err());
     assert!(expm(&DMatrix::from_element(1, 1, 1e6)).is_err());
     assert_eq!(expm(&DMatrix::zeros(0, 0)).unwrap().shape(), (0, 0));
-    assert_eq!(expm(&DMatrix::zeros(3, 3)).unwrap(), DMatrix::identity(3, 3));
+    assert_eq!(
+        expm(&DMatrix::zeros(3, 3)).unwrap(),
+        DMatrix::identity(3, 3)
+    );
 }

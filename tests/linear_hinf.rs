@@ -24,10 +24,22 @@ fn ss(a: &[f64], b: &[f64], c: &[f64], d: &[f64], n: usize, m: usize, p: usize) 
 fn second_order_resonance() {
     // ss([0 1; -1 -1], [0; 1], [1 0], 0) = 1/(s^2+s+1): closed form
     // |G|^2 = 1/((1-w^2)^2 + w^2), peak 2/sqrt(3) at w = 1/sqrt(2) (reference sheet).
-    let sys = ss(&[0.0, 1.0, -1.0, -1.0], &[0.0, 1.0], &[1.0, 0.0], &[0.0], 2, 1, 1);
+    let sys = ss(
+        &[0.0, 1.0, -1.0, -1.0],
+        &[0.0, 1.0],
+        &[1.0, 0.0],
+        &[0.0],
+        2,
+        1,
+        1,
+    );
     let h = hinf_norm(&sys).unwrap();
     assert_relative_eq!(h.gamma, 1.154_700_538_379_251_7, max_relative = 1e-9);
-    assert_relative_eq!(h.omega, std::f64::consts::FRAC_1_SQRT_2, max_relative = 1e-4);
+    assert_relative_eq!(
+        h.omega,
+        std::f64::consts::FRAC_1_SQRT_2,
+        max_relative = 1e-4
+    );
 }
 
 #[test]
@@ -63,7 +75,10 @@ fn unstable_system_has_infinite_hinf_but_finite_linf() {
 fn imaginary_axis_pole_is_reported() {
     // 1/s has an unbounded gain at w = 0.
     let sys = ss(&[0.0], &[1.0], &[1.0], &[0.0], 1, 1, 1);
-    assert!(matches!(linf_norm(&sys), Err(LinearError::PoleOnBoundary(_))));
+    assert!(matches!(
+        linf_norm(&sys),
+        Err(LinearError::PoleOnBoundary(_))
+    ));
     assert!(matches!(hinf_norm(&sys), Err(LinearError::Unstable(_))));
 }
 
@@ -84,23 +99,44 @@ fn lightly_damped_resonance() {
     let (z, w0) = (0.01f64, 10.0f64);
     let tf = TransferFunction::new(vec![w0 * w0], vec![1.0, 2.0 * z * w0, w0 * w0]).unwrap();
     let h = hinf_norm(&tf.to_ss().unwrap()).unwrap();
-    assert_relative_eq!(h.gamma, 1.0 / (2.0 * z * (1.0 - z * z).sqrt()), max_relative = 1e-8);
-    assert_relative_eq!(h.omega, w0 * (1.0 - 2.0 * z * z).sqrt(), max_relative = 1e-6);
+    assert_relative_eq!(
+        h.gamma,
+        1.0 / (2.0 * z * (1.0 - z * z).sqrt()),
+        max_relative = 1e-8
+    );
+    assert_relative_eq!(
+        h.omega,
+        w0 * (1.0 - 2.0 * z * z).sqrt(),
+        max_relative = 1e-6
+    );
 }
 
 #[test]
 fn mimo_diagonal_is_the_max_of_its_channels() {
     // append(1/(s^2+s+1), 3/(s+1), 2/(s^2+0.2s+1)): channel peaks 2/sqrt(3), 3 (at DC) and
     // 1/(zeta sqrt(1-zeta^2)) with zeta = 0.1 (closed form, = 10.0503781525921).
-    let g1 = TransferFunction::new(vec![1.0], vec![1.0, 1.0, 1.0]).unwrap().to_ss().unwrap();
-    let g2 = TransferFunction::new(vec![3.0], vec![1.0, 1.0]).unwrap().to_ss().unwrap();
-    let g3 = TransferFunction::new(vec![2.0], vec![1.0, 0.2, 1.0]).unwrap().to_ss().unwrap();
+    let g1 = TransferFunction::new(vec![1.0], vec![1.0, 1.0, 1.0])
+        .unwrap()
+        .to_ss()
+        .unwrap();
+    let g2 = TransferFunction::new(vec![3.0], vec![1.0, 1.0])
+        .unwrap()
+        .to_ss()
+        .unwrap();
+    let g3 = TransferFunction::new(vec![2.0], vec![1.0, 0.2, 1.0])
+        .unwrap()
+        .to_ss()
+        .unwrap();
     let sys = append(&append(&g1, &g2).unwrap(), &g3).unwrap();
     let zeta: f64 = 0.1;
     let want = 1.0 / (zeta * (1.0 - zeta * zeta).sqrt());
     let h = hinf_norm(&sys).unwrap();
     assert_relative_eq!(h.gamma, want, max_relative = 1e-8);
-    assert_relative_eq!(h.omega, (1.0 - 2.0 * zeta * zeta).sqrt(), max_relative = 1e-5);
+    assert_relative_eq!(
+        h.omega,
+        (1.0 - 2.0 * zeta * zeta).sqrt(),
+        max_relative = 1e-5
+    );
 }
 
 /// A random stable system: A = -(S S^T + 0.1 I) + (K - K^T) has A + A^T < 0, hence is stable.
@@ -125,7 +161,9 @@ fn sweep_peak(sys: &StateSpace) -> (f64, f64) {
     }
     let lo = w[k.saturating_sub(1)];
     let hi = w[(k + 1).min(w.len() - 1)];
-    let fine: Vec<f64> = (0..=2000).map(|i| lo + (hi - lo) * i as f64 / 2000.0).collect();
+    let fine: Vec<f64> = (0..=2000)
+        .map(|i| lo + (hi - lo) * i as f64 / 2000.0)
+        .collect();
     let mut wbest = w[k];
     for (wf, sv) in fine.iter().zip(sigma(sys, &fine)) {
         if sv[0] > best {
@@ -144,9 +182,17 @@ fn random_mimo_system_matches_a_dense_sweep() {
         let h = hinf_norm(&sys).unwrap();
         let (peak, _) = sweep_peak(&sys);
         // A sweep only samples, so it can never exceed the true norm...
-        assert!(peak <= h.gamma * (1.0 + 1e-9), "sweep {peak} > norm {}", h.gamma);
+        assert!(
+            peak <= h.gamma * (1.0 + 1e-9),
+            "sweep {peak} > norm {}",
+            h.gamma
+        );
         // ...and a dense one gets close to it.
-        assert!(peak >= h.gamma * (1.0 - 1e-3), "sweep {peak} << norm {}", h.gamma);
+        assert!(
+            peak >= h.gamma * (1.0 - 1e-3),
+            "sweep {peak} << norm {}",
+            h.gamma
+        );
         // The reported frequency really attains the norm.
         let at = sigma(&sys, &[h.omega])[0][0];
         assert_relative_eq!(at, h.gamma, max_relative = 1e-9);

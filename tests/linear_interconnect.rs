@@ -1,10 +1,15 @@
 //! Checks series, parallel, feedback and append against closed-form transfer functions.
 
-use diffdrive::linear::{append, feedback, parallel, series, LinearError, StateSpace, TransferFunction};
+use diffdrive::linear::{
+    append, feedback, parallel, series, LinearError, StateSpace, TransferFunction,
+};
 use nalgebra::{Complex, DMatrix};
 
 fn tf(num: &[f64], den: &[f64]) -> StateSpace {
-    TransferFunction::new(num.to_vec(), den.to_vec()).unwrap().to_ss().unwrap()
+    TransferFunction::new(num.to_vec(), den.to_vec())
+        .unwrap()
+        .to_ss()
+        .unwrap()
 }
 
 fn c(re: f64, im: f64) -> Complex<f64> {
@@ -18,7 +23,10 @@ fn assert_siso(sys: &StateSpace, want: impl Fn(Complex<f64>) -> Complex<f64>) {
         let s = c(0.0, w);
         let g = sys.freq_response(w)[(0, 0)];
         let e = want(s);
-        assert!((g - e).norm() < 1e-13 * e.norm().max(1.0), "w = {w}: {g} vs {e}");
+        assert!(
+            (g - e).norm() < 1e-13 * e.norm().max(1.0),
+            "w = {w}: {g} vs {e}"
+        );
     }
 }
 
@@ -40,14 +48,19 @@ fn feedback_with_dynamics_and_feedthrough() {
     let g = tf(&[1.0, 2.0], &[1.0, 3.0]);
     let h = tf(&[2.0], &[1.0, 1.0]);
     let cl = feedback(&g, &h, -1.0).unwrap();
-    assert_siso(&cl, |s| (s + 2.0) * (s + 1.0) / ((s + 3.0) * (s + 1.0) + (s + 2.0) * 2.0));
+    assert_siso(&cl, |s| {
+        (s + 2.0) * (s + 1.0) / ((s + 3.0) * (s + 1.0) + (s + 2.0) * 2.0)
+    });
 }
 
 #[test]
 fn algebraic_loop_is_rejected() {
     // Unity positive feedback around a unit gain: 1 - 1 * 1 = 0.
     let g = StateSpace::static_gain(DMatrix::from_element(1, 1, 1.0)).unwrap();
-    assert!(matches!(feedback(&g, &g, 1.0), Err(LinearError::AlgebraicLoop(_))));
+    assert!(matches!(
+        feedback(&g, &g, 1.0),
+        Err(LinearError::AlgebraicLoop(_))
+    ));
 }
 
 #[test]
@@ -58,7 +71,9 @@ fn series_and_parallel() {
     let s12 = series(&g1, &g2).unwrap();
     assert_siso(&s12, |s| (s * 2.0 + 1.0) / ((s + 1.0) * (s + 5.0)));
     let p = parallel(&g1, &g2).unwrap();
-    assert_siso(&p, |s| c(1.0, 0.0) / (s + 1.0) + (s * 2.0 + 1.0) / (s + 5.0));
+    assert_siso(&p, |s| {
+        c(1.0, 0.0) / (s + 1.0) + (s * 2.0 + 1.0) / (s + 5.0)
+    });
     // MIMO: a 2-output g1 into a 2-input g2 with 1 output: G = G2 G1 as matrices.
     let a = StateSpace::new(
         DMatrix::from_element(1, 1, -1.0),
@@ -72,7 +87,10 @@ fn series_and_parallel() {
     let w = 0.7;
     let want = b.freq_response(w) * a.freq_response(w);
     assert!((ab.freq_response(w) - want).norm() < 1e-14);
-    assert!(matches!(series(&b, &b), Err(LinearError::DimensionMismatch(_))));
+    assert!(matches!(
+        series(&b, &b),
+        Err(LinearError::DimensionMismatch(_))
+    ));
 }
 
 #[test]
@@ -90,10 +108,18 @@ fn append_is_block_diagonal() {
 #[test]
 fn sample_times_must_match() {
     let g = tf(&[1.0], &[1.0, 1.0]);
-    let d = StateSpace::new_discrete(g.a.clone(), g.b.clone(), g.c.clone(), g.d.clone(), 0.1).unwrap();
-    let d2 = StateSpace::new_discrete(g.a.clone(), g.b.clone(), g.c.clone(), g.d.clone(), 0.2).unwrap();
-    assert!(matches!(series(&g, &d), Err(LinearError::SampleTimeMismatch(_))));
-    assert!(matches!(parallel(&d, &d2), Err(LinearError::SampleTimeMismatch(_))));
+    let d =
+        StateSpace::new_discrete(g.a.clone(), g.b.clone(), g.c.clone(), g.d.clone(), 0.1).unwrap();
+    let d2 =
+        StateSpace::new_discrete(g.a.clone(), g.b.clone(), g.c.clone(), g.d.clone(), 0.2).unwrap();
+    assert!(matches!(
+        series(&g, &d),
+        Err(LinearError::SampleTimeMismatch(_))
+    ));
+    assert!(matches!(
+        parallel(&d, &d2),
+        Err(LinearError::SampleTimeMismatch(_))
+    ));
     // A stateless gain adopts the discrete sample time.
     let k = StateSpace::static_gain(DMatrix::from_element(1, 1, 2.0)).unwrap();
     assert_eq!(feedback(&d, &k, -1.0).unwrap().dt, Some(0.1));

@@ -21,15 +21,26 @@ fn validation() {
     let ok = osc();
     assert_eq!((ok.nstates(), ok.ninputs(), ok.noutputs()), (2, 1, 1));
     assert!(!ok.is_discrete());
-    let bad_b = StateSpace::new(ok.a.clone(), DMatrix::zeros(3, 1), ok.c.clone(), ok.d.clone());
+    let bad_b = StateSpace::new(
+        ok.a.clone(),
+        DMatrix::zeros(3, 1),
+        ok.c.clone(),
+        ok.d.clone(),
+    );
     assert!(matches!(bad_b, Err(LinearError::DimensionMismatch(_))));
-    let bad_d = StateSpace::new(ok.a.clone(), ok.b.clone(), ok.c.clone(), DMatrix::zeros(2, 1));
+    let bad_d = StateSpace::new(
+        ok.a.clone(),
+        ok.b.clone(),
+        ok.c.clone(),
+        DMatrix::zeros(2, 1),
+    );
     assert!(matches!(bad_d, Err(LinearError::DimensionMismatch(_))));
     let mut a = ok.a.clone();
     a[(0, 0)] = f64::INFINITY;
     let nonfinite = StateSpace::new(a, ok.b.clone(), ok.c.clone(), ok.d.clone());
     assert!(matches!(nonfinite, Err(LinearError::NonFinite(_))));
-    let bad_dt = StateSpace::new_discrete(ok.a.clone(), ok.b.clone(), ok.c.clone(), ok.d.clone(), -1.0);
+    let bad_dt =
+        StateSpace::new_discrete(ok.a.clone(), ok.b.clone(), ok.c.clone(), ok.d.clone(), -1.0);
     assert!(bad_dt.is_err());
     let g = StateSpace::static_gain(DMatrix::from_element(2, 3, 1.5)).unwrap();
     assert_eq!((g.nstates(), g.ninputs(), g.noutputs()), (0, 3, 2));

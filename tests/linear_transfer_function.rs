@@ -26,7 +26,11 @@ fn realisation_matches_evaluation() {
     let ss = tf.to_ss().unwrap();
     assert_eq!(ss.nstates(), 3);
     assert_relative_eq!(ss.d[(0, 0)], 0.5, max_relative = 1e-15);
-    for &s in &[Complex::new(0.0, 0.0), Complex::new(0.3, 1.2), Complex::new(-2.0, 5.0)] {
+    for &s in &[
+        Complex::new(0.0, 0.0),
+        Complex::new(0.3, 1.2),
+        Complex::new(-2.0, 5.0),
+    ] {
         // Direct evaluation by hand: num(s)/den(s).
         let num = s * s * s * 2.0 + s * 3.0 + 1.0;
         let den = s * s * s * 4.0 + s * s + s * 2.0 + 8.0;

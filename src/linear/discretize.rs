@@ -136,7 +136,9 @@ pub fn c2d_affine(
     check_finite(a, "A")?;
     check_finite(b, "B")?;
     if e.iter().any(|v| !v.is_finite()) {
-        return Err(LinearError::NonFinite("E has a NaN or infinite entry".into()));
+        return Err(LinearError::NonFinite(
+            "E has a NaN or infinite entry".into(),
+        ));
     }
     check_dt(dt)?;
     let m = b.ncols();

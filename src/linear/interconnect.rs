@@ -133,7 +133,9 @@ pub fn feedback(g: &StateSpace, h: &StateSpace, sign: f64) -> Result<StateSpace>
     // e = E (r + sign D_h C_g x_g + sign C_h x_h), with E = (I - sign D_h D_g)^-1.
     let f = DMatrix::identity(m, m) - (&h.d * &g.d) * sign;
     let e = solve(&f, &DMatrix::identity(m, m), "I - sign*D_h*D_g").map_err(|_| {
-        LinearError::AlgebraicLoop("I - sign*D_h*D_g is singular: the loop is not well posed".into())
+        LinearError::AlgebraicLoop(
+            "I - sign*D_h*D_g is singular: the loop is not well posed".into(),
+        )
     })?;
     let ex = hstack(&(&e * &h.d * &g.c * sign), &(&e * &h.c * sign));
     let b_e = vstack(&g.b, &(&h.b * &g.d));

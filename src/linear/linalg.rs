@@ -9,7 +9,9 @@ pub fn check_finite(m: &DMatrix<f64>, what: &str) -> Result<()> {
     if m.iter().all(|v| v.is_finite()) {
         Ok(())
     } else {
-        Err(LinearError::NonFinite(format!("{what} has a NaN or infinite entry")))
+        Err(LinearError::NonFinite(format!(
+            "{what} has a NaN or infinite entry"
+        )))
     }
 }
 
@@ -18,7 +20,9 @@ pub fn check_finite_scalar(x: f64, what: &str) -> Result<()> {
     if x.is_finite() {
         Ok(())
     } else {
-        Err(LinearError::NonFinite(format!("{what} = {x} is not finite")))
+        Err(LinearError::NonFinite(format!(
+            "{what} = {x} is not finite"
+        )))
     }
 }
 

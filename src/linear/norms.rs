@@ -86,8 +86,7 @@ fn peak_gain(sys: &StateSpace, require_stable: bool) -> Result<HinfNorm> {
                     )));
                 }
             }
-            let (gamma, omega) =
-                continuous_peak(&sys.a, &sys.b, &sys.c, &sys.d, &poles, &mut ws)?;
+            let (gamma, omega) = continuous_peak(&sys.a, &sys.b, &sys.c, &sys.d, &poles, &mut ws)?;
             Ok(HinfNorm { gamma, omega })
         }
         Some(dt) => {

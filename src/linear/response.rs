@@ -125,7 +125,11 @@ pub fn lsim(sys: &StateSpace, u: &[DVector<f64>], x0: &DVector<f64>) -> Result<S
             u[k].nrows()
         )));
     }
-    if x0.iter().chain(u.iter().flat_map(|uk| uk.iter())).any(|v| !v.is_finite()) {
+    if x0
+        .iter()
+        .chain(u.iter().flat_map(|uk| uk.iter()))
+        .any(|v| !v.is_finite())
+    {
         return Err(LinearError::NonFinite("lsim input or initial state".into()));
     }
     let mut x = x0.clone();

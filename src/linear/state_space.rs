@@ -182,7 +182,11 @@ impl StateSpace {
         }
         if self.is_discrete() {
             let ima = DMatrix::identity(n, n) - &self.a;
-            let x = solve(&ima, &self.b, "I - A in the discrete DC gain (pole at z = 1)")?;
+            let x = solve(
+                &ima,
+                &self.b,
+                "I - A in the discrete DC gain (pole at z = 1)",
+            )?;
             Ok(&self.d + &self.c * x)
         } else {
             let x = solve(&self.a, &self.b, "A in the DC gain (pole at s = 0)")?;

@@ -99,7 +99,10 @@ pub fn step_info_with(
             let tail = &y[h..];
             (
                 tail.iter().copied().fold(f64::INFINITY, f64::min).min(yf),
-                tail.iter().copied().fold(f64::NEG_INFINITY, f64::max).max(yf),
+                tail.iter()
+                    .copied()
+                    .fold(f64::NEG_INFINITY, f64::max)
+                    .max(yf),
             )
         }
         None => (f64::NAN, f64::NAN),

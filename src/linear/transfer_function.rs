@@ -29,18 +29,13 @@ impl TransferFunction {
                 "transfer function coefficient".into(),
             ));
         }
-        match den.first() {
-            None => {
-                return Err(LinearError::InvalidArgument(
-                    "empty denominator".into(),
-                ))
-            }
-            Some(&d0) if d0 == 0.0 => {
-                return Err(LinearError::InvalidArgument(
-                    "the leading denominator coefficient must be non-zero".into(),
-                ))
-            }
-            _ => {}
+        let Some(&d0) = den.first() else {
+            return Err(LinearError::InvalidArgument("empty denominator".into()));
+        };
+        if d0 == 0.0 {
+            return Err(LinearError::InvalidArgument(
+                "the leading denominator coefficient must be non-zero".into(),
+            ));
         }
         let first = num.iter().position(|&v| v != 0.0).unwrap_or(num.len());
         let mut num: Vec<f64> = num[first..].to_vec();
@@ -104,6 +99,7 @@ impl TransferFunction {
 
 /// Horner evaluation of a polynomial with coefficients in descending powers.
 fn horner(p: &[f64], s: Complex<f64>) -> Complex<f64> {
-    p.iter()
-        .fold(Complex::new(0.0, 0.0), |acc, &c| acc * s + Complex::new(c, 0.0))
+    p.iter().fold(Complex::new(0.0, 0.0), |acc, &c| {
+        acc * s + Complex::new(c, 0.0)
+    })
 }
