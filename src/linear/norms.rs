@@ -137,51 +137,106 @@ fn bilinear_to_continuous(sys: &StateSpace, dt: f64) -> Result<Abcd> {
     Ok((ac, bc, cc, dc))
 }
 
-/// Golden-section search for a local maximum of the gain on `[lo, hi]` (in log-frequency
-/// when `lo > 0`), updating `best` / `w_best` with every evaluation that improves on them.
-/// Any evaluated value is a valid lower bound of the norm, so the result is safe even when
-/// the gain is not unimodal on the interval.
-fn golden_max(ev: &mut FreqEvaluator, lo: f64, hi: f64, best: &mut f64, w_best: &mut f64) {
+/// Brent's method (golden section with parabolic steps) for a local maximum of the gain on
+/// `[lo, hi]` (in log-frequency when `lo > 0`), updating `best` / `w_best` with every
+/// evaluation that improves on them. Any evaluated value is a valid lower bound of the norm,
+/// so the result is safe even when the gain is not unimodal on the interval.
+fn polish_max(ev: &mut FreqEvaluator, lo: f64, hi: f64, best: &mut f64, w_best: &mut f64) {
     if !(lo.is_finite() && hi.is_finite() && hi > lo && lo >= 0.0) {
         return;
     }
     let log = lo > 0.0;
-    let (to_w, mut a, mut b): (fn(f64) -> f64, f64, f64) = if log {
-        (f64::exp, lo.ln(), hi.ln())
-    } else {
-        (|x| x, lo, hi)
-    };
-    const INV_PHI: f64 = 0.618_033_988_749_894_9;
-    let tol = if log { 1e-8 } else { 1e-8 * hi };
-    let mut x1 = b - INV_PHI * (b - a);
-    let mut x2 = a + INV_PHI * (b - a);
-    let mut eval = |x: f64, best: &mut f64, w_best: &mut f64| {
-        let w = to_w(x);
+    let (mut a, mut b) = if log { (lo.ln(), hi.ln()) } else { (lo, hi) };
+    // Absolute tolerance on the search variable: 1e-7 in ln(w) is a 1e-7 relative frequency
+    // error, i.e. ~1e-14 relative in the gain at a smooth peak.
+    let tol_abs = if log { 1e-7 } else { 1e-7 * hi };
+    // Minimise f = -gain.
+    let mut f = |x: f64, best: &mut f64, w_best: &mut f64| -> f64 {
+        let w = if log { x.exp() } else { x };
         let g = ev.gain(w);
         if g > *best {
             *best = g;
             *w_best = w;
         }
-        g
+        if g.is_finite() {
+            -g
+        } else {
+            f64::NEG_INFINITY
+        }
     };
-    let mut f1 = eval(x1, best, w_best);
-    let mut f2 = eval(x2, best, w_best);
-    for _ in 0..80 {
-        if b - a <= tol {
+    const CGOLD: f64 = 0.381_966_011_250_105_1;
+    let mut x = a + CGOLD * (b - a);
+    let (mut w, mut v) = (x, x);
+    let mut fx = f(x, best, w_best);
+    let (mut fw, mut fv) = (fx, fx);
+    let (mut d, mut e): (f64, f64) = (0.0, 0.0);
+    for _ in 0..100 {
+        let xm = 0.5 * (a + b);
+        let tol1 = 1e-10 * x.abs() + tol_abs;
+        let tol2 = 2.0 * tol1;
+        if (x - xm).abs() <= tol2 - 0.5 * (b - a) {
             break;
         }
-        if f1 < f2 {
-            a = x1;
-            x1 = x2;
-            f1 = f2;
-            x2 = a + INV_PHI * (b - a);
-            f2 = eval(x2, best, w_best);
+        let mut golden = true;
+        if e.abs() > tol1 {
+            // Parabolic fit through x, w, v.
+            let r = (x - w) * (fx - fv);
+            let mut q = (x - v) * (fx - fw);
+            let mut p = (x - v) * q - (x - w) * r;
+            q = 2.0 * (q - r);
+            if q > 0.0 {
+                p = -p;
+            } else {
+                q = -q;
+            }
+            let etemp = e;
+            if p.abs() < (0.5 * q * etemp).abs() && p > q * (a - x) && p < q * (b - x) {
+                e = d;
+                d = p / q;
+                let u = x + d;
+                if u - a < tol2 || b - u < tol2 {
+                    d = if xm >= x { tol1 } else { -tol1 };
+                }
+                golden = false;
+            }
+        }
+        if golden {
+            e = if x >= xm { a - x } else { b - x };
+            d = CGOLD * e;
+        }
+        let u = if d.abs() >= tol1 {
+            x + d
         } else {
-            b = x2;
-            x2 = x1;
-            f2 = f1;
-            x1 = b - INV_PHI * (b - a);
-            f1 = eval(x1, best, w_best);
+            x + tol1.copysign(d)
+        };
+        let fu = f(u, best, w_best);
+        if fu <= fx {
+            if u >= x {
+                a = x;
+            } else {
+                b = x;
+            }
+            v = w;
+            fv = fw;
+            w = x;
+            fw = fx;
+            x = u;
+            fx = fu;
+        } else {
+            if u < x {
+                a = u;
+            } else {
+                b = u;
+            }
+            if fu <= fw || w == x {
+                v = w;
+                fv = fw;
+                w = u;
+                fw = fu;
+            } else if fu <= fv || v == x || v == w {
+                v = u;
+                fv = fu;
+            }
         }
     }
 }
@@ -256,7 +311,7 @@ fn continuous_peak(
     // Hamiltonian eigenvalue problem.
     if w_lb.is_finite() && w_lb > 0.0 {
         let w0 = w_lb;
-        golden_max(&mut ev, w0 / 3.0, w0 * 3.0, &mut lb, &mut w_lb);
+        polish_max(&mut ev, w0 / 3.0, w0 * 3.0, &mut lb, &mut w_lb);
     }
 
     let dt = d.transpose();
@@ -310,7 +365,7 @@ fn continuous_peak(
             if g > gamma {
                 // The gain exceeds gamma on the whole interval between the two crossings, so
                 // a peak lies inside it: polish it.
-                golden_max(&mut ev, pair[0], pair[1], &mut best, &mut w_best);
+                polish_max(&mut ev, pair[0], pair[1], &mut best, &mut w_best);
             }
         }
         if best <= gamma {
