@@ -25,8 +25,8 @@ use nalgebra::{Complex, DMatrix};
 
 use super::eigen::EigenWorkspace;
 use super::error::{LinearError, Result};
-use super::frequency::sigma_max;
-use super::linalg::{solve, solve_complex};
+use super::freq_eval::FreqEvaluator;
+use super::linalg::solve;
 use super::state_space::StateSpace;
 
 /// Relative gap of the level-set test: the returned `gamma` is within a factor `1 + 2 TOL` of
@@ -137,37 +137,106 @@ fn bilinear_to_continuous(sys: &StateSpace, dt: f64) -> Result<Abcd> {
     Ok((ac, bc, cc, dc))
 }
 
-/// Gain `sigma_max(C (j w I - A)^-1 B + D)` (infinite at a pole).
-struct Evaluator {
-    a: DMatrix<Complex<f64>>,
-    b: DMatrix<Complex<f64>>,
-    c: DMatrix<Complex<f64>>,
-    d: DMatrix<Complex<f64>>,
-}
-
-impl Evaluator {
-    fn new(a: &DMatrix<f64>, b: &DMatrix<f64>, c: &DMatrix<f64>, d: &DMatrix<f64>) -> Self {
-        let cx = |m: &DMatrix<f64>| m.map(|v| Complex::new(v, 0.0));
-        Evaluator {
-            a: cx(a),
-            b: cx(b),
-            c: cx(c),
-            d: cx(d),
-        }
+/// Brent's method (golden section with parabolic steps) for a local maximum of the gain on
+/// `[lo, hi]` (in log-frequency when `lo > 0`), updating `best` / `w_best` with every
+/// evaluation that improves on them. Any evaluated value is a valid lower bound of the norm,
+/// so the result is safe even when the gain is not unimodal on the interval.
+fn polish_max(ev: &mut FreqEvaluator, lo: f64, hi: f64, best: &mut f64, w_best: &mut f64) {
+    if !(lo.is_finite() && hi.is_finite() && hi > lo && lo >= 0.0) {
+        return;
     }
-
-    fn gain(&self, w: f64) -> f64 {
-        let n = self.a.nrows();
-        if n == 0 {
-            return sigma_max(&self.d);
+    let log = lo > 0.0;
+    let (mut a, mut b) = if log { (lo.ln(), hi.ln()) } else { (lo, hi) };
+    // Absolute tolerance on the search variable: 1e-7 in ln(w) is a 1e-7 relative frequency
+    // error, i.e. ~1e-14 relative in the gain at a smooth peak.
+    let tol_abs = if log { 1e-7 } else { 1e-7 * hi };
+    // Minimise f = -gain.
+    let mut f = |x: f64, best: &mut f64, w_best: &mut f64| -> f64 {
+        let w = if log { x.exp() } else { x };
+        let g = ev.gain(w);
+        if g > *best {
+            *best = g;
+            *w_best = w;
         }
-        let mut m = -self.a.clone();
-        for i in 0..n {
-            m[(i, i)] += Complex::new(0.0, w);
+        if g.is_finite() {
+            -g
+        } else {
+            f64::NEG_INFINITY
         }
-        match solve_complex(m, &self.b) {
-            Some(x) => sigma_max(&(&self.c * x + &self.d)),
-            None => f64::INFINITY,
+    };
+    const CGOLD: f64 = 0.381_966_011_250_105_1;
+    let mut x = a + CGOLD * (b - a);
+    let (mut w, mut v) = (x, x);
+    let mut fx = f(x, best, w_best);
+    let (mut fw, mut fv) = (fx, fx);
+    let (mut d, mut e): (f64, f64) = (0.0, 0.0);
+    for _ in 0..100 {
+        let xm = 0.5 * (a + b);
+        let tol1 = 1e-10 * x.abs() + tol_abs;
+        let tol2 = 2.0 * tol1;
+        if (x - xm).abs() <= tol2 - 0.5 * (b - a) {
+            break;
+        }
+        let mut golden = true;
+        if e.abs() > tol1 {
+            // Parabolic fit through x, w, v.
+            let r = (x - w) * (fx - fv);
+            let mut q = (x - v) * (fx - fw);
+            let mut p = (x - v) * q - (x - w) * r;
+            q = 2.0 * (q - r);
+            if q > 0.0 {
+                p = -p;
+            } else {
+                q = -q;
+            }
+            let etemp = e;
+            if p.abs() < (0.5 * q * etemp).abs() && p > q * (a - x) && p < q * (b - x) {
+                e = d;
+                d = p / q;
+                let u = x + d;
+                if u - a < tol2 || b - u < tol2 {
+                    d = if xm >= x { tol1 } else { -tol1 };
+                }
+                golden = false;
+            }
+        }
+        if golden {
+            e = if x >= xm { a - x } else { b - x };
+            d = CGOLD * e;
+        }
+        let u = if d.abs() >= tol1 {
+            x + d
+        } else {
+            x + tol1.copysign(d)
+        };
+        let fu = f(u, best, w_best);
+        if fu <= fx {
+            if u >= x {
+                a = x;
+            } else {
+                b = x;
+            }
+            v = w;
+            fv = fw;
+            w = x;
+            fw = fx;
+            x = u;
+            fx = fu;
+        } else {
+            if u < x {
+                a = u;
+            } else {
+                b = u;
+            }
+            if fu <= fw || w == x {
+                v = w;
+                fv = fw;
+                w = u;
+                fw = fu;
+            } else if fu <= fv || v == x || v == w {
+                v = u;
+                fv = fu;
+            }
         }
     }
 }
@@ -200,7 +269,7 @@ fn continuous_peak(
     let n = a.nrows();
     let (p, m) = (c.nrows(), b.ncols());
     let gain_inf = sigma_max_real(d);
-    let ev = Evaluator::new(a, b, c, d);
+    let mut ev = FreqEvaluator::new(a, b, c, d);
     if n == 0 || p == 0 || m == 0 {
         return Ok((gain_inf, 0.0));
     }
@@ -208,7 +277,7 @@ fn continuous_peak(
     // Initial lower bound: DC, pole-derived frequencies, then infinity.
     let mut lb = ev.gain(0.0);
     let mut w_lb = 0.0;
-    let try_w = |w: f64, lb: &mut f64, w_lb: &mut f64| {
+    let mut try_w = |w: f64, lb: &mut f64, w_lb: &mut f64| {
         if w.is_finite() && w > 0.0 {
             let g = ev.gain(w);
             if g > *lb {
@@ -236,6 +305,13 @@ fn continuous_peak(
     }
     if lb == 0.0 {
         return Ok((0.0, 0.0));
+    }
+    // Polish the best candidate locally: the Hamiltonian test is far more expensive than a
+    // gain evaluation, and a near-exact lower bound usually leaves a single (certifying)
+    // Hamiltonian eigenvalue problem.
+    if w_lb.is_finite() && w_lb > 0.0 {
+        let w0 = w_lb;
+        polish_max(&mut ev, w0 / 3.0, w0 * 3.0, &mut lb, &mut w_lb);
     }
 
     let dt = d.transpose();
@@ -285,6 +361,11 @@ fn continuous_peak(
             if g > best {
                 best = g;
                 w_best = wm;
+            }
+            if g > gamma {
+                // The gain exceeds gamma on the whole interval between the two crossings, so
+                // a peak lies inside it: polish it.
+                polish_max(&mut ev, pair[0], pair[1], &mut best, &mut w_best);
             }
         }
         if best <= gamma {
