@@ -52,7 +52,7 @@ pub fn run(a: ValidateArgs) -> Result<(), CliError> {
             ("i_r", "A"),
             ("theta", "rad"),
         ] {
-            let mut p = Panel::new(format!("{s}"), "t (s)", format!("{s} ({unit})"));
+            let mut p = Panel::new(s, "t (s)", format!("{s} ({unit})"));
             for r in &mine {
                 p = p.line(
                     r.plant.name(),
