@@ -24,6 +24,10 @@ pub struct StudyArgs {
     /// Print the result as one JSON object.
     #[arg(long)]
     pub json: bool,
+    /// Run the robots without back-EMF (k_b = 0, damping kept): the variant under which the
+    /// paper's stability numbers hold.
+    #[arg(long)]
+    pub no_back_emf: bool,
 }
 
 /// The bundled scene folder `sub` (relative to the working directory, else the crate's).
@@ -62,7 +66,7 @@ fn tracking(a: StudyArgs) -> Result<(), CliError> {
         .map_err(|e| CliError::Runtime(format!("cannot create {}: {e}", out.display())))?;
     let pb = super::progress_bar(0.0, "tracking study", a.json);
     pb.set_length((6 * plants.len()) as u64);
-    let results = run_tracking_study(&dir, &plants, || pb.inc(1))?;
+    let results = run_tracking_study(&dir, &plants, a.no_back_emf, || pb.inc(1))?;
     pb.finish_and_clear();
     let metrics = [
         "max_abs_x_error",

@@ -42,17 +42,25 @@ pub struct ClaimVerdict {
     pub reasons: Vec<String>,
 }
 
-/// Runs the six scenes found in `dir` on `plants`, in parallel; `on_done` is called after each.
+/// Runs the six scenes found in `dir` on `plants`, in parallel (with k_b = 0 when
+/// `no_back_emf`); `on_done` is called after each.
 pub fn run_tracking_study(
     dir: &Path,
     plants: &[PlantKind],
+    no_back_emf: bool,
     on_done: impl Fn() + Sync,
 ) -> Result<Vec<(PlantKind, Vec<TrackingRow>)>, SceneError> {
     let mut jobs = Vec::new();
     for &(_, design, prefix) in &DESIGNS {
         for &(tag, kappa) in &CURVATURES {
             let path: PathBuf = dir.join(format!("{prefix}-{tag}.ron"));
-            let scene = load_scene(&path)?;
+            let mut scene = load_scene(&path)?;
+            if no_back_emf {
+                // The variant under which the paper's stability numbers hold (paper-notes.md).
+                for (_, robot) in &mut scene.robots {
+                    robot.motor.back_emf_constant = 0.0;
+                }
+            }
             for &p in plants {
                 jobs.push((design, kappa, scene.clone(), p));
             }
