@@ -5,6 +5,7 @@ use clap::{Parser, Subcommand};
 use std::process::ExitCode;
 
 mod analyze;
+mod reproduce;
 mod run;
 mod study;
 mod validate;
@@ -47,6 +48,8 @@ pub struct Cli {
 pub enum Command {
     /// Poles, stability, DC gain and singular values of the LPV plant; or the paper's maps.
     Analyze(analyze::AnalyzeArgs),
+    /// Every figure, table and claim of the paper, for Table I and its back-EMF-free variant.
+    Reproduce(reproduce::ReproduceArgs),
     /// Run a scene on one or all plants; write CSV and figures.
     Run(run::RunArgs),
     /// Run a study over the bundled scenes (tracking) and give verdicts on the paper's claims.
@@ -70,6 +73,7 @@ pub fn main() -> ExitCode {
     };
     let result = match cli.command {
         Command::Analyze(a) => analyze::run(a),
+        Command::Reproduce(a) => reproduce::run(a),
         Command::Run(a) => run::run(a),
         Command::Study(a) => study::run(a),
         Command::Validate(a) => validate::run(a),

@@ -1,5 +1,6 @@
 //! Studies: running scenes and computing what the reports show.
 
+pub mod claims;
 pub mod maps;
 pub mod run;
 pub mod tracking;

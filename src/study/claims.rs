@@ -1,0 +1,292 @@
+//! Claims C1-C16 of the paper (see `paper-notes.md` in the project's reference material), each
+//! computed from our models and runs, with a verdict per plant.
+
+use super::maps::{dc_gain, max_real_pole, plant_sigma};
+use super::verdict::Verdict;
+use crate::control::tracking::TrackingDesign;
+use crate::model::{LinearDynamics, LpvPlant};
+use crate::robot::Robot;
+use serde_json::{json, Value};
+
+/// One claim with the paper's statement and our findings per plant.
+#[derive(Clone, Debug)]
+pub struct Claim {
+    /// `C1` .. `C16`.
+    pub id: &'static str,
+    /// What the paper says.
+    pub paper: &'static str,
+    /// (plant name, value as JSON, verdict, note).
+    pub plants: Vec<(&'static str, Value, Verdict, String)>,
+}
+
+impl Claim {
+    fn model(
+        id: &'static str,
+        paper: &'static str,
+        value: Value,
+        v: Verdict,
+        note: String,
+    ) -> Claim {
+        Claim {
+            id,
+            paper,
+            plants: vec![
+                ("lpv", value, v, note),
+                (
+                    "physics",
+                    Value::Null,
+                    Verdict::NotChecked,
+                    "a property of the linear model; `diffdrive validate` measures how closely the \
+                     physics plant follows it"
+                        .into(),
+                ),
+            ],
+        }
+    }
+
+    /// As JSON: `{"id", "paper", "plants": {"lpv": {"value", "verdict", "note"}, ...}}`.
+    pub fn to_json(&self) -> Value {
+        let mut plants = serde_json::Map::new();
+        for (p, value, v, note) in &self.plants {
+            plants.insert(
+                p.to_string(),
+                json!({"value": value, "verdict": v.label(), "note": note}),
+            );
+        }
+        json!({"id": self.id, "paper": self.paper, "plants": plants})
+    }
+}
+
+fn lin(a: f64, b: f64, n: usize) -> Vec<f64> {
+    (0..n)
+        .map(|i| a + (b - a) * i as f64 / (n - 1) as f64)
+        .collect()
+}
+
+/// The claims that follow from the models alone (C1-C9, C11, C16) for `robot` (its motor
+/// constants; the c.g. offset is varied as each claim needs). `bandwidths` are our inner-loop
+/// (B_v, B_omega) for D-I and D-II when known (for C16).
+pub fn model_claims(robot: &Robot, bandwidths: Option<[(f64, f64); 2]>) -> Vec<Claim> {
+    let w = 1.2;
+    let at = |d: f64| robot.clone().with_cg_offset(d);
+    let mut out = Vec::new();
+    // C1
+    let r0 = at(0.0);
+    let a_max = LinearDynamics::new(&r0, 2.0, w).a.amax();
+    let g0 = dc_gain(&LpvPlant::new(&r0, 2.0, w)).map(|g| g[(0, 1)].abs().max(g[(1, 0)].abs()));
+    let cross = g0.unwrap_or(f64::NAN);
+    out.push(Claim::model(
+        "C1",
+        "d = 0 makes the A matrix of eq. (2) zero: a decoupled gain-integrator plant",
+        json!({"max_abs_A_eq2": a_max, "max_cross_dc_gain_eq3": cross}),
+        Verdict::from_counts((a_max == 0.0) as usize + (cross < 1e-12) as usize, 2),
+        "eq. (2) A and the off-diagonal DC gains of eq. (3) at d = 0, (2, 1.2)".into(),
+    ));
+    // C2
+    let (mut ok, mut total) = (0, 0);
+    for &d in &[-0.06, -0.04, -0.02, -0.005, 0.005, 0.02, 0.04, 0.06] {
+        for &v in &[0.5, 1.0, 2.0, 3.0, 5.0] {
+            let ev = crate::model::mechanical_eigenvalues(&at(d), v, w);
+            let stable = ev.iter().all(|z| z.re < 0.0);
+            let unstable = ev.iter().all(|z| z.re > 0.0);
+            total += 1;
+            ok += ((d > 0.0 && stable) || (d < 0.0 && unstable)) as usize;
+        }
+    }
+    out.push(Claim::model(
+        "C2",
+        "eq. (2) alone: stable for d > 0, unstable for d < 0",
+        json!({"grid_points_agreeing": ok, "grid_points": total}),
+        Verdict::from_counts(ok, total),
+        "closed-form eigenvalues on d in {+-0.5..6 cm} x v in {0.5..5}, omega = 1.2".into(),
+    ));
+    // C3
+    let vs = lin(0.0, 5.0, 51);
+    let ds_pos = lin(0.0, 0.06, 31);
+    let (mut st, mut n) = (0, 0);
+    for &v in &vs {
+        for &d in &ds_pos {
+            n += 1;
+            st += (max_real_pole(&at(d), v, w) < 0.0) as usize;
+        }
+    }
+    out.push(Claim::model(
+        "C3",
+        "with motors, eq. (3) is stable for all d >= 0 (omega = 1.2, v in [0, 5])",
+        json!({"stable_points": st, "points": n}),
+        if st == n {
+            Verdict::Holds
+        } else {
+            Verdict::DoesNotHold
+        },
+        "51 x 31 grid".into(),
+    ));
+    // C4
+    let p2 = at(-0.04);
+    let onset = {
+        let f = |v: f64| max_real_pole(&p2, v, w);
+        if f(20.0) < 0.0 {
+            f64::NAN
+        } else {
+            let (mut lo, mut hi) = (0.0, 20.0);
+            for _ in 0..60 {
+                let m = 0.5 * (lo + hi);
+                if f(m) < 0.0 {
+                    lo = m
+                } else {
+                    hi = m
+                }
+            }
+            hi
+        }
+    };
+    let rho = |v: f64| {
+        let f = |d: f64| max_real_pole(&at(d), v, w);
+        if f(-0.14) < 0.0 {
+            return f64::NAN;
+        }
+        let (mut lo, mut hi) = (-0.14, 0.0);
+        for _ in 0..60 {
+            let m = 0.5 * (lo + hi);
+            if f(m) < 0.0 {
+                hi = m
+            } else {
+                lo = m
+            }
+        }
+        -hi
+    };
+    let rhos: Vec<f64> = [2.0, 3.0, 4.0, 5.0].iter().map(|&v| rho(v)).collect();
+    let shrinks = rhos.windows(2).all(|p| p[1] < p[0]);
+    let near = (onset - 1.35).abs() < 0.1 * 1.35;
+    out.push(Claim::model(
+        "C4",
+        "for d < 0 the plant is stable for v_eq < 1.35 m/s; above, a marginal d = -rho exists and rho shrinks as v_eq grows",
+        json!({"onset_v_for_d_minus_0_04": onset, "rho_at_v_2_3_4_5": rhos}),
+        Verdict::from_counts(near as usize + shrinks as usize, 2),
+        "onset by bisection on v for d = -0.04 m; rho by bisection on d (down to -14 cm, the chassis end)".into(),
+    ));
+    // C5 and C6
+    let ds = lin(-0.06, 0.06, 61);
+    let (mut mono, mut rows) = (0, 0);
+    for &v in &[0.5, 1.0, 2.0, 3.0, 4.0, 5.0] {
+        let g: Vec<f64> = ds
+            .iter()
+            .filter(|&&d| max_real_pole(&at(d), v, w) < 0.0)
+            .map(|&d| dc_gain(&LpvPlant::new(&at(d), v, w)).map_or(f64::NAN, |g| g[(1, 1)]))
+            .collect();
+        rows += 1;
+        mono += g.windows(2).all(|p| p[1] < p[0]) as usize;
+    }
+    out.push(Claim::model(
+        "C5",
+        "the DC gain of P(delta_e -> omega) grows as d decreases, up to marginal stability",
+        json!({"speeds_monotone": mono, "speeds": rows}),
+        Verdict::from_counts(mono, rows),
+        "d from -6 to 6 cm over the stable part, v_eq in {0.5, 1, 2, 3, 4, 5}".into(),
+    ));
+    let gw = |d: f64, v: f64| dc_gain(&LpvPlant::new(&at(d), v, w)).map_or(f64::NAN, |g| g[(1, 1)]);
+    let eps = 0.01;
+    let (gp1, gp2) = (gw(eps, 1.0), gw(eps, 2.0));
+    let (gm1, gm2) = (gw(-eps, 1.0), gw(-eps, 2.0));
+    out.push(Claim::model(
+        "C6",
+        "as v_eq grows, that DC gain falls for d = +eps and rises for d = -eps",
+        json!({"eps": eps, "d_plus": [gp1, gp2], "d_minus": [gm1, gm2], "v_eq": [1.0, 2.0]}),
+        Verdict::from_counts((gp2 < gp1) as usize + (gm2 > gm1) as usize, 2),
+        "DC gain at v_eq = 1 and 2 m/s".into(),
+    ));
+    // C7
+    let gv: Vec<f64> = [-0.04, 0.0, 0.04]
+        .iter()
+        .flat_map(|&d| [0.5, 2.0, 5.0].map(|v| (d, v)))
+        .filter(|&(d, v)| max_real_pole(&at(d), v, w) < 0.0)
+        .map(|(d, v)| dc_gain(&LpvPlant::new(&at(d), v, w)).map_or(f64::NAN, |g| g[(0, 0)]))
+        .collect();
+    let (lo, hi) = gv
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| {
+            (a.min(x), b.max(x))
+        });
+    let spread = (hi - lo) / hi.abs();
+    out.push(Claim::model(
+        "C7",
+        "the v-channel is hardly affected by d and v_eq",
+        json!({"dc_gain_e_bar_to_v_min": lo, "max": hi, "relative_spread": spread}),
+        if spread < 0.1 { Verdict::Holds } else { Verdict::DoesNotHold },
+        "DC gain of P(e_bar -> v) over d in {-4, 0, 4} cm, v_eq in {0.5, 2, 5} (stable points); holds below 10 % spread".into(),
+    ));
+    // C8
+    let pole = max_real_pole(&p2, 2.0, w);
+    out.push(Claim::model(
+        "C8",
+        "P2 has a right-half-plane pole at 1.15 in its lateral dynamics",
+        json!({"max_real_pole": pole}),
+        if pole > 0.0 && (pole - 1.15).abs() < 0.1 * 1.15 {
+            Verdict::Holds
+        } else if pole > 0.0 {
+            Verdict::Partly
+        } else {
+            Verdict::DoesNotHold
+        },
+        "largest real part of the poles of eq. (3) at (2, 1.2), d = -0.04 m; 'partly' when unstable but not within 10 % of 1.15".into(),
+    ));
+    // C9
+    let db = |x: f64| 20.0 * x.log10();
+    let s1 = plant_sigma(&LpvPlant::new(&at(0.04), 2.0, w), 1e-2);
+    let s2 = plant_sigma(&LpvPlant::new(&p2, 2.0, w), 1e-2);
+    let checks = [
+        (db(s1[1]) + 20.0).abs() < 3.0,
+        (db(s2[1]) + 20.0).abs() < 3.0,
+        (db(s2[0]) - 10.0).abs() < 3.0,
+        ((db(s2[0]) - db(s1[0])) - 20.0).abs() < 3.0,
+    ];
+    out.push(Claim::model(
+        "C9",
+        "at low frequency sigma_min of P1, P2 is near -20 dB; sigma_max of P2 is near 10 dB, 20 dB above P1",
+        json!({"P1_sigma_db": [db(s1[0]), db(s1[1])], "P2_sigma_db": [db(s2[0]), db(s2[1])], "omega": 0.01}),
+        Verdict::from_counts(checks.iter().filter(|&&c| c).count(), checks.len()),
+        "singular values at 0.01 rad/s; each part within 3 dB".into(),
+    ));
+    // C11
+    let design = |omega_r: f64| {
+        TrackingDesign {
+            zeta_1: std::f64::consts::FRAC_1_SQRT_2,
+            omega_n1: 1.27,
+            zeta_2: std::f64::consts::FRAC_1_SQRT_2,
+            omega_n2: 3.8,
+            v_r: 2.0,
+            omega_r,
+        }
+        .gains()
+    };
+    let g = design(2.0);
+    let g0 = design(0.0);
+    out.push(Claim::model(
+        "C11",
+        "k_x = 1.8, k_y = 2.6, k_theta = 2.7 from zeta = 1/sqrt 2, omega_n1 = 1.27, omega_n2 = 3.8",
+        json!({"k_x": g.k_x, "k_theta": g.k_theta, "k_y_at_omega_r_2": g.k_y, "k_y_at_omega_r_0": g0.k_y}),
+        Verdict::Partly,
+        "k_x and k_theta follow; k_y = 2.6 needs omega_r = 2.0 rad/s, which the paper does not state (3.61 at omega_r = 0)".into(),
+    ));
+    // C16
+    let f = 15.0 * 2.0 * std::f64::consts::PI;
+    let paper_b = 19.05f64;
+    let mut value = json!({"two_pi_f": f, "paper_max_bandwidth": paper_b,
+        "mpc_rule_5x": 5.0 * paper_b, "tracking_rule_10x": 10.0 * paper_b});
+    let mut parts = vec![f >= 5.0 * paper_b, f >= 10.0 * paper_b];
+    if let Some(bw) = bandwidths {
+        let ours = bw.iter().fold(0.0f64, |m, (a, b)| m.max(*a).max(*b));
+        value["our_max_bandwidth"] = json!(ours);
+        parts.push(f >= 5.0 * ours);
+        parts.push(f >= 10.0 * ours);
+    }
+    out.push(Claim::model(
+        "C16",
+        "15 Hz satisfies 2 pi f >= 5 max(B_v, B_omega) (MPC) and >= 10 max (tracking)",
+        value,
+        Verdict::from_counts(parts.iter().filter(|&&p| p).count(), parts.len()),
+        "arithmetic with the paper's Table II bandwidths (and ours when known)".into(),
+    ));
+    out
+}
