@@ -93,6 +93,8 @@ pub trait Plant: Send {
 
 mod lpv;
 mod nonlinear;
+mod physics;
 
 pub use lpv::LpvModelPlant;
 pub use nonlinear::NonlinearPlant;
+pub use physics::{PhysicsPlant, CONTACT_DISTANCE};
