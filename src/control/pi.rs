@@ -231,8 +231,11 @@ impl PiController {
         let achieved = [0.5 * (er_c + el_c), er_c - el_c];
         for k in 0..2 {
             let excess = demand[k] - achieved[k];
-            // Integrate unless the output is limited and the error drives it further out.
-            let winding = excess != 0.0 && excess.signum() == err[k].signum();
+            // Integrate unless the output is limited and the error drives it further out. Only a
+            // real clamp counts: without one, the round trip demand -> (e_r, e_l) -> achieved
+            // leaves a rounding-level excess of random sign, which must not stop integration.
+            let limited = self.saturated && excess.abs() > 1e-9 * (1.0 + demand[k].abs());
+            let winding = limited && excess.signum() == err[k].signum();
             if !winding {
                 self.channels[k].update(err[k]);
             }

@@ -119,8 +119,12 @@ pub struct PhysicsPlant {
     current: [f64; 2],
     theta: f64,
     t: f64,
-    /// Internal steps per call to [`Plant::step`] (default 1: a 1 ms internal step at 1 kHz).
+    /// Rapier steps per call to [`Plant::step`] (default 1: a 1 ms Rapier step at 1 kHz).
     pub substeps: usize,
+    /// Motor and constraint steps per Rapier step (default 5: 0.2 ms at 1 kHz), each an exact
+    /// armature step with the wheel speed held, its torque impulse and a projection, at the
+    /// pose of that Rapier step.
+    pub motor_substeps: usize,
     /// Sum of the constraint impulses over the current step (lateral, rolling right, left), N s.
     impulse_sum: Vector3<f64>,
     /// Wheel torques at the last internal step, N m.
@@ -212,6 +216,7 @@ impl PhysicsPlant {
             theta: pose.theta,
             t: 0.0,
             substeps: 1,
+            motor_substeps: 5,
             impulse_sum: Vector3::zeros(),
             last_torque: [0.0; 2],
             last_contact: None,
@@ -290,7 +295,9 @@ impl PhysicsPlant {
     }
 
     /// Advances by `dt` with the wheel torques (`tau_r`, `tau_l`, N m) applied directly, the
-    /// motors bypassed (their currents are left as they are), in `substeps` internal steps.
+    /// motors bypassed (their currents are left as they are), in `substeps` Rapier steps, each
+    /// preceded by one projection (with constant torques, the projection is linear and the pose
+    /// frozen between Rapier steps, so motor sub-steps would change nothing).
     pub fn step_torques(&mut self, tau_r: f64, tau_l: f64, dt: f64) {
         let n = self.substeps.max(1);
         let h = dt / n as f64;
@@ -298,7 +305,10 @@ impl PhysicsPlant {
         self.impulse_sum = Vector3::zeros();
         self.last_torque = [tau_r, tau_l];
         for _ in 0..n {
-            self.internal_step([tau_r * h, tau_l * h], h);
+            let mut q = self.load_q();
+            self.project(&mut q, [tau_r * h, tau_l * h]);
+            self.store_q(&q);
+            self.rapier_step(h);
         }
         self.t = t0 + dt;
         self.finish_step(dt);
@@ -311,34 +321,49 @@ impl PhysicsPlant {
         [vb.x, vb.y, rb.angvel()]
     }
 
-    /// Steps 2 and 3 of the module docs, given the wheel torque impulses of step 1.
-    fn internal_step(&mut self, wheel_impulse: [f64; 2], h: f64) {
+    /// q = (u_f, u_l, omega, omega_w,r, omega_w,l) from the Rapier body and the wheel states.
+    fn load_q(&self) -> Vector5 {
+        let [uf, ul, w] = self.body_frame_velocity();
+        Vector5::from_column_slice(&[uf, ul, w, self.wheel_spin[0], self.wheel_spin[1]])
+    }
+
+    /// Writes q back to the Rapier body (in the world frame) and the wheel states.
+    fn store_q(&mut self, q: &Vector5) {
         if self.diverged {
             return;
         }
-        let iw = self.robot.wheel_inertia;
-        let [uf, ul, w] = self.body_frame_velocity();
-        let q = Vector5::from_column_slice(&[
-            uf,
-            ul,
-            w,
-            self.wheel_spin[0] + wheel_impulse[0] / iw,
-            self.wheel_spin[1] + wheel_impulse[1] / iw,
-        ]);
-        let lambda = -(self.kkt_inv * (self.jac * q));
-        let q = q + self.minv_jt * lambda;
-        if !(q.iter().all(|x| x.is_finite()) && lambda.iter().all(|x| x.is_finite())) {
-            self.diverged = true;
-            return;
-        }
-        self.impulse_sum += lambda;
         self.wheel_spin = [q[3], q[4]];
         let rb = &mut self.world.bodies[self.body];
         let rot = *rb.rotation();
         rb.set_linvel(rot.transform_vector(glam(q[0], q[1])), true);
         rb.set_angvel(q[2], true);
+    }
 
-        let before = rb.rotation().angle();
+    /// Step 2 of the module docs: adds the wheel torque impulses (N m s) to the wheel spins and
+    /// projects q onto the constraints in the mass metric, accumulating the constraint impulses.
+    fn project(&mut self, q: &mut Vector5, wheel_impulse: [f64; 2]) {
+        if self.diverged {
+            return;
+        }
+        let iw = self.robot.wheel_inertia;
+        q[3] += wheel_impulse[0] / iw;
+        q[4] += wheel_impulse[1] / iw;
+        let lambda = -(self.kkt_inv * (self.jac * *q));
+        *q += self.minv_jt * lambda;
+        if !(q.iter().all(|x| x.is_finite()) && lambda.iter().all(|x| x.is_finite())) {
+            self.diverged = true;
+            return;
+        }
+        self.impulse_sum += lambda;
+    }
+
+    /// Step 3 of the module docs: one Rapier step of `h` seconds (pose integration, wall
+    /// contacts), then the heading bookkeeping and the collision scan.
+    fn rapier_step(&mut self, h: f64) {
+        if self.diverged {
+            return;
+        }
+        let before = self.world.bodies[self.body].rotation().angle();
         self.world.integration_parameters.dt = h;
         self.world.step();
         if !self.world.quarantine().bodies().is_empty() {
@@ -403,14 +428,16 @@ impl Plant for PhysicsPlant {
 
     fn step(&mut self, e_r: f64, e_l: f64, dt: f64) {
         let n = self.substeps.max(1);
+        let nm = self.motor_substeps.max(1);
         let h = dt / n as f64;
+        let hm = h / nm as f64;
         let t0 = self.t;
         self.impulse_sum = Vector3::zeros();
         let mot = self.robot.motor.clone();
         let e = [mot.clamp_voltage(e_r), mot.clamp_voltage(e_l)];
         let tau_e = mot.electrical_time_constant();
-        // Mean of the exponential approach over the step, as a fraction of the initial gap.
-        let x = h / tau_e;
+        // Mean of the exponential approach over a motor step, as a fraction of the initial gap.
+        let x = hm / tau_e;
         let mean_gap = if x > 1e-8 {
             -(-x).exp_m1() / x
         } else {
@@ -420,17 +447,22 @@ impl Plant for PhysicsPlant {
         let kb = mot.back_emf_constant * mot.gear_ratio;
         let beta = mot.damping * mot.gear_ratio * mot.gear_ratio;
         for _ in 0..n {
-            let mut imp = [0.0; 2];
-            for k in 0..2 {
-                let (i, w) = (self.current[k], self.wheel_spin[k]);
-                let i_inf = (e[k] - kb * w) / mot.resistance;
-                let i_mean = i_inf + (i - i_inf) * mean_gap;
-                self.current[k] = mot.advance_current(e[k], i, w, h);
-                let tau = kt * i_mean - beta * w;
-                self.last_torque[k] = tau;
-                imp[k] = tau * h;
+            let mut q = self.load_q();
+            for _ in 0..nm {
+                let mut imp = [0.0; 2];
+                for k in 0..2 {
+                    let (i, w) = (self.current[k], q[3 + k]);
+                    let i_inf = (e[k] - kb * w) / mot.resistance;
+                    let i_mean = i_inf + (i - i_inf) * mean_gap;
+                    self.current[k] = mot.advance_current(e[k], i, w, hm);
+                    let tau = kt * i_mean - beta * w;
+                    self.last_torque[k] = tau;
+                    imp[k] = tau * hm;
+                }
+                self.project(&mut q, imp);
             }
-            self.internal_step(imp, h);
+            self.store_q(&q);
+            self.rapier_step(h);
         }
         // Keep the clock the sum of the step lengths given (no drift from the substeps).
         self.t = t0 + dt;
