@@ -1,0 +1,84 @@
+//! Guarantee: the physics plant is deterministic (the same run twice gives records identical
+//! bit for bit, walls and collision events included), and a divergence ends a run with a
+//! reported `Outcome::Diverged` that names the time, never a panic. The reference numbers are the
+//! first run's own record; the divergences are provoked by an infinite and an absurd (1e6 m/s)
+//! speed command.
+
+use diffdrive::control::{Discretization, PiController, PiGains};
+use diffdrive::model::Pose;
+use diffdrive::plant::{PhysicsPlant, Plant};
+use diffdrive::robot::Robot;
+use diffdrive::sim::{simulate, Command, Outcome, Record, ScriptedCommands, SimConfig};
+
+fn run(v_c: f64, t_final: f64) -> Record {
+    let robot = Robot::table1().with_cg_offset(-0.04);
+    let walls = vec![vec![(3.0, -5.0), (3.0, 5.0)], vec![(-1.0, 2.0), (5.0, 2.0)]];
+    let mut plant = PhysicsPlant::new(robot.clone(), Pose::default()).with_walls(&walls);
+    let mut pi = PiController::new(&robot, PiGains::D2, 1e-3, Discretization::Tustin);
+    let mut outer = ScriptedCommands(move |t: f64| Command {
+        v_c,
+        omega_c: if t < 1.0 { 0.0 } else { 1.2 * (3.0 * t).sin() },
+    });
+    let cfg = SimConfig {
+        t_final,
+        ..Default::default()
+    };
+    simulate(&mut plant, &mut pi, &mut outer, &cfg, |_| {})
+}
+
+fn bits(x: &[f64]) -> Vec<u64> {
+    x.iter().map(|v| v.to_bits()).collect()
+}
+
+#[test]
+fn same_run_twice_is_identical_bit_for_bit() {
+    let (a, b) = (run(1.5, 4.0), run(1.5, 4.0));
+    assert_eq!(a.outcome, Some(Outcome::Completed));
+    assert!(!a.events.is_empty(), "the run should hit a wall");
+    println!("{} samples, {} events: {:?}", a.len(), a.events.len(), a.events);
+    let cols = |r: &Record| {
+        [
+            &r.t, &r.x, &r.y, &r.theta, &r.v, &r.omega, &r.v_c, &r.omega_c, &r.e_r, &r.e_l,
+            &r.i_r, &r.i_l, &r.friction_use,
+        ]
+        .map(|c| bits(c))
+    };
+    assert_eq!(cols(&a), cols(&b));
+    assert_eq!(a.saturated, b.saturated);
+    assert_eq!(a.events, b.events);
+    assert_eq!(a.outcome, b.outcome);
+}
+
+#[test]
+fn non_finite_state_is_reported_not_a_panic() {
+    // Directly: an infinite voltage makes the state non-finite; the plant keeps answering.
+    let mut plant = PhysicsPlant::new(Robot::table1(), Pose::default());
+    plant.step(f64::INFINITY, 0.0, 1e-3);
+    plant.step(1.0, 1.0, 1e-3);
+    let m = plant.measurement();
+    assert!(plant.diverged() && !m.is_finite());
+    assert!(plant.contact_forces().is_none());
+    // In a run: an infinite command diverges at the first step.
+    let rec = run(f64::INFINITY, 2.0);
+    println!("{:?}", rec.outcome);
+    match rec.outcome {
+        Some(Outcome::Diverged { t, reason }) => {
+            assert!((t - 1e-3).abs() < 1e-12, "t = {t}");
+            assert!(reason.contains("non-finite"), "{reason}");
+        }
+        other => panic!("expected a divergence, got {other:?}"),
+    }
+}
+
+#[test]
+fn runaway_is_reported_with_its_time() {
+    let rec = run(1e6, 2.0);
+    println!("{:?}", rec.outcome);
+    match rec.outcome {
+        Some(Outcome::Diverged { t, reason }) => {
+            assert!(t > 0.0 && t < 0.1, "t = {t}");
+            assert!(reason.contains("exceeds"), "{reason}");
+        }
+        other => panic!("expected a divergence, got {other:?}"),
+    }
+}
