@@ -35,11 +35,27 @@ fn same_run_twice_is_identical_bit_for_bit() {
     let (a, b) = (run(1.5, 4.0), run(1.5, 4.0));
     assert_eq!(a.outcome, Some(Outcome::Completed));
     assert!(!a.events.is_empty(), "the run should hit a wall");
-    println!("{} samples, {} events: {:?}", a.len(), a.events.len(), a.events);
+    println!(
+        "{} samples, {} events: {:?}",
+        a.len(),
+        a.events.len(),
+        a.events
+    );
     let cols = |r: &Record| {
         [
-            &r.t, &r.x, &r.y, &r.theta, &r.v, &r.omega, &r.v_c, &r.omega_c, &r.e_r, &r.e_l,
-            &r.i_r, &r.i_l, &r.friction_use,
+            &r.t,
+            &r.x,
+            &r.y,
+            &r.theta,
+            &r.v,
+            &r.omega,
+            &r.v_c,
+            &r.omega_c,
+            &r.e_r,
+            &r.e_l,
+            &r.i_r,
+            &r.i_l,
+            &r.friction_use,
         ]
         .map(|c| bits(c))
     };

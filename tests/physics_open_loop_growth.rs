@@ -34,7 +34,10 @@ fn p2_without_back_emf_grows_at_the_lpv_pole() {
     assert!(pole > 1.0 && pole < 2.0, "unexpected pole {pole}");
     let (x, u) = lpv.equilibrium().expect("equilibrium");
     let (e_r, e_l) = voltages_from_average_difference(u[0], u[1]);
-    println!("equilibrium currents ({:.4}, {:.4}) A, voltages ({e_r:.4}, {e_l:.4}) V", x[2], x[3]);
+    println!(
+        "equilibrium currents ({:.4}, {:.4}) A, voltages ({e_r:.4}, {e_l:.4}) V",
+        x[2], x[3]
+    );
 
     let start = |dw: f64| {
         let mut p = PhysicsPlant::new(robot.clone(), Pose::default());
@@ -56,7 +59,10 @@ fn p2_without_back_emf_grows_at_the_lpv_pole() {
         }
     }
     let drift = (base.measurement().omega - 1.2).abs();
-    println!("unperturbed run: omega drifted by {drift:.3e} rad/s in {} s", WINDOW.1);
+    println!(
+        "unperturbed run: omega drifted by {drift:.3e} rad/s in {} s",
+        WINDOW.1
+    );
     assert!(drift < 0.1, "the unperturbed run left the equilibrium");
     // Least-squares slope of ln|deviation| over the window.
     let fit: Vec<_> = samples

@@ -97,9 +97,9 @@ fn physics_run(robot: &Robot, amp: f64) -> Vec<State> {
 /// For each of (v, omega, x, y, theta): max |a - b| / range(b).
 fn relative_errors(a: &[State], b: &[State]) -> [f64; 5] {
     std::array::from_fn(|i| {
-        let (lo, hi) = b
-            .iter()
-            .fold((f64::MAX, f64::MIN), |(lo, hi), s| (lo.min(s[i]), hi.max(s[i])));
+        let (lo, hi) = b.iter().fold((f64::MAX, f64::MIN), |(lo, hi), s| {
+            (lo.min(s[i]), hi.max(s[i]))
+        });
         let err = a
             .iter()
             .zip(b)
@@ -134,7 +134,10 @@ fn check(d: f64) {
     // The same physics run against eq. (2) without the c.g. terms (d = 0) is far off.
     let no_cg = reference_run(&Robot::table1().with_cg_offset(0.0), amp);
     let err0 = relative_errors(&physics, &no_cg);
-    println!("d = {d:+}: against a d = 0 reference: v {:.3e}, omega {:.3e}", err0[0], err0[1]);
+    println!(
+        "d = {d:+}: against a d = 0 reference: v {:.3e}, omega {:.3e}",
+        err0[0], err0[1]
+    );
     assert!(
         err0[0] > 3.0 * TOL && err0[1] > 3.0 * TOL,
         "the c.g. terms are not visible: {err0:?}"

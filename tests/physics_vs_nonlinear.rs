@@ -16,7 +16,13 @@ use diffdrive::sim::{simulate, Command, Outcome, Record, ScriptedCommands, SimCo
 fn command(t: f64) -> Command {
     if t < 3.0 {
         Command {
-            v_c: if t < 0.2 { 0.0 } else if t < 1.5 { 1.0 } else { 1.5 },
+            v_c: if t < 0.2 {
+                0.0
+            } else if t < 1.5 {
+                1.0
+            } else {
+                1.5
+            },
             omega_c: if t < 0.8 {
                 0.0
             } else if t < 2.2 {
@@ -59,7 +65,11 @@ fn compare(d: f64, gains: PiGains) {
         &robot,
         gains,
     );
-    let nl = run(&mut NonlinearPlant::new(robot.clone(), Pose::default()), &robot, gains);
+    let nl = run(
+        &mut NonlinearPlant::new(robot.clone(), Pose::default()),
+        &robot,
+        gains,
+    );
     assert_eq!(phys.len(), nl.len());
     let signals: [(&str, &[f64], &[f64]); 5] = [
         ("v", &phys.v, &nl.v),

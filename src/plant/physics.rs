@@ -26,18 +26,21 @@
 //! - rolling without slip, right: u_f + (d_w/2) omega - r omega_w,r = 0;
 //! - rolling without slip, left: u_f - (d_w/2) omega - r omega_w,l = 0.
 //!
-//! Each internal step of length h:
+//! Each Rapier step of length h (`substeps` per call to [`Plant::step`], default 1) is made of
+//! `motor_substeps` motor/constraint steps of length h_m = h / `motor_substeps` (default 5) at
+//! the pose of that Rapier step, then the Rapier step itself:
 //!
-//! 1. the motors advance their armature currents exactly with the wheel speed held
+//! 1. the motors advance their armature currents exactly with the wheel speed held over h_m
 //!    ([`crate::robot::Motor::advance_current`]) and put the torque impulse
-//!    (k_t k_g mean(i) - beta k_g^2 omega_w) h on their wheel's spin state only (the mean of
-//!    the exponential current over the step, so the impulse is exact for the held wheel speed);
+//!    (k_t k_g mean(i) - beta k_g^2 omega_w) h_m on their wheel's spin state only (the mean of
+//!    the exponential current over h_m, so the impulse is exact for the held wheel speed);
 //! 2. the velocity q (Rapier's body velocity, rotated into the body frame, and the wheel spins)
 //!    is projected onto the constraint manifold in the mass metric: the KKT system
-//!    M dq = J^T lambda, J (q + dq) = 0, i.e. lambda = -(J M^-1 J^T)^-1 J q, and the new body
-//!    velocity is written back to the Rapier body;
-//! 3. Rapier steps: it integrates the pose from the body velocity (free rigid-body flight of
-//!    the centre of mass and rotation about it), and resolves contacts with the walls.
+//!    M dq = J^T lambda, J (q + dq) = 0, i.e. lambda = -(J M^-1 J^T)^-1 J q; after the last
+//!    motor step the velocity is written back to the Rapier body;
+//! 3. Rapier steps (`PhysicsPipeline::step` through `PhysicsWorld::step`): it integrates the
+//!    pose from the body velocity (free rigid-body flight of the centre of mass, rotation about
+//!    it), and resolves the contacts with the walls.
 //!
 //! This is Gauss's principle of least constraint in discrete form: of all velocities allowed by
 //! the constraints, the one closest in the kinetic-energy metric to the unconstrained update
@@ -55,13 +58,17 @@
 //! enters exactly. Rapier adds nothing else: zero gravity, zero damping, no sleeping, CCD off,
 //! no velocity caps.
 //!
-//! The scheme is first order in h: the projection between the constraint sets of two poses an
-//! angle omega h apart loses a fraction (omega h)^2/2 of the free-flight kinetic energy per
-//! step (about 7e-4 of v per second at omega = 1.2 rad/s, h = 1 ms). The default internal step
-//! is therefore 1 ms at the inner-loop rate of 1 kHz (`substeps` = 1), which meets the
-//! closed-loop comparison with the nonlinear plant (1 % of each signal's range, 1 cm in
-//! position over 10 s, `tests/physics_vs_nonlinear.rs`); the torque-driven comparison with
-//! eq. (2) to 1e-3 (`tests/physics_torque_driven.rs`) uses h = 1e-4 s.
+//! The scheme is first order in the step. Two errors dominate: the back-EMF of the held wheel
+//! speed lags by half a motor step (about 1 % of the currents in a fast transient at h_m = 1 ms,
+//! hence the motor sub-steps, which cost about 50 ns each against about 4.5 us for a Rapier
+//! pipeline step), and the projection between the constraint sets of two poses an angle
+//! omega h apart loses a fraction (omega h)^2/2 of the kinetic energy per Rapier step (about
+//! 7e-4 of v per second at omega = 1.2 rad/s, h = 1 ms, which the inner loop's integrators
+//! remove). The defaults (a 1 ms Rapier step at the inner-loop rate of 1 kHz, five 0.2 ms motor
+//! steps) meet the closed-loop comparison with the nonlinear plant (1 % of each signal's range,
+//! 1 cm in position over 10 s; measured about 0.2 % and 1.5 mm, `tests/physics_vs_nonlinear.rs`);
+//! the torque-driven comparison with eq. (2) (`tests/physics_torque_driven.rs`) uses
+//! h = 1e-4 s and measures about 3e-5 of each signal's range.
 //!
 //! # Contact forces
 //!
@@ -92,11 +99,11 @@ use super::{ContactForces, Measurement, Plant, PlantEvent};
 use crate::model::Pose;
 use crate::robot::Robot;
 use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
+use rapier2d_f64::math::{Real, Vector};
 use rapier2d_f64::prelude::{
     ColliderBuilder, ColliderHandle, MassProperties, PhysicsWorld, RigidBodyBuilder,
     RigidBodyHandle,
 };
-use rapier2d_f64::math::{Real, Vector};
 
 /// A chassis-wall contact counts as touching when its signed distance is below this, m.
 pub const CONTACT_DISTANCE: f64 = 1e-3;
@@ -147,7 +154,7 @@ impl std::fmt::Debug for PhysicsPlant {
 }
 
 fn glam(x: f64, y: f64) -> Vector {
-    Vector::new(x as Real, y as Real)
+    Vector::new(x, y)
 }
 
 impl PhysicsPlant {
@@ -158,6 +165,9 @@ impl PhysicsPlant {
         let ip = &mut world.integration_parameters;
         ip.max_ccd_substeps = 0;
         ip.normalized_max_linear_velocity = Real::MAX;
+        // Fresh contact distances every step (recycled pairs keep stale user-facing `dist`,
+        // which the collision scan reads).
+        ip.contact_recycling = false;
         let m = robot.total_mass();
         let xg = robot.com_offset();
         let i_cm = robot.yaw_inertia - m * xg * xg;
@@ -259,7 +269,7 @@ impl PhysicsPlant {
         let rot = *rb.rotation();
         // The centre of mass moves with v forward and x_g omega sideways.
         rb.set_linvel(rot.transform_vector(glam(v, xg * omega)), true);
-        rb.set_angvel(omega as Real, true);
+        rb.set_angvel(omega, true);
     }
 
     /// The mass properties of the built Rapier body: (mass kg, local centre of mass (x, y) m,
@@ -379,10 +389,14 @@ impl PhysicsPlant {
         }
         self.theta += dtheta;
 
-        let touching = self.world.narrow_phase.contact_pairs_with(self.chassis).any(|p| {
-            p.find_deepest_contact()
-                .is_some_and(|(_, c)| c.dist < CONTACT_DISTANCE)
-        });
+        let touching = self
+            .world
+            .narrow_phase
+            .contact_pairs_with(self.chassis)
+            .any(|p| {
+                p.find_deepest_contact()
+                    .is_some_and(|(_, c)| c.dist < CONTACT_DISTANCE)
+            });
         if touching && !self.touching {
             let p = self.world.bodies[self.body].translation();
             self.events.push(PlantEvent::Collision {

@@ -1,0 +1,113 @@
+//! Guarantee: a polyline wall added with `PhysicsPlant::with_walls` stops the chassis: driving
+//! straight into a wall at 0.8 m/s produces a `PlantEvent::Collision`, the chassis footprint
+//! (l = 0.28 m, centred on the axle) never passes the wall by more than Rapier's allowed contact
+//! penetration (5 mm, its default `normalized_allowed_linear_error` at 1 m length unit; we accept
+//! 1 cm), and the wheel constraints still hold against the wall (no lateral slip, the heading
+//! unchanged). The reference numbers are the wall position (x = 1.5 m) and Table I geometry.
+//! The robots have a 12 V supply: without a clamp the PI integrator winds up against the wall
+//! and pushes with kilonewtons, which no bumper (and no soft contact) withstands.
+
+use diffdrive::control::{Discretization, PiController, PiGains};
+use diffdrive::model::Pose;
+use diffdrive::plant::{PhysicsPlant, PlantEvent};
+use diffdrive::robot::Robot;
+use diffdrive::sim::{simulate, Command, Outcome, ScriptedCommands, SimConfig};
+
+const WALL_X: f64 = 1.5;
+
+fn with_supply(mut robot: Robot) -> Robot {
+    robot.motor.supply_voltage = Some(12.0);
+    robot
+}
+
+#[test]
+fn driving_into_a_wall_stops_at_it_and_reports_a_collision() {
+    let robot = with_supply(Robot::table1().with_cg_offset(0.04));
+    let half_l = 0.5 * robot.chassis_length;
+    let walls = vec![vec![(WALL_X, -3.0), (WALL_X, 3.0)]];
+    let mut plant = PhysicsPlant::new(robot.clone(), Pose::default()).with_walls(&walls);
+    let mut pi = PiController::new(&robot, PiGains::D1, 1e-3, Discretization::Tustin);
+    let mut outer = ScriptedCommands(|_| Command {
+        v_c: 0.8,
+        omega_c: 0.0,
+    });
+    let cfg = SimConfig {
+        t_final: 4.0,
+        ..Default::default()
+    };
+    let rec = simulate(&mut plant, &mut pi, &mut outer, &cfg, |_| {});
+    assert_eq!(rec.outcome, Some(Outcome::Completed));
+    println!("events: {:?}", rec.events);
+    let Some(PlantEvent::Collision { t, x, y }) = rec.events.first().cloned() else {
+        panic!("no collision event");
+    };
+    assert!(t > 0.5 && t < 2.5, "collision at t = {t}");
+    assert!(
+        (x + half_l - WALL_X).abs() < 0.01 && y.abs() < 1e-6,
+        "at ({x}, {y})"
+    );
+    let front = rec.x.iter().fold(f64::MIN, |a, x| a.max(x + half_l));
+    println!("furthest chassis front {front:.5} m (wall at {WALL_X} m)");
+    assert!(
+        front < WALL_X + 0.01,
+        "the chassis passed the wall: {front}"
+    );
+    assert!(
+        front > WALL_X - 0.01,
+        "the chassis never reached the wall: {front}"
+    );
+    let n = rec.len() - 1;
+    println!(
+        "at the end: x {:.5}, v {:.2e}, theta {:.2e}, y {:.2e}, lateral slip {:.2e}, currents ({:.3}, {:.3})",
+        rec.x[n], rec.v[n], rec.theta[n], rec.y[n], plant.lateral_slip(), rec.i_r[n], rec.i_l[n]
+    );
+    // Held at the wall: at rest, pushing, and still on its wheels.
+    assert!(rec.v[n].abs() < 1e-3);
+    assert!(rec.theta.iter().all(|th| th.abs() < 1e-6));
+    assert!(rec.y.iter().all(|y| y.abs() < 1e-6));
+    assert!(plant.lateral_slip().abs() < 1e-9);
+    assert!(
+        rec.i_r[n] > 0.1 && rec.i_l[n] > 0.1,
+        "the motors should be pushing"
+    );
+}
+
+#[test]
+fn turning_along_a_wall_keeps_the_chassis_inside() {
+    // A closed square box; driving in a wide circle that would leave it.
+    let robot = with_supply(Robot::table1().with_cg_offset(-0.04));
+    let half_l = 0.5 * robot.chassis_length;
+    let b = 1.2;
+    let walls = vec![vec![(-b, -b), (b, -b), (b, b), (-b, b), (-b, -b)]];
+    let mut plant = PhysicsPlant::new(robot.clone(), Pose::default()).with_walls(&walls);
+    let mut pi = PiController::new(&robot, PiGains::D2, 1e-3, Discretization::Tustin);
+    let mut outer = ScriptedCommands(|_| Command {
+        v_c: 0.8,
+        omega_c: 0.5,
+    });
+    let cfg = SimConfig {
+        t_final: 8.0,
+        ..Default::default()
+    };
+    let rec = simulate(&mut plant, &mut pi, &mut outer, &cfg, |_| {});
+    assert_eq!(rec.outcome, Some(Outcome::Completed));
+    println!("events: {:?}", rec.events);
+    assert!(!rec.events.is_empty());
+    // The footprint's corners stay inside the box (up to the allowed penetration).
+    let half_w = 0.5 * robot.chassis_width;
+    let mut worst = f64::MIN;
+    for k in 0..rec.len() {
+        let (s, c) = rec.theta[k].sin_cos();
+        for (px, py) in [
+            (half_l, half_w),
+            (half_l, -half_w),
+            (-half_l, half_w),
+            (-half_l, -half_w),
+        ] {
+            let (x, y) = (rec.x[k] + c * px - s * py, rec.y[k] + s * px + c * py);
+            worst = worst.max(x.abs().max(y.abs()) - b);
+        }
+    }
+    println!("deepest corner penetration {worst:.5} m");
+    assert!(worst < 0.01);
+}
