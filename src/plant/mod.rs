@@ -97,4 +97,4 @@ mod physics;
 
 pub use lpv::LpvModelPlant;
 pub use nonlinear::NonlinearPlant;
-pub use physics::{PhysicsPlant, CONTACT_DISTANCE};
+pub use physics::{PhysicsPlant, CONTACT_DISTANCE, WALL_SOLVER_ITERATIONS};

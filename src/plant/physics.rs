@@ -88,6 +88,11 @@
 //! emitted when the chassis starts touching a wall (deepest contact closer than
 //! [`CONTACT_DISTANCE`]) after not touching one.
 //!
+//! Rapier's solver runs [`WALL_SOLVER_ITERATIONS`] iterations (substeps) in a step whose start
+//! finds the chassis with a contact pair (bounding boxes, enlarged by the prediction distance,
+//! overlapping a wall), and one otherwise: with no constraint to solve, Rapier then only
+//! integrates the pose. Contact recycling is off so that contact distances are fresh.
+//!
 //! # Determinism and divergence
 //!
 //! Rapier is used without its parallel feature, in one thread; the same inputs give the same
@@ -107,6 +112,11 @@ use rapier2d_f64::prelude::{
 
 /// A chassis-wall contact counts as touching when its signed distance is below this, m.
 pub const CONTACT_DISTANCE: f64 = 1e-3;
+
+/// Rapier solver iterations (its TGS substeps) while the chassis has a contact pair with a wall
+/// (Rapier's default); away from walls there is nothing to solve and one iteration, which only
+/// integrates the pose, is used (it saves about a third of the step's cost).
+pub const WALL_SOLVER_ITERATIONS: usize = 4;
 
 type Vector5 = SVector<f64, 5>;
 
@@ -139,6 +149,9 @@ pub struct PhysicsPlant {
     last_contact: Option<ContactForces>,
     events: Vec<PlantEvent>,
     touching: bool,
+    /// The chassis had a contact pair (overlapping, prediction-enlarged boxes) after the last
+    /// Rapier step.
+    near_wall: bool,
     diverged: bool,
 }
 
@@ -232,6 +245,7 @@ impl PhysicsPlant {
             last_contact: None,
             events: Vec::new(),
             touching: false,
+            near_wall: false,
             diverged: false,
         };
         // Build the broad/narrow phase once (a zero-length step only applies the changes).
@@ -375,6 +389,11 @@ impl PhysicsPlant {
         }
         let before = self.world.bodies[self.body].rotation().angle();
         self.world.integration_parameters.dt = h;
+        self.world.integration_parameters.num_solver_iterations = if self.near_wall {
+            WALL_SOLVER_ITERATIONS
+        } else {
+            1
+        };
         self.world.step();
         if !self.world.quarantine().bodies().is_empty() {
             self.diverged = true;
@@ -406,6 +425,12 @@ impl PhysicsPlant {
             });
         }
         self.touching = touching;
+        self.near_wall = self
+            .world
+            .narrow_phase
+            .contact_pairs_with(self.chassis)
+            .next()
+            .is_some();
         self.t += h;
     }
 
