@@ -60,7 +60,7 @@
 //!
 //! The scheme is first order in the step. Two errors dominate: the back-EMF of the held wheel
 //! speed lags by half a motor step (about 1 % of the currents in a fast transient at h_m = 1 ms,
-//! hence the motor sub-steps, which cost about 50 ns each against about 4.5 us for a Rapier
+//! hence the motor sub-steps: a 5x5 projection costs little next to the 3-5 us of a Rapier
 //! pipeline step), and the projection between the constraint sets of two poses an angle
 //! omega h apart loses a fraction (omega h)^2/2 of the kinetic energy per Rapier step (about
 //! 7e-4 of v per second at omega = 1.2 rad/s, h = 1 ms, which the inner loop's integrators
@@ -82,8 +82,8 @@
 //!
 //! [`PhysicsPlant::with_walls`] adds static polyline colliders. Rapier's contact solver stops
 //! the chassis; the next projection puts the wheels back on the constraint manifold (a wall
-//! impulse can leave at most one internal step of lateral slip). Collisions are found by scanning
-//! the narrow phase's contact pairs of the chassis collider after each internal step (no event
+//! impulse can leave at most one Rapier step of lateral slip). Collisions are found by scanning
+//! the narrow phase's contact pairs of the chassis collider after each Rapier step (no event
 //! channel, so nothing depends on channel or hash-map order): a [`PlantEvent::Collision`] is
 //! emitted when the chassis starts touching a wall (deepest contact closer than
 //! [`CONTACT_DISTANCE`]) after not touching one.
@@ -95,7 +95,7 @@
 //!
 //! # Determinism and divergence
 //!
-//! Rapier is used without its parallel feature, in one thread; the same inputs give the same
+//! Rapier is used without its `parallel` feature (not in its defaults), in one thread; the same inputs give the same
 //! outputs bit for bit. When the state goes non-finite (or Rapier quarantines the body), the
 //! plant stops stepping and reports NaN in its [`Measurement`], which `sim::simulate` turns into
 //! `Outcome::Diverged`; nothing panics.
