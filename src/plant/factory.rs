@@ -1,6 +1,6 @@
 //! Building a plant of a given kind for a robot.
 
-use super::{LpvModelPlant, NonlinearPlant, Plant};
+use super::{LpvModelPlant, NonlinearPlant, PhysicsPlant, Plant};
 use crate::model::Pose;
 use crate::robot::Robot;
 use crate::scene::schema::{PlantKind, PlantSettings};
@@ -14,7 +14,6 @@ pub fn build_plant(
     settings: &PlantSettings,
     walls: &[Vec<(f64, f64)>],
 ) -> Box<dyn Plant> {
-    let _ = walls;
     match kind {
         PlantKind::Lpv => Box::new(LpvModelPlant::new(
             robot.clone(),
@@ -22,6 +21,6 @@ pub fn build_plant(
             settings.lpv_relinearize_period,
         )),
         PlantKind::Nonlinear => Box::new(NonlinearPlant::new(robot.clone(), pose)),
-        PlantKind::Physics => Box::new(NonlinearPlant::new(robot.clone(), pose)),
+        PlantKind::Physics => Box::new(PhysicsPlant::new(robot.clone(), pose).with_walls(walls)),
     }
 }

@@ -9,10 +9,12 @@ use crate::model::Pose;
 mod factory;
 mod lpv;
 mod nonlinear;
+mod physics;
 
 pub use factory::build_plant;
 pub use lpv::LpvModelPlant;
 pub use nonlinear::NonlinearPlant;
+pub use physics::{PhysicsPlant, CONTACT_DISTANCE, WALL_SOLVER_ITERATIONS};
 
 /// What a plant exposes to the controllers and to the record.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
