@@ -33,7 +33,7 @@ pub struct Borders {
 
 /// The contents of a track file.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(deny_unknown_fields, rename = "Track")]
 pub struct TrackFile {
     /// Name of the track.
     pub name: String,
@@ -252,6 +252,10 @@ fn locate_error(path: &Path, source: &str, e: &TrackError, _dropped_last: bool) 
                     format!("{msg} (at centre-line point {a}: the track is too wide for its curvature here)"),
                 )
             }
+        }
+        TrackError::BorderFolds { index, .. } => {
+            let pos = locate_item(source, "centre", *index).unwrap_or((1, 1));
+            SceneError::at(path, pos, Some("width".into()), msg)
         }
         TrackError::BadWidth { .. } | TrackError::WidthLength { .. } => {
             SceneError::field(path, source, "width", msg)

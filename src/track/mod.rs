@@ -86,6 +86,14 @@ pub enum TrackError {
         /// Second segment.
         b: usize,
     },
+    /// A border segment runs backwards against its centre-line segment (the track is wider
+    /// than twice its radius of curvature there).
+    BorderFolds {
+        /// `left border` or `right border`.
+        curve: &'static str,
+        /// Segment index.
+        index: usize,
+    },
     /// A width is not positive.
     BadWidth {
         /// Point index (0 for a constant width).
@@ -125,6 +133,11 @@ impl std::fmt::Display for TrackError {
             TrackError::SelfIntersecting { curve, a, b } => write!(
                 f,
                 "the {curve} intersects itself: segment {a} crosses segment {b}"
+            ),
+            TrackError::BorderFolds { curve, index } => write!(
+                f,
+                "the {curve} folds back at segment {index}: the track is wider than twice its \
+                 radius of curvature there"
             ),
             TrackError::BadWidth { index, value } => {
                 write!(f, "width at point {index} must be finite and positive, got {value}")
@@ -356,6 +369,12 @@ impl Track {
         let left: Vec<Vector2<f64>> = (0..n).map(|i| pts[i] + normal[i] * wl[i]).collect();
         let right: Vec<Vector2<f64>> = (0..n).map(|i| pts[i] - normal[i] * wr[i]).collect();
         for (curve, border) in [("left border", &left), ("right border", &right)] {
+            for i in 0..n {
+                let j = (i + 1) % n;
+                if (border[j] - border[i]).dot(&(pts[j] - pts[i])) <= 0.0 {
+                    return Err(TrackError::BorderFolds { curve, index: i });
+                }
+            }
             if let Some((a, b)) = first_self_intersection(border) {
                 return Err(TrackError::SelfIntersecting { curve, a, b });
             }
