@@ -139,7 +139,10 @@ fn border_widths(
                 format!("a border needs at least 3 points, got {}", out.len()),
             ));
         }
-        if let Some(i) = out.iter().position(|p| !p.x.is_finite() || !p.y.is_finite()) {
+        if let Some(i) = out
+            .iter()
+            .position(|p| !p.x.is_finite() || !p.y.is_finite())
+        {
             return Err(item_error(
                 path,
                 source,

@@ -25,9 +25,7 @@ mod file;
 mod laps;
 
 pub use file::{load_track, parse_track, TrackFile};
-pub use laps::{
-    analyse_run, Footprint, LapCounter, LapReport, ProgressTracker, ViolationStats,
-};
+pub use laps::{analyse_run, Footprint, LapCounter, LapReport, ProgressTracker, ViolationStats};
 
 use nalgebra::Vector2;
 
@@ -299,10 +297,15 @@ impl Track {
                             got: l.len(),
                         });
                     }
-                    if let Some((i, v)) =
-                        l.iter().enumerate().find(|(_, v)| !v.is_finite() || **v <= 0.0)
+                    if let Some((i, v)) = l
+                        .iter()
+                        .enumerate()
+                        .find(|(_, v)| !v.is_finite() || **v <= 0.0)
                     {
-                        return Err(TrackError::BadWidth { index: i, value: *v });
+                        return Err(TrackError::BadWidth {
+                            index: i,
+                            value: *v,
+                        });
                     }
                 }
                 (left.clone(), right.clone())

@@ -14,7 +14,9 @@
 //!    v_c = v_max +- eps, omega_min <= omega_c <= omega_max with omega = v_max kappa, trust region
 //!    |p - p~| <= L, one slack rho >= 0 on the borders;
 //! 5. sends the first input; on any status but `Solved` it sends the shifted previous plan's
-//!    first input instead and counts a QP failure.
+//!    first input instead and counts a QP failure, and the next tick starts again from a
+//!    rollout (as on the first tick): the hard trust region around a stale plan can be
+//!    infeasible (v_c is pinned to v_max, so along-track errors cannot be corrected).
 //!
 //! The inner closed loop's discretisation (eq. 5) at each predicted (v, omega) is re-used from
 //! the previous tick's step when (v, omega) moved less than `reuse_tolerance` (the hit rate is
@@ -133,8 +135,16 @@ pub struct MpcStats {
     pub max_tick_s: f64,
     /// Sum of tick wall times, s.
     pub total_tick_s: f64,
+    /// Total wall time spent linearising and picking track data, s.
+    pub total_linearize_s: f64,
+    /// Total wall time spent building and solving QPs, s.
+    pub total_solve_s: f64,
     /// Clarabel iterations of the last solve.
     pub last_iterations: u32,
+    /// Total Clarabel iterations.
+    pub total_iterations: u64,
+    /// Times the Clarabel solver was created (1 when in-place data updates work).
+    pub solver_builds: usize,
     /// Slack of the last accepted plan, m.
     pub last_rho: f64,
 }
@@ -162,6 +172,8 @@ pub struct RacingMpc {
     last_status: SolverStatus,
     footprint: Footprint,
     last_outside: f64,
+    failure_log: Vec<(f64, SolverStatus)>,
+    reinit: bool,
 }
 
 impl RacingMpc {
@@ -193,10 +205,7 @@ impl RacingMpc {
         let margin = cfg
             .border_margin
             .unwrap_or(0.5 * footprint.length.hypot(footprint.width));
-        let omega_bounds = (
-            cfg.v_max * track.kappa_min(),
-            cfg.v_max * track.kappa_max(),
-        );
+        let omega_bounds = (cfg.v_max * track.kappa_min(), cfg.v_max * track.kappa_max());
         let weights = QpWeights {
             r: Vector2::new(cfg.r.0, cfg.r.1),
             q_rho: cfg.q_rho,
@@ -238,6 +247,8 @@ impl RacingMpc {
             last_status: SolverStatus::Unsolved,
             footprint,
             last_outside: 0.0,
+            failure_log: Vec::new(),
+            reinit: false,
             cfg,
         }
     }
@@ -252,7 +263,10 @@ impl RacingMpc {
     }
     /// Counters and timings.
     pub fn stats(&self) -> MpcStats {
-        self.stats
+        MpcStats {
+            solver_builds: self.solver.solver_builds,
+            ..self.stats
+        }
     }
     /// QP failures so far.
     pub fn qp_failures(&self) -> usize {
@@ -296,6 +310,10 @@ impl RacingMpc {
     /// The last QP with its solution, for JSON export.
     pub fn export_qp(&self) -> Option<QpExport> {
         self.solver.export()
+    }
+    /// (time, status) of every failed solve.
+    pub fn failures(&self) -> &[(f64, SolverStatus)] {
+        &self.failure_log
     }
     /// The Clarabel status of the last solve.
     pub fn last_status(&self) -> SolverStatus {
@@ -367,7 +385,11 @@ impl RacingMpc {
         for k in 0..h {
             let op = reference[k];
             let (theta, v, w) = (op[2], op[3], op[4]);
-            let source = if shifted { (k + 1 < h).then_some(k + 1) } else { Some(k) };
+            let source = if shifted {
+                (k + 1 < h).then_some(k + 1)
+            } else {
+                Some(k)
+            };
             let inner = self.discretization(k, source, v, w);
             let kin = LpvKinematics::new(theta, v, self.dt);
             self.problem.steps.push(StepModel::assemble(&kin, &inner));
@@ -430,8 +452,9 @@ impl RacingMpc {
             .max(0.0);
         let x0 = self.estimate_state(m);
         let h = self.cfg.horizon;
+        let reinit = std::mem::take(&mut self.reinit);
         let (mut reference, mut ref_u, mut shifted, iterations) = match &self.plan {
-            Some(plan) => {
+            Some(plan) if !reinit => {
                 let mut r = Vec::with_capacity(h + 1);
                 r.push(x0);
                 r.extend_from_slice(&plan.x[1..]);
@@ -440,17 +463,25 @@ impl RacingMpc {
                 u.push(plan.u[h - 1]);
                 (r, u, true, 1)
             }
-            None => {
+            _ => {
                 let (r, u) = self.rollout(&x0);
                 (r, u, false, 1 + self.cfg.warmup_iterations)
             }
         };
         let mut accepted = false;
         for _ in 0..iterations {
+            let t0 = Instant::now();
             self.build_problem(&x0, &reference, shifted);
+            let t1 = Instant::now();
             let out = self.solver.solve(&self.problem);
+            self.stats.total_linearize_s += (t1 - t0).as_secs_f64();
+            self.stats.total_solve_s += t1.elapsed().as_secs_f64();
+            if out.status != SolverStatus::Solved {
+                self.failure_log.push((m.t, out.status));
+            }
             self.stats.solves += 1;
             self.stats.last_iterations = out.iterations;
+            self.stats.total_iterations += u64::from(out.iterations);
             self.last_status = out.status;
             if out.status == SolverStatus::Solved {
                 reference.clear();
@@ -477,6 +508,9 @@ impl RacingMpc {
                 },
             };
             self.plan = Some(fallback);
+            // Next tick: linearise along a fresh rollout instead of the shifted fallback, which
+            // would otherwise keep the trust region where the robot can no longer go.
+            self.reinit = true;
         }
         let u = self.plan.as_ref().map_or(Vector2::zeros(), |p| p.u[0]);
         self.last_command = u;

@@ -175,7 +175,10 @@ impl StepModel {
         omega: f64,
         dt: f64,
     ) -> StepModel {
-        StepModel::assemble(&LpvKinematics::new(theta, v, dt), &disc.discrete(v, omega, dt))
+        StepModel::assemble(
+            &LpvKinematics::new(theta, v, dt),
+            &disc.discrete(v, omega, dt),
+        )
     }
 
     /// One step.

@@ -9,8 +9,8 @@
 //!   11H equality rows; the rate penalty sum (u_k - u_{k-1})' R (u_k - u_{k-1}) is block
 //!   tridiagonal in u.
 //!
-//! Both minimise the same function of the inputs: sum dU' R dU + q_rho rho^2 + q_lin rho
-//! - f'(p_H) (26a with the linearised progress of 25; the constant terms differ by a constant).
+//! Both minimise the same function of the inputs, sum dU' R dU + q_rho rho^2 + q_lin rho minus
+//! f'p_H (26a with the linearised progress of 25; the two forms differ by a constant).
 //! The small linear slack weight `q_lin` makes the penalty exact for small violations (a purely
 //! quadratic penalty always lets rho = lambda / (2 q_rho) through when a border is active).
 //!
@@ -128,7 +128,11 @@ impl Plan {
         if let Some(last) = self.u.last() {
             u.push(*last);
         }
-        Plan { x, u, rho: self.rho }
+        Plan {
+            x,
+            u,
+            rho: self.rho,
+        }
     }
 }
 
