@@ -93,11 +93,24 @@ fn discretisation_matches_the_linear_toolkit() {
             let (ad, bd, ed) = c2d_affine(&a, &b, &e, dt, lin).unwrap();
             let rel = |x: &[f64], y: &[f64]| {
                 let m = y.iter().fold(1.0f64, |m, v| m.max(v.abs()));
-                x.iter().zip(y).map(|(p, q)| (p - q).abs()).fold(0.0, f64::max) / m
+                x.iter()
+                    .zip(y)
+                    .map(|(p, q)| (p - q).abs())
+                    .fold(0.0, f64::max)
+                    / m
             };
-            assert!(rel(ours.a.as_slice(), ad.as_slice()) < 1e-10, "{method:?} A");
-            assert!(rel(ours.b.as_slice(), bd.as_slice()) < 1e-10, "{method:?} B");
-            assert!(rel(ours.e.as_slice(), ed.as_slice()) < 1e-10, "{method:?} E");
+            assert!(
+                rel(ours.a.as_slice(), ad.as_slice()) < 1e-10,
+                "{method:?} A"
+            );
+            assert!(
+                rel(ours.b.as_slice(), bd.as_slice()) < 1e-10,
+                "{method:?} B"
+            );
+            assert!(
+                rel(ours.e.as_slice(), ed.as_slice()) < 1e-10,
+                "{method:?} E"
+            );
         }
     }
 }

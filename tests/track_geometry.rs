@@ -12,9 +12,17 @@ fn tracks_dir() -> PathBuf {
 fn orca_x5_is_1_85_m_wide_and_about_89_m_long() {
     let t = load_track(&tracks_dir().join("orca.ron"), 5.0).unwrap();
     assert_eq!(t.len(), 489);
-    assert!((t.min_width() - 1.85).abs() < 1e-9, "width {}", t.min_width());
+    assert!(
+        (t.min_width() - 1.85).abs() < 1e-9,
+        "width {}",
+        t.min_width()
+    );
     // README: 17.84 m at 1:1, so 89.2 m at x5.
-    assert!((t.length() - 5.0 * 17.84).abs() < 0.05, "length {}", t.length());
+    assert!(
+        (t.length() - 5.0 * 17.84).abs() < 0.05,
+        "length {}",
+        t.length()
+    );
     assert!((t.scale() - 5.0).abs() < 1e-12);
     // The tightest centre-line radius is about 0.19 m at 1:1, 0.95 m at x5.
     let kmax = t.kappa_max().abs().max(t.kappa_min().abs());
@@ -55,12 +63,21 @@ fn projection_of_known_points() {
         Vector2::new(10.0, 10.0),
         Vector2::new(0.0, 10.0),
     ];
-    let t = Track::new("square", &sq, diffdrive::track::TrackWidth::Constant(2.0), 0.0).unwrap();
+    let t = Track::new(
+        "square",
+        &sq,
+        diffdrive::track::TrackWidth::Constant(2.0),
+        0.0,
+    )
+    .unwrap();
     assert!((t.length() - 40.0).abs() < 1e-12);
     let p = t.project(&Vector2::new(3.0, 0.5), None);
     assert_eq!(p.segment, 0);
     assert!((p.s - 3.0).abs() < 1e-12);
-    assert!((p.lateral - 0.5).abs() < 1e-12, "inside is left on a CCW loop");
+    assert!(
+        (p.lateral - 0.5).abs() < 1e-12,
+        "inside is left on a CCW loop"
+    );
     let p = t.project(&Vector2::new(10.4, 7.0), Some(1));
     assert_eq!(p.segment, 1);
     assert!((p.s - 17.0).abs() < 1e-12);
@@ -105,7 +122,11 @@ fn laps_and_violations_on_a_circle() {
     let rep = analyse_run(&t, &fp, &ts, &xs, &ys, &th);
     assert_eq!(rep.lap_times.len(), 2);
     // The sampled circle is slightly shorter than 2 pi r.
-    assert!((rep.lap_times[0] - period).abs() < 0.05, "{:?}", rep.lap_times);
+    assert!(
+        (rep.lap_times[0] - period).abs() < 0.05,
+        "{:?}",
+        rep.lap_times
+    );
     assert!(rep.violations.violating > 0);
     // Outer corner at r + 0.5 + w/2 (plus the half-length's lever) vs the border at r + 0.5.
     assert!(rep.violations.max_depth > 0.12 && rep.violations.max_depth < 0.2);
@@ -121,7 +142,8 @@ fn err_of(src: &str) -> diffdrive::scene::SceneError {
 #[test]
 fn bad_tracks_are_rejected_with_line_and_column() {
     // Fewer than 3 points.
-    let e = err_of("Track(\n name: \"t\",\n width: Some(1.0),\n centre: [(0.0, 0.0), (1.0, 0.0)],\n)");
+    let e =
+        err_of("Track(\n name: \"t\",\n width: Some(1.0),\n centre: [(0.0, 0.0), (1.0, 0.0)],\n)");
     assert_eq!(e.line, 4);
     assert_eq!(e.field.as_deref(), Some("centre"));
     assert!(e.message.contains("at least 3"), "{e}");
@@ -141,7 +163,10 @@ fn bad_tracks_are_rejected_with_line_and_column() {
     let e = err_of(
         "Track(\n name: \"t\",\n width: Some(30.0),\n centre: [(0.0, 0.0), (10.0, 0.0), (10.0, 10.0), (0.0, 10.0)],\n)",
     );
-    assert!(e.message.contains("folds") || e.message.contains("border intersects"), "{e}");
+    assert!(
+        e.message.contains("folds") || e.message.contains("border intersects"),
+        "{e}"
+    );
     assert_eq!(e.field.as_deref(), Some("width"));
     // Open: the last point is far from the first.
     let pts: Vec<String> = (0..20).map(|i| format!("({}.0, 0.0)", i)).collect();
@@ -149,16 +174,23 @@ fn bad_tracks_are_rejected_with_line_and_column() {
         "Track(\n name: \"t\",\n width: Some(1.0),\n centre: [{}],\n)",
         pts.join(", ")
     ));
-    assert!(e.message.contains("open") || e.message.contains("intersects"), "{e}");
+    assert!(
+        e.message.contains("open") || e.message.contains("intersects"),
+        "{e}"
+    );
     // Non-positive width and scale, unknown field.
     let sq = "centre: [(0.0, 0.0), (10.0, 0.0), (10.0, 10.0), (0.0, 10.0)]";
-    let e = err_of(&format!("Track(\n name: \"t\",\n width: Some(-1.0),\n {sq},\n)"));
+    let e = err_of(&format!(
+        "Track(\n name: \"t\",\n width: Some(-1.0),\n {sq},\n)"
+    ));
     assert_eq!((e.line, e.field.as_deref()), (3, Some("width")), "{e}");
     let e = err_of(&format!(
         "Track(\n name: \"t\",\n width: Some(1.0),\n scale: 0.0,\n {sq},\n)"
     ));
     assert_eq!((e.line, e.field.as_deref()), (4, Some("scale")), "{e}");
-    let e = err_of(&format!("Track(\n name: \"t\",\n wdth: Some(1.0),\n {sq},\n)"));
+    let e = err_of(&format!(
+        "Track(\n name: \"t\",\n wdth: Some(1.0),\n {sq},\n)"
+    ));
     assert_eq!(e.line, 3, "{e}");
     let e = parse_track(
         Path::new("bad.ron"),
