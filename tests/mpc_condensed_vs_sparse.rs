@@ -113,9 +113,9 @@ fn condensed_and_sparse_agree_to_1e_6() {
 fn qp_export_is_documented_json() {
     let (probs, mpc) = problems(10);
     let ex = mpc.export_qp().expect("a QP was solved");
-    assert_eq!(ex.form, "sparse");
-    assert_eq!(ex.n, 13 * 10 + 1);
-    assert_eq!(ex.m, 11 * 10 + 10 * 10 + 1);
+    assert_eq!(ex.form, "condensed");
+    assert_eq!(ex.n, 2 * 10 + 1);
+    assert_eq!(ex.m, 10 * 10 + 1);
     assert_eq!(ex.p.colptr.len(), ex.n + 1);
     assert_eq!(ex.a.colptr.len(), ex.n + 1);
     assert_eq!(ex.cones.iter().map(|c| c.dim).sum::<usize>(), ex.m);
@@ -128,11 +128,12 @@ fn qp_export_is_documented_json() {
     assert_eq!(v["format"], "diffdrive-mpc-qp/1");
     assert_eq!(v["x"].as_array().unwrap().len(), ex.n);
     assert_eq!(v["A"]["nzval"].as_array().unwrap().len(), ex.a.nzval.len());
-    assert_eq!(v["cones"][0]["type"], "zero");
+    assert_eq!(v["cones"][0]["type"], "nonnegative");
     std::fs::remove_dir_all(&dir).ok();
-    // The condensed export has no equality rows.
-    let mut c = QpSolver::new(Formulation::Condensed, 10);
+    // The sparse export has the dynamics as a zero cone first.
+    let mut c = QpSolver::new(Formulation::Sparse, 10);
     c.solve(&probs[0]);
-    let ce = c.export().unwrap();
-    assert_eq!((ce.n, ce.m, ce.cones.len()), (21, 101, 1));
+    let se = c.export().unwrap();
+    assert_eq!((se.n, se.m, se.cones.len()), (131, 211, 2));
+    assert_eq!(se.cones[0].kind, "zero");
 }

@@ -106,7 +106,7 @@ impl Default for MpcConfig {
             v_max: 2.0,
             v_eps: 1e-3,
             border_margin: None,
-            formulation: Formulation::Sparse,
+            formulation: Formulation::Condensed,
             inner_method: InnerMethod::Zoh,
             state_estimate: ControllerStateEstimate::Reconstruct,
             laps: 1,

@@ -29,10 +29,13 @@ use serde::Serialize;
 /// Which QP form to build.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum Formulation {
-    /// States and inputs as variables, dynamics as equalities (the default: see the bench).
-    #[default]
+    /// States and inputs as variables, dynamics as equalities.
     Sparse,
-    /// dU as the only variables (eqs. 17-26 as printed).
+    /// dU as the only variables (eqs. 17-26 as printed). The default: in `benches/mpc.rs` it
+    /// was as fast or faster than the sparse form at every H_p from 10 to 25 (16 Clarabel
+    /// iterations of a 2H+1-variable KKT system against 11 of a 13H+1-variable one), and it
+    /// failed less often.
+    #[default]
     Condensed,
 }
 
