@@ -24,3 +24,4 @@ pub mod robot;
 pub mod scene;
 pub mod sim;
 pub mod study;
+pub mod track;
