@@ -24,6 +24,9 @@ pub struct StudyArgs {
     /// Print the result as one JSON object.
     #[arg(long)]
     pub json: bool,
+    /// Horizons of the racing study: `10..25` (every one) or a list `10,15,20,25` (the default).
+    #[arg(long)]
+    pub horizons: Option<String>,
     /// Run the robots without back-EMF (k_b = 0, damping kept): the variant under which the
     /// paper's stability numbers hold.
     #[arg(long)]
@@ -46,8 +49,9 @@ pub fn bundled(sub: &str) -> PathBuf {
 pub fn run(a: StudyArgs) -> Result<(), CliError> {
     match a.which.as_str() {
         "tracking" => tracking(a),
+        "racing" => racing(a),
         other => Err(CliError::Input(format!(
-            "unknown study `{other}` (expected tracking)"
+            "unknown study `{other}` (expected tracking or racing)"
         ))),
     }
 }
@@ -157,6 +161,150 @@ fn tracking(a: StudyArgs) -> Result<(), CliError> {
     let obj = serde_json::json!({"rows": json_rows, "verdicts": json_verdicts});
     write_json_value(&out.join("tracking.json"), &obj)?;
     std::fs::write(out.join("tracking.txt"), &text)
+        .map_err(|e| CliError::Runtime(format!("cannot write: {e}")))?;
+    if a.json {
+        println!("{obj}");
+    } else {
+        print!("{text}");
+        println!("\nwrote {}", out.display());
+    }
+    Ok(())
+}
+
+/// Parses `--horizons`: `a..b` (inclusive) or a comma list; each between 1 and 200.
+pub fn parse_horizons(arg: Option<&str>) -> Result<Vec<usize>, CliError> {
+    let bad = |why: String| CliError::Input(format!("--horizons: {why}"));
+    let list: Vec<usize> = match arg {
+        None => vec![10, 15, 20, 25],
+        Some(s) if s.contains("..") => {
+            let (a, b) = s.split_once("..").unwrap_or((s, s));
+            let a: usize = a
+                .trim()
+                .parse()
+                .map_err(|_| bad(format!("cannot read `{s}`")))?;
+            let b: usize = b
+                .trim()
+                .parse()
+                .map_err(|_| bad(format!("cannot read `{s}`")))?;
+            if a > b {
+                return Err(bad(format!("empty range `{s}`")));
+            }
+            (a..=b).collect()
+        }
+        Some(s) => s
+            .split(',')
+            .map(|x| {
+                x.trim()
+                    .parse::<usize>()
+                    .map_err(|_| bad(format!("cannot read `{x}`")))
+            })
+            .collect::<Result<_, _>>()?,
+    };
+    if let Some(h) = list
+        .iter()
+        .find(|&&h| h == 0 || h > crate::scene::schema::MAX_HORIZON)
+    {
+        return Err(bad(format!(
+            "{h} is not between 1 and {}",
+            crate::scene::schema::MAX_HORIZON
+        )));
+    }
+    Ok(list)
+}
+
+fn racing(a: StudyArgs) -> Result<(), CliError> {
+    use crate::study::racing::{racing_verdicts, run_racing_study};
+    let plants = match a.plant.as_deref() {
+        None => vec![PlantKind::Lpv],
+        s => parse_plants(s, PlantKind::Lpv)?,
+    };
+    let horizons = parse_horizons(a.horizons.as_deref())?;
+    let out = a
+        .out
+        .clone()
+        .unwrap_or_else(|| PathBuf::from("out/study-racing"));
+    std::fs::create_dir_all(&out)
+        .map_err(|e| CliError::Runtime(format!("cannot create {}: {e}", out.display())))?;
+    let pb = super::progress_bar(0.0, "racing study", a.json);
+    pb.set_length((2 * horizons.len() * plants.len()) as u64);
+    let dir = a.scenes.clone().unwrap_or_else(|| bundled("racing"));
+    let results = run_racing_study(&dir, &horizons, &plants, || pb.inc(1))?;
+    pb.finish_and_clear();
+    let mut text = String::new();
+    let mut json_rows = Vec::new();
+    let mut json_verdicts = Vec::new();
+    for (plant, rows) in &results {
+        text.push_str(&format!("\n== plant: {} ==\n", plant.name()));
+        text.push_str("robot  H_p  lap_time_s  violations  max_violation_m  qp_failures  max|delta_e|  mpc_ms_median  outcome\n");
+        let mut sorted = rows.clone();
+        sorted.sort_by_key(|r| (r.robot, r.horizon));
+        for r in &sorted {
+            let m = |k: &str| r.result.metrics.get(k).copied().unwrap_or(f64::NAN);
+            text.push_str(&format!(
+                "{:<6} {:>3} {:>11.2} {:>11} {:>16.3} {:>12} {:>13.2} {:>14.3}  {}\n",
+                r.robot,
+                r.horizon,
+                m("lap_time_s"),
+                m("track_violations"),
+                m("max_violation_m"),
+                m("qp_failures"),
+                m("max_abs_delta_voltage"),
+                m("mpc_step_ms_median"),
+                r.result.outcome
+            ));
+            let mj: serde_json::Map<String, serde_json::Value> = r
+                .result
+                .metrics
+                .iter()
+                .map(|(k, v)| (k.clone(), finite_or_null(*v)))
+                .collect();
+            json_rows.push(serde_json::json!({"plant": plant.name(), "robot": r.robot,
+                "horizon": r.horizon, "outcome": r.result.outcome, "metrics": mj}));
+        }
+        for (claim, v, reasons) in racing_verdicts(rows, &horizons) {
+            text.push_str(&format!("{claim} on {}: {}\n", plant.name(), v.label()));
+            for reason in &reasons {
+                text.push_str(&format!("    {reason}\n"));
+            }
+            json_verdicts.push(serde_json::json!({"claim": claim, "plant": plant.name(),
+                "verdict": v.label(), "reasons": reasons}));
+        }
+        let mut p = Panel::new(
+            format!("Lap time against horizon ({} plant)", plant.name()),
+            "prediction horizon H_p",
+            "lap time (s)",
+        );
+        for robot in ["P1", "P2"] {
+            let mut pts: Vec<(f64, f64)> = sorted
+                .iter()
+                .filter(|r| r.robot == robot)
+                .map(|r| {
+                    (
+                        r.horizon as f64,
+                        r.result
+                            .metrics
+                            .get("lap_time_s")
+                            .copied()
+                            .unwrap_or(f64::NAN),
+                    )
+                })
+                .collect();
+            pts.sort_by(|a, b| a.0.total_cmp(&b.0));
+            let (x, y): (Vec<f64>, Vec<f64>) = pts.into_iter().unzip();
+            p = p.line(robot, x, y);
+        }
+        Figure::single(p).save(&out, &format!("lap-time-vs-horizon-{}", plant.name()))?;
+        for r in rows.iter().filter(|r| r.horizon == 15 || r.horizon == 25) {
+            crate::report::run_report::write_run(
+                &r.result,
+                &out.join(format!("{}-h{}", r.result.scene, r.horizon)),
+            )?;
+        }
+    }
+    let obj =
+        serde_json::json!({"horizons": horizons, "rows": json_rows, "verdicts": json_verdicts});
+    write_json_value(&out.join("racing.json"), &obj)?;
+    std::fs::write(out.join("racing.txt"), &text)
         .map_err(|e| CliError::Runtime(format!("cannot write: {e}")))?;
     if a.json {
         println!("{obj}");

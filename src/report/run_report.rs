@@ -41,7 +41,11 @@ pub fn write_run(r: &RunResult, dir: &Path) -> Result<Vec<PathBuf>, ReportError>
     table.push_column("i_l", rec.i_l.clone());
     table.push_column("friction_use", rec.friction_use.clone());
     for (name, col) in &rec.extra {
-        table.push_column(name.clone(), col.clone());
+        // Wall-clock timings are measurements of this machine, not of the simulation: they stay
+        // out of the CSV so that the same scene writes the same file bit for bit.
+        if !name.ends_with("_ms") {
+            table.push_column(name.clone(), col.clone());
+        }
     }
     let csv = dir.join(format!("{stem}.csv"));
     table.write(&csv)?;
@@ -49,6 +53,12 @@ pub fn write_run(r: &RunResult, dir: &Path) -> Result<Vec<PathBuf>, ReportError>
     let title = format!("{} — {} on the {} plant", r.scene, r.robot, r.plant.name());
     let t = &rec.t;
     let mut path = Panel::new("Path", "x (m)", "y (m)").equal_aspect();
+    for (i, b) in r.borders.iter().enumerate() {
+        let label = if i == 0 { "track border" } else { "" };
+        let (bx, by): (Vec<f64>, Vec<f64>) = b.iter().copied().unzip();
+        path = path
+            .series(super::Series::new(label, bx, by, super::SeriesStyle::Dashed).with_color(7));
+    }
     if let (Some(xr), Some(yr)) = (rec.extra("x_ref"), rec.extra("y_ref")) {
         path = path.dashed("reference", xr.to_vec(), yr.to_vec());
     }

@@ -18,6 +18,8 @@ pub struct Scene {
     pub robots: Vec<(RobotCase, Robot)>,
     /// Where the scene file is.
     pub path: PathBuf,
+    /// The race track of a racing scene, scaled and validated.
+    pub track: Option<crate::track::Track>,
 }
 
 impl Scene {
@@ -37,6 +39,7 @@ impl Scene {
         match &self.spec.task {
             Task::Commands { sequence } => sequence.iter().map(CommandPiece::duration).sum(),
             Task::Tracking { reference, .. } => reference.duration(),
+            Task::Racing { max_time, .. } => *max_time,
         }
     }
 }
@@ -164,6 +167,7 @@ pub fn load_scene(path: &Path) -> Result<Scene, SceneError> {
         ));
     }
     match &spec.task {
+        Task::Racing { .. } => {}
         Task::Commands { sequence } => {
             if sequence.is_empty() {
                 return Err(err("sequence", "the command sequence is empty".into()));
@@ -252,9 +256,82 @@ pub fn load_scene(path: &Path) -> Result<Scene, SceneError> {
             }
         }
     }
+    let mut track = None;
+    if let Task::Racing {
+        track: file,
+        scale,
+        laps,
+        max_time,
+        mpc,
+    } = &spec.task
+    {
+        if !scale.is_finite() || *scale <= 0.0 {
+            return Err(err(
+                "scale",
+                format!("must be finite and positive, got {scale}"),
+            ));
+        }
+        if *laps == 0 || *laps > 1000 {
+            return Err(err(
+                "laps",
+                format!("must be between 1 and 1000, got {laps}"),
+            ));
+        }
+        if !max_time.is_finite() || *max_time <= 0.0 {
+            return Err(err(
+                "max_time",
+                format!("must be finite and positive, got {max_time}"),
+            ));
+        }
+        if mpc.horizon == 0 || mpc.horizon > super::schema::MAX_HORIZON {
+            return Err(err(
+                "horizon",
+                format!(
+                    "must be between 1 and {}, got {}",
+                    super::schema::MAX_HORIZON,
+                    mpc.horizon
+                ),
+            ));
+        }
+        for (f, v) in [
+            ("mpc.rate_hz", mpc.rate_hz),
+            ("q_rho", mpc.q_rho),
+            ("mpc.r", mpc.r),
+            ("trust_region", mpc.trust_region),
+            ("v_max", mpc.v_max),
+        ] {
+            if !v.is_finite() || v <= 0.0 {
+                return Err(err(f, format!("must be finite and positive, got {v}")));
+            }
+        }
+        if mpc.rate_hz > rate {
+            return Err(err(
+                "mpc.rate_hz",
+                format!(
+                    "must not exceed the inner rate {rate} Hz, got {}",
+                    mpc.rate_hz
+                ),
+            ));
+        }
+        let tpath = dir.join(file);
+        let t = crate::track::load_track(&tpath, *scale).map_err(|mut e| {
+            if e.line == 0 {
+                let pos = locate_field(src, "track").unwrap_or((1, 1));
+                e = SceneError::at(path, pos, Some("track".into()), e.to_string());
+            }
+            e
+        })?;
+        for (i, (_, robot)) in robots.iter().enumerate() {
+            if let Err(why) = t.validate_for_robot(robot.chassis_width) {
+                return Err(item_err("robots", i, "file", why));
+            }
+        }
+        track = Some(t);
+    }
     Ok(Scene {
         spec,
         robots,
         path: path.to_path_buf(),
+        track,
     })
 }

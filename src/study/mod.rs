@@ -2,6 +2,7 @@
 
 pub mod claims;
 pub mod maps;
+pub mod racing;
 pub mod run;
 pub mod tracking;
 pub mod validate;

@@ -1,13 +1,26 @@
 //! Running one robot of a scene on one plant: build the plant, the inner loop and the task's
 //! outer loop, simulate, and compute the metrics a report needs.
 
+use crate::control::mpc::{Formulation, MpcConfig, RacingMpc};
 use crate::control::{PiController, TrackingController};
 use crate::model::{LpvPlant, Pose};
 use crate::plant::build_plant;
+use crate::plant::Measurement;
+use crate::scene::schema::FormulationSpec;
 use crate::scene::schema::{sequence_at, PlantKind, Task};
 use crate::scene::Scene;
 use crate::sim::{simulate, Command, OuterLoop, Record, ScriptedCommands, SimConfig};
+use crate::track::{analyse_run, Footprint};
 use std::collections::BTreeMap;
+
+/// A placeholder outer loop (never run: the racing MPC is driven directly).
+struct NoOuter;
+
+impl OuterLoop for NoOuter {
+    fn command(&mut self, _m: &Measurement) -> Command {
+        Command::default()
+    }
+}
 
 /// The result of one run.
 #[derive(Clone, Debug)]
@@ -26,6 +39,8 @@ pub struct RunResult {
     pub outcome: String,
     /// Human-readable notes (divergence time, guideline warnings).
     pub notes: Vec<String>,
+    /// Track borders (for figures), empty without a track.
+    pub borders: Vec<Vec<(f64, f64)>>,
 }
 
 /// Friction use above which a real robot would slip.
@@ -52,8 +67,34 @@ pub fn run_case(
             let (x, y, theta) = reference.start;
             (Pose { x, y, theta }, reference.speed, *rate_hz)
         }
+        Task::Racing { mpc, .. } => {
+            let track = scene.track.as_ref().expect("a racing scene has a track");
+            let (p0, f0, _) = track.at(track.s_start());
+            (
+                Pose {
+                    x: p0.x,
+                    y: p0.y,
+                    theta: f0.y.atan2(f0.x),
+                },
+                0.0,
+                mpc.rate_hz,
+            )
+        }
     };
-    let mut p = build_plant(plant, robot, start, &spec.plant, &[]);
+    let walls: Vec<Vec<(f64, f64)>> = match &scene.track {
+        Some(track) => [track.left_border(), track.right_border()]
+            .iter()
+            .map(|b| {
+                let mut w: Vec<(f64, f64)> = b.iter().map(|p| (p.x, p.y)).collect();
+                if let Some(&first) = w.first() {
+                    w.push(first);
+                }
+                w
+            })
+            .collect(),
+        None => Vec::new(),
+    };
+    let mut p = build_plant(plant, robot, start, &spec.plant, &walls);
     if v0 != 0.0 {
         // Start on the reference at its speed, at the equilibrium of a straight run, with the
         // inner loop's integrators holding the equilibrium voltages (bumpless start).
@@ -63,6 +104,7 @@ pub fn run_case(
         }
     }
     let mut notes = Vec::new();
+    let mut mpc_ctl: Option<RacingMpc> = None;
     let mut outer: Box<dyn OuterLoop> = match &spec.task {
         Task::Commands { sequence } => {
             let seq = sequence.clone();
@@ -75,6 +117,29 @@ pub fn run_case(
             let g = scene.tracking_gains().expect("a tracking task has gains");
             Box::new(TrackingController::new(reference.clone(), g))
         }
+        Task::Racing { laps, mpc, .. } => {
+            let track = scene.track.clone().expect("a racing scene has a track");
+            let cfg = MpcConfig {
+                horizon: mpc.horizon,
+                rate_hz: mpc.rate_hz,
+                q_rho: mpc.q_rho,
+                r: (mpc.r, mpc.r),
+                trust_region: mpc.trust_region,
+                v_max: mpc.v_max,
+                formulation: match mpc.formulation {
+                    FormulationSpec::Condensed => Formulation::Condensed,
+                    FormulationSpec::Sparse => Formulation::Sparse,
+                },
+                laps: *laps,
+                ..MpcConfig::default()
+            };
+            mpc_ctl = Some(RacingMpc::new(track, robot.clone(), gains, cfg));
+            Box::new(NoOuter)
+        }
+    };
+    let outer_ref: &mut dyn OuterLoop = match mpc_ctl.as_mut() {
+        Some(m) => m,
+        None => outer.as_mut(),
     };
     if let Task::Tracking { reference, .. } = &spec.task {
         let g = scene.tracking_gains().expect("a tracking task has gains");
@@ -90,13 +155,54 @@ pub fn run_case(
         plant_substeps: spec.plant.substeps,
         t_final: scene.duration(),
     };
-    let record = simulate(p.as_mut(), &mut inner, outer.as_mut(), &cfg, on_tick);
-    let metrics = match &spec.task {
+    let record = simulate(p.as_mut(), &mut inner, outer_ref, &cfg, on_tick);
+    let mut metrics = match &spec.task {
         Task::Tracking { reference, .. } => {
             tracking_metrics(&record, reference.max_curvature() * reference.speed)
         }
-        Task::Commands { .. } => common_metrics(&record),
+        Task::Commands { .. } | Task::Racing { .. } => common_metrics(&record),
     };
+    if let (Some(m), Some(track)) = (&mpc_ctl, &scene.track) {
+        let fp = Footprint {
+            length: robot.chassis_length,
+            width: robot.chassis_width,
+        };
+        let rep = analyse_run(track, &fp, &record.t, &record.x, &record.y, &record.theta);
+        metrics.insert(
+            "lap_time_s".into(),
+            rep.lap_times.first().copied().unwrap_or(f64::NAN),
+        );
+        metrics.insert("laps_completed".into(), rep.lap_times.len() as f64);
+        metrics.insert("track_violations".into(), rep.violations.violating as f64);
+        metrics.insert("max_violation_m".into(), rep.violations.max_depth);
+        metrics.insert("qp_failures".into(), m.stats().qp_failures as f64);
+        let collisions = record
+            .events
+            .iter()
+            .filter(|e| matches!(e, crate::plant::PlantEvent::Collision { .. }))
+            .count();
+        metrics.insert("wall_collisions".into(), collisions as f64);
+        let ratio = ((spec.inner.rate_hz / cfg.outer_rate_hz).round() as usize).max(1);
+        let mut ticks: Vec<f64> = record
+            .extra("mpc_tick_ms")
+            .unwrap_or(&[])
+            .iter()
+            .step_by(ratio)
+            .copied()
+            .filter(|v| v.is_finite())
+            .collect();
+        ticks.sort_by(f64::total_cmp);
+        let q = |f: f64| -> f64 {
+            if ticks.is_empty() {
+                f64::NAN
+            } else {
+                ticks[((ticks.len() - 1) as f64 * f).round() as usize]
+            }
+        };
+        metrics.insert("mpc_step_ms_median".into(), q(0.5));
+        metrics.insert("mpc_step_ms_p99".into(), q(0.99));
+        metrics.insert("mpc_step_ms_max".into(), q(1.0));
+    }
     let mut outcome = record
         .outcome
         .as_ref()
@@ -125,6 +231,7 @@ pub fn run_case(
         metrics,
         outcome,
         notes,
+        borders: walls,
     }
 }
 
