@@ -4,6 +4,7 @@
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
 
+pub mod inner;
 mod run;
 
 /// What went wrong in a command.
@@ -44,6 +45,8 @@ pub struct Cli {
 pub enum Command {
     /// Run a scene on one or all plants; write CSV and figures.
     Run(run::RunArgs),
+    /// Analyse the inner (v, omega) loop against Table II; write Figure 5.
+    Inner(inner::InnerArgs),
 }
 
 /// Parses the arguments, runs the command, and maps errors to exit statuses (2 for bad input).
@@ -61,6 +64,7 @@ pub fn main() -> ExitCode {
     };
     let result = match cli.command {
         Command::Run(a) => run::run(a),
+        Command::Inner(a) => inner::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -1,0 +1,462 @@
+//! `diffdrive inner ROBOT.ron [--cg-offset D] [--v V] [--omega W] (--design d1|d2 | --gains
+//! g1,z1,g2,z2) [--rolloff P] [--out DIR] [--json]`: the inner-loop analysis of Table II.
+//!
+//! Without `--design` or `--gains` the paper's design for the sign of d is used (D-I for
+//! d >= 0, D-II for d < 0). An unstable closed loop is reported (with its poles) and the command
+//! then exits with status 2: the gains are not a usable inner loop.
+
+use super::CliError;
+use crate::control::{LoopAnalysis, PaperTable2, PiGains};
+use crate::linear::{logspace, sigma, step_response, StateSpace};
+use crate::model::LpvPlant;
+use crate::report::json::finite_or_null;
+use crate::report::{write_json_value, Figure, Panel};
+use crate::robot::Robot;
+use crate::scene::load_robot;
+use serde_json::{json, Value};
+use std::path::{Path, PathBuf};
+
+/// The robot and operating point shared by `inner` and `tune`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct PlantArgs {
+    /// The robot file (RON).
+    pub robot: PathBuf,
+    /// Override the robot's c.g. offset d, m (negative: behind the axle).
+    #[arg(long, allow_negative_numbers = true)]
+    pub cg_offset: Option<f64>,
+    /// Operating speed v_eq, m/s (>= 0).
+    #[arg(long, default_value_t = 2.0, allow_negative_numbers = true)]
+    pub v: f64,
+    /// Operating yaw rate omega_eq, rad/s.
+    #[arg(long, default_value_t = 1.2, allow_negative_numbers = true)]
+    pub omega: f64,
+}
+
+impl PlantArgs {
+    /// Loads the robot, applies `--cg-offset` and checks the operating point.
+    pub fn robot(&self) -> Result<Robot, CliError> {
+        let mut robot = load_robot(&self.robot)?;
+        if let Some(d) = self.cg_offset {
+            robot = robot.with_cg_offset(d);
+            if let Some(bad) = robot.validate().into_iter().next() {
+                return Err(CliError::Input(format!(
+                    "--cg-offset: {}: {}",
+                    bad.field, bad.reason
+                )));
+            }
+        }
+        if !self.v.is_finite() || self.v < 0.0 {
+            return Err(CliError::Input(format!(
+                "--v: the operating speed must be finite and >= 0, got {}",
+                self.v
+            )));
+        }
+        if !self.omega.is_finite() {
+            return Err(CliError::Input(format!(
+                "--omega: the operating yaw rate must be finite, got {}",
+                self.omega
+            )));
+        }
+        Ok(robot)
+    }
+
+    /// The LPV plant of eq. (3) at the operating point.
+    pub fn plant(&self, robot: &Robot) -> LpvPlant {
+        LpvPlant::new(robot, self.v, self.omega)
+    }
+}
+
+/// Arguments of `inner`.
+#[derive(Debug, clap::Args)]
+pub struct InnerArgs {
+    /// Robot and operating point.
+    #[command(flatten)]
+    pub plant: PlantArgs,
+    /// The paper's design: d1 (D-I, for P1) or d2 (D-II, for P2).
+    #[arg(long, conflicts_with = "gains")]
+    pub design: Option<String>,
+    /// Explicit gains g1,z1,g2,z2.
+    #[arg(long, allow_negative_numbers = true)]
+    pub gains: Option<String>,
+    /// Roll-off pole p of p/(s + p), rad/s (default 100, the paper's).
+    #[arg(long, allow_negative_numbers = true)]
+    pub rolloff: Option<f64>,
+    /// Write the Figure 5 singular-value plot, step responses and the analysis as JSON here.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Print one JSON object on stdout.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// Parses `g1,z1,g2,z2`.
+pub fn parse_gains(text: &str) -> Result<PiGains, CliError> {
+    let parts: Vec<&str> = text.split(',').map(str::trim).collect();
+    if parts.len() != 4 {
+        return Err(CliError::Input(format!(
+            "--gains: expected four numbers g1,z1,g2,z2, got `{text}`"
+        )));
+    }
+    let mut v = [0.0; 4];
+    for (k, p) in parts.iter().enumerate() {
+        v[k] = p.parse::<f64>().map_err(|_| {
+            CliError::Input(format!("--gains: `{p}` is not a number (in `{text}`)"))
+        })?;
+    }
+    Ok(PiGains {
+        g1: v[0],
+        z1: v[1],
+        g2: v[2],
+        z2: v[3],
+        rolloff: 100.0,
+    })
+}
+
+/// The paper's design for the sign of d: D-I for d >= 0, D-II for d < 0.
+pub fn paper_design_for(d: f64) -> PiGains {
+    if d < 0.0 {
+        PiGains::D2
+    } else {
+        PiGains::D1
+    }
+}
+
+/// Checks gains (finite, positive, including the roll-off) for the CLI.
+pub fn check_gains(gains: &PiGains, what: &str) -> Result<(), CliError> {
+    match gains.validate().into_iter().next() {
+        None => Ok(()),
+        Some((field, reason)) => Err(CliError::Input(format!("{what}: {field} {reason}"))),
+    }
+}
+
+fn resolve_gains(a: &InnerArgs, d: f64) -> Result<PiGains, CliError> {
+    let mut gains = match (&a.design, &a.gains) {
+        (Some(name), _) => match name.to_ascii_lowercase().as_str() {
+            "d1" | "d-i" => PiGains::D1,
+            "d2" | "d-ii" => PiGains::D2,
+            other => {
+                return Err(CliError::Input(format!(
+                    "--design: unknown design `{other}` (expected d1 or d2)"
+                )))
+            }
+        },
+        (None, Some(text)) => parse_gains(text)?,
+        (None, None) => paper_design_for(d),
+    };
+    if let Some(p) = a.rolloff {
+        gains.rolloff = p;
+    }
+    check_gains(
+        &gains,
+        if a.gains.is_some() {
+            "--gains"
+        } else {
+            "gains"
+        },
+    )?;
+    if a.rolloff.is_some() {
+        check_gains(&gains, "--rolloff")?;
+    }
+    Ok(gains)
+}
+
+/// The paper's Table II column to compare with: D-II for the D-II gains or (custom gains) d < 0.
+pub fn paper_column(gains: &PiGains, d: f64) -> PaperTable2 {
+    let same = |p: &PiGains| (gains.g1, gains.z1, gains.g2, gains.z2) == (p.g1, p.z1, p.g2, p.z2);
+    if same(&PiGains::D2) || (!same(&PiGains::D1) && d < 0.0) {
+        PaperTable2::D2
+    } else {
+        PaperTable2::D1
+    }
+}
+
+fn gains_json(g: &PiGains) -> Value {
+    json!({"g1": g.g1, "z1": g.z1, "g2": g.g2, "z2": g.z2, "rolloff": g.rolloff})
+}
+
+/// The analysis as the JSON object of `inner --json` (non-finite numbers as null).
+pub fn analysis_json(a: &LoopAnalysis) -> Value {
+    let poles: Vec<Value> = a
+        .poles
+        .iter()
+        .map(|p| json!({"re": finite_or_null(p.re), "im": finite_or_null(p.im)}))
+        .collect();
+    let channel = |k: usize| match &a.channels {
+        Some(ch) => {
+            let c = &ch[k];
+            json!({
+                "rise_time": finite_or_null(c.step.rise_time),
+                "settling_time": finite_or_null(c.step.settling_time),
+                "overshoot": finite_or_null(c.step.overshoot),
+                "peak": finite_or_null(c.step.peak),
+                "peak_time": finite_or_null(c.step.peak_time),
+                "bandwidth": c.bandwidth.map_or(Value::Null, finite_or_null),
+            })
+        }
+        None => Value::Null,
+    };
+    let mut peaks = serde_json::Map::new();
+    let mut peaks_db = serde_json::Map::new();
+    let mut peak_freq = serde_json::Map::new();
+    for (name, p) in a.peaks.named() {
+        peaks.insert(name.into(), finite_or_null(p.gain));
+        peaks_db.insert(name.into(), finite_or_null(p.db));
+        peak_freq.insert(name.into(), finite_or_null(p.omega));
+    }
+    json!({
+        "stable": a.stable,
+        "gains": gains_json(&a.gains),
+        "closed_loop_poles": poles,
+        "channels": {"v": channel(0), "omega": channel(1)},
+        "peaks": peaks,
+        "peaks_db": peaks_db,
+        "peak_frequencies": peak_freq,
+    })
+}
+
+fn fmt(x: f64, digits: usize) -> String {
+    if x.is_finite() {
+        format!("{x:.digits$}")
+    } else {
+        format!("{x}")
+    }
+}
+
+fn differs(ours: f64, paper: f64, rel: f64) -> &'static str {
+    if !ours.is_finite() {
+        return "differs";
+    }
+    let scale = paper.abs().max(1e-12);
+    if ((ours - paper) / scale).abs() <= rel {
+        "matches"
+    } else {
+        "differs"
+    }
+}
+
+/// Prints the human comparison with Table II (10 % relative agreement counts as "matches";
+/// 0.5 dB for the two quantities the paper prints in dB).
+pub fn print_comparison(a: &LoopAnalysis, paper: &PaperTable2) {
+    println!(
+        "closed loop: {} ({} poles, slowest Re = {})",
+        if a.stable {
+            "internally stable"
+        } else {
+            "NOT internally stable"
+        },
+        a.poles.len(),
+        fmt(
+            a.poles
+                .iter()
+                .map(|p| p.re)
+                .fold(f64::NEG_INFINITY, f64::max),
+            4
+        )
+    );
+    println!(
+        "{:<22} {:>12} {:>12}  (paper's {} in Table II)",
+        "quantity", "ours", "paper", paper.design
+    );
+    let row = |name: &str, ours: f64, paper_v: f64, verdict: &str| {
+        println!(
+            "{:<22} {:>12} {:>12}  {}",
+            name,
+            fmt(ours, 4),
+            fmt(paper_v, 4),
+            verdict
+        );
+    };
+    let pk = &a.peaks;
+    for (name, ours, pv) in [
+        ("|S_e| peak", pk.s_e.gain, paper.s_e),
+        ("|S_c| peak", pk.s_c.gain, paper.s_c),
+        ("|T_e| peak", pk.t_e.gain, paper.t_e),
+        ("|T_c| peak", pk.t_c.gain, paper.t_c),
+    ] {
+        row(name, ours, pv, differs(ours, pv, 0.1));
+    }
+    for (name, ours, pv) in [
+        ("KS_e peak (dB)", pk.ks_e.db, paper.ks_e_db),
+        ("PS_c peak (dB)", pk.ps_c.db, paper.ps_c_db),
+    ] {
+        let verdict = if ours.is_finite() && (ours - pv).abs() <= 0.5 {
+            "matches"
+        } else {
+            "differs"
+        };
+        row(name, ours, pv, verdict);
+    }
+    if let Some(ch) = &a.channels {
+        let (v, w) = (&ch[0], &ch[1]);
+        let bv = v.bandwidth.unwrap_or(f64::NAN);
+        let bw = w.bandwidth.unwrap_or(f64::NAN);
+        for (name, ours, pv) in [
+            ("v settling (s)", v.step.settling_time, paper.v_ts),
+            ("omega settling (s)", w.step.settling_time, paper.omega_ts),
+            ("v rise (s)", v.step.rise_time, paper.v_tr),
+            ("omega rise (s)", w.step.rise_time, paper.omega_tr),
+            ("B_v (rad/s)", bv, paper.b_v),
+            ("B_omega (rad/s)", bw, paper.b_omega),
+            ("v overshoot (%)", v.step.overshoot, paper.v_overshoot),
+            (
+                "omega overshoot (%)",
+                w.step.overshoot,
+                paper.omega_overshoot,
+            ),
+        ] {
+            row(name, ours, pv, differs(ours, pv, 0.1));
+        }
+    }
+    println!(
+        "note: \"matches\" means within 10 % (0.5 dB for KS_e, PS_c). With Table I's back-EMF \
+         the plant is far more damped than the paper's analysis implies (paper-notes.md), so \
+         differences are expected; the model is not tuned to match."
+    );
+}
+
+/// Singular values in dB of `sys` on `w`: (sigma_max, sigma_min).
+fn sigma_db(sys: &StateSpace, w: &[f64]) -> (Vec<f64>, Vec<f64>) {
+    let sv = sigma(sys, w);
+    let db = |x: f64| 20.0 * x.log10();
+    (
+        sv.iter().map(|s| db(s[0])).collect(),
+        sv.iter()
+            .map(|s| db(*s.last().unwrap_or(&f64::NAN)))
+            .collect(),
+    )
+}
+
+/// Writes Figure 5 (closed-loop singular values of T_e for D-I on P1 and D-II on P2, derived
+/// from `robot` with d = +|d| and -|d|, 0.04 m if d = 0), this loop's sensitivities and step
+/// responses, and `inner.json`. Returns the files written.
+pub fn write_inner_outputs(
+    dir: &Path,
+    robot: &Robot,
+    v_eq: f64,
+    omega_eq: f64,
+    a: &LoopAnalysis,
+) -> Result<Vec<PathBuf>, CliError> {
+    let w = logspace(-2.0, 3.0, 400);
+    let d = if robot.cg_offset == 0.0 {
+        0.04
+    } else {
+        robot.cg_offset.abs()
+    };
+    let mut fig5 = Panel::new(
+        format!("Closed-loop singular values (v_c, omega_c) -> (v, omega), |d| = {d} m"),
+        "frequency (rad/s)",
+        "singular value (dB)",
+    )
+    .log_x();
+    for (name, dd, g) in [
+        ("D-I on P1", d, PiGains::D1),
+        ("D-II on P2", -d, PiGains::D2),
+    ] {
+        let r = robot.clone().with_cg_offset(dd);
+        let an = LoopAnalysis::for_robot(&r, v_eq, omega_eq, &g)
+            .map_err(|e| CliError::Runtime(format!("loop analysis of {name}: {e}")))?;
+        let (mx, mn) = sigma_db(&an.transfers.t_e, &w);
+        fig5 = fig5
+            .line(format!("{name} sigma_max"), w.clone(), mx)
+            .dashed(format!("{name} sigma_min"), w.clone(), mn);
+    }
+    let mut files = Figure::single(fig5.hline(-3.0, "-3 dB")).save(dir, "figure5")?;
+
+    let mut sens = Panel::new(
+        "This loop: sigma_max of the closed-loop transfers",
+        "frequency (rad/s)",
+        "sigma_max (dB)",
+    )
+    .log_x();
+    let t = &a.transfers;
+    for (name, sys) in [
+        ("S_e", &t.s_e),
+        ("T_e", &t.t_e),
+        ("S_c", &t.s_c),
+        ("T_c", &t.t_c),
+        ("KS_e", &t.ks_e),
+        ("PS_c", &t.ps_c),
+    ] {
+        let (mx, _) = sigma_db(sys, &w);
+        sens = sens.line(name, w.clone(), mx);
+    }
+    files.extend(Figure::single(sens).save(dir, "inner-sensitivities")?);
+
+    if a.stable {
+        let resp = step_response(&t.t_e, a.step_horizon.min(3.0), 1e-3)
+            .map_err(|e| CliError::Runtime(format!("step response: {e}")))?;
+        let names = ["v", "omega"];
+        let mut panels = Vec::new();
+        for (j, cmd) in ["v_c", "omega_c"].iter().enumerate() {
+            let mut p = Panel::new(format!("Unit step on {cmd}"), "t (s)", "response");
+            for (i, out) in names.iter().enumerate() {
+                p = p.line(*out, resp.t.clone(), resp.y[i][j].clone());
+            }
+            panels.push(p.hline(1.0, "1"));
+        }
+        files.extend(
+            Figure::grid("Inner closed-loop step responses", panels, 2)
+                .with_size(1200, 500)
+                .save(dir, "inner-steps")?,
+        );
+    }
+    let path = dir.join("inner.json");
+    write_json_value(&path, &analysis_json(a))?;
+    files.push(path);
+    Ok(files)
+}
+
+/// Runs `inner`.
+pub fn run(a: InnerArgs) -> Result<(), CliError> {
+    let robot = a.plant.robot()?;
+    let gains = resolve_gains(&a, robot.cg_offset)?;
+    let plant = a.plant.plant(&robot);
+    let analysis = LoopAnalysis::new(&plant.to_state_space(), &gains)
+        .map_err(|e| CliError::Runtime(format!("loop analysis: {e}")))?;
+    let files = match &a.out {
+        Some(dir) => write_inner_outputs(dir, &robot, a.plant.v, a.plant.omega, &analysis)?,
+        None => Vec::new(),
+    };
+    if a.json {
+        let mut obj = analysis_json(&analysis);
+        obj["robot"] = json!(a.plant.robot.display().to_string());
+        obj["cg_offset"] = json!(robot.cg_offset);
+        obj["operating_point"] = json!({"v": a.plant.v, "omega": a.plant.omega});
+        obj["files"] = json!(files
+            .iter()
+            .map(|f| f.display().to_string())
+            .collect::<Vec<_>>());
+        println!("{obj}");
+    } else {
+        println!(
+            "inner loop of {} (d = {} m) at v = {} m/s, omega = {} rad/s, gains g1 = {}, z1 = {}, \
+             g2 = {}, z2 = {}, roll-off {} rad/s",
+            a.plant.robot.display(),
+            robot.cg_offset,
+            a.plant.v,
+            a.plant.omega,
+            gains.g1,
+            gains.z1,
+            gains.g2,
+            gains.z2,
+            gains.rolloff
+        );
+        print_comparison(&analysis, &paper_column(&gains, robot.cg_offset));
+        for f in &files {
+            println!("wrote {}", f.display());
+        }
+    }
+    if !analysis.stable {
+        return Err(CliError::Input(format!(
+            "the closed loop is not internally stable with these gains (poles with Re >= 0: {})",
+            analysis
+                .poles
+                .iter()
+                .filter(|p| p.re >= 0.0)
+                .map(|p| format!("{:.4}{:+.4}i", p.re, p.im))
+                .collect::<Vec<_>>()
+                .join(", ")
+        )));
+    }
+    Ok(())
+}
