@@ -6,6 +6,7 @@ use std::process::ExitCode;
 
 pub mod inner;
 mod run;
+pub mod tune;
 
 /// What went wrong in a command.
 #[derive(Debug, thiserror::Error)]
@@ -47,6 +48,8 @@ pub enum Command {
     Run(run::RunArgs),
     /// Analyse the inner (v, omega) loop against Table II; write Figure 5.
     Inner(inner::InnerArgs),
+    /// Tune the PI inner loop by fixed-structure H-infinity synthesis (eq. 4).
+    Tune(tune::TuneArgs),
 }
 
 /// Parses the arguments, runs the command, and maps errors to exit statuses (2 for bad input).
@@ -65,6 +68,7 @@ pub fn main() -> ExitCode {
     let result = match cli.command {
         Command::Run(a) => run::run(a),
         Command::Inner(a) => inner::run(a),
+        Command::Tune(a) => tune::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -1,13 +1,17 @@
 //! Controllers. They see only measurements and commands, never which plant they drive.
 
 pub mod closed_loop;
+pub mod hinf_tuning;
 pub mod loop_analysis;
 pub mod pi;
 pub mod tracking;
+pub mod weights;
 
 pub use closed_loop::{DiscreteInnerLoop, InnerClosedLoop};
+pub use hinf_tuning::{tune, StartResult, TuneError, TuneOptions, TuneResult, TuningProblem};
 pub use loop_analysis::{
     closed_loop_system, ChannelMetrics, LoopAnalysis, LoopTransfers, PaperTable2, Peak, Peaks,
 };
 pub use pi::{Discretization, PiController, PiGains};
 pub use tracking::{TrackingController, TrackingDesign, TrackingGains};
+pub use weights::{load_weights, Weight, Weights};

@@ -1,0 +1,145 @@
+//! `diffdrive tune ROBOT.ron [--cg-offset D] [--v V] [--omega W] [--weights FILE.ron]
+//! [--starts N] [--seed S] [--tune-rolloff] [--json]`: fixed-structure H-infinity tuning of the
+//! PI inner loop (problem (4), see [`crate::control::hinf_tuning`]), then the `inner` analysis
+//! of the tuned loop.
+
+use super::inner::{analysis_json, check_gains, paper_design_for, print_comparison, PlantArgs};
+use super::CliError;
+use crate::control::{
+    load_weights, tune, LoopAnalysis, PaperTable2, TuneOptions, TuningProblem, Weights,
+};
+use crate::report::json::finite_or_null;
+use serde_json::json;
+use std::path::PathBuf;
+
+/// Arguments of `tune`.
+#[derive(Debug, clap::Args)]
+pub struct TuneArgs {
+    /// Robot and operating point.
+    #[command(flatten)]
+    pub plant: PlantArgs,
+    /// Weights file (RON, see `scenes/weights/default.ron`); default: the built-in weights.
+    #[arg(long)]
+    pub weights: Option<PathBuf>,
+    /// Number of seeded random starts after the paper's gains.
+    #[arg(long, default_value_t = TuneOptions::default().random_starts)]
+    pub starts: usize,
+    /// Seed of the random starts.
+    #[arg(long, default_value_t = TuneOptions::default().seed)]
+    pub seed: u64,
+    /// Also tune the roll-off pole (otherwise fixed at 100 rad/s).
+    #[arg(long)]
+    pub tune_rolloff: bool,
+    /// Print one JSON object on stdout.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// Runs `tune`.
+pub fn run(a: TuneArgs) -> Result<(), CliError> {
+    let robot = a.plant.robot()?;
+    let weights = match &a.weights {
+        Some(path) => load_weights(path)?,
+        None => Weights::default(),
+    };
+    let first = paper_design_for(robot.cg_offset);
+    check_gains(&first, "first start")?;
+    let plant = a.plant.plant(&robot).to_state_space();
+    let problem = TuningProblem::new(&plant, &weights)
+        .map_err(|e| CliError::Input(format!("weights: {e}")))?;
+    let options = TuneOptions {
+        random_starts: a.starts,
+        seed: a.seed,
+        tune_rolloff: a.tune_rolloff,
+        ..TuneOptions::default()
+    };
+    let started = std::time::Instant::now();
+    let result = tune(&problem, &first, &options).map_err(|e| CliError::Runtime(e.to_string()))?;
+    let elapsed = started.elapsed().as_secs_f64();
+    let analysis = LoopAnalysis::new(&plant, &result.gains)
+        .map_err(|e| CliError::Runtime(format!("loop analysis of the tuned gains: {e}")))?;
+    let targets = weights.targets();
+    let g = &result.gains;
+    if a.json {
+        let mut obj = analysis_json(&analysis);
+        obj["gamma"] = finite_or_null(result.gamma);
+        obj["gains"] = json!([g.g1, g.z1, g.g2, g.z2]);
+        obj["rolloff"] = json!(g.rolloff);
+        obj["targets"] = json!({
+            "v": targets[0].map_or(serde_json::Value::Null, finite_or_null),
+            "omega": targets[1].map_or(serde_json::Value::Null, finite_or_null),
+        });
+        obj["starts"] = json!(result
+            .starts
+            .iter()
+            .map(|s| json!({
+                "random": s.random,
+                "initial": [s.initial.g1, s.initial.z1, s.initial.g2, s.initial.z2],
+                "initial_rolloff": s.initial.rolloff,
+                "initial_gamma": finite_or_null(s.initial_gamma),
+                "gains": [s.gains.g1, s.gains.z1, s.gains.g2, s.gains.z2],
+                "rolloff": s.gains.rolloff,
+                "gamma": finite_or_null(s.gamma),
+                "evaluations": s.evaluations,
+            }))
+            .collect::<Vec<_>>());
+        obj["seed"] = json!(a.seed);
+        obj["seconds"] = json!(elapsed);
+        obj["robot"] = json!(a.plant.robot.display().to_string());
+        obj["cg_offset"] = json!(robot.cg_offset);
+        obj["operating_point"] = json!({"v": a.plant.v, "omega": a.plant.omega});
+        println!("{obj}");
+    } else {
+        println!(
+            "tuning the PI inner loop of {} (d = {} m) at v = {} m/s, omega = {} rad/s",
+            a.plant.robot.display(),
+            robot.cg_offset,
+            a.plant.v,
+            a.plant.omega
+        );
+        for (k, s) in result.starts.iter().enumerate() {
+            println!(
+                "  start {k} ({}): gamma {:.5} -> {:.5} in {} evaluations, gains {:.4}, {:.4}, \
+                 {:.4}, {:.4}, roll-off {:.2}",
+                if s.random { "random" } else { "paper" },
+                s.initial_gamma,
+                s.gamma,
+                s.evaluations,
+                s.gains.g1,
+                s.gains.z1,
+                s.gains.g2,
+                s.gains.z2,
+                s.gains.rolloff
+            );
+        }
+        println!(
+            "tuned: gamma = {:.5}, g1 = {:.4}, z1 = {:.4}, g2 = {:.4}, z2 = {:.4}, roll-off {:.2} \
+             rad/s ({:.2} s)",
+            result.gamma, g.g1, g.z1, g.g2, g.z2, g.rolloff, elapsed
+        );
+        if let Some(ch) = &analysis.channels {
+            for (k, name) in ["B_v", "B_omega"].iter().enumerate() {
+                let b = ch[k].bandwidth.unwrap_or(f64::NAN);
+                match targets[k] {
+                    Some(t) => println!(
+                        "  {name} = {b:.3} rad/s, target {t} rad/s ({:+.1} %)",
+                        100.0 * (b / t - 1.0)
+                    ),
+                    None => println!("  {name} = {b:.3} rad/s"),
+                }
+            }
+        }
+        let paper = if robot.cg_offset < 0.0 {
+            PaperTable2::D2
+        } else {
+            PaperTable2::D1
+        };
+        print_comparison(&analysis, &paper);
+    }
+    if !analysis.stable {
+        return Err(CliError::Runtime(
+            "internal error: the tuned loop is not stable".into(),
+        ));
+    }
+    Ok(())
+}
