@@ -356,7 +356,13 @@ pub fn tune(
             draws += 1;
             (x_first.clone(), objective(&x_first))
         };
-        let initial = from_params(&x0, rolloff);
+        // The first start is reported (and scored) at exactly the given gains, not at
+        // exp(ln(gains)), which may differ in the last bit.
+        let (initial, f0) = if random {
+            (from_params(&x0, rolloff), f0)
+        } else {
+            (*first, problem.gamma(first).min(f0))
+        };
         if !f0.is_finite() {
             starts.push(StartResult {
                 initial,
@@ -386,9 +392,15 @@ pub fn tune(
             _ => Some(s),
         })
         .ok_or(TuneError::NoStabilisingStart)?;
+    // Guarantee: never worse than the first start's own gains.
+    let (gains, gamma) = if starts[0].initial_gamma <= best.gamma {
+        (starts[0].initial, starts[0].initial_gamma)
+    } else {
+        (best.gains, best.gamma)
+    };
     Ok(TuneResult {
-        gains: best.gains,
-        gamma: best.gamma,
+        gains,
+        gamma,
         starts,
     })
 }
