@@ -76,7 +76,7 @@ pub struct InnerArgs {
     #[arg(long, conflicts_with = "gains")]
     pub design: Option<String>,
     /// Explicit gains g1,z1,g2,z2.
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true)]
     pub gains: Option<String>,
     /// Roll-off pole p of p/(s + p), rad/s (default 100, the paper's).
     #[arg(long, allow_negative_numbers = true)]
