@@ -5,9 +5,11 @@ use clap::{Parser, Subcommand};
 use std::process::ExitCode;
 
 mod analyze;
+pub mod inner;
 mod reproduce;
 mod run;
 mod study;
+pub mod tune;
 mod validate;
 
 /// What went wrong in a command.
@@ -56,6 +58,10 @@ pub enum Command {
     Study(study::StudyArgs),
     /// Drive all three plants with the same inner loop and commands; compare them.
     Validate(validate::ValidateArgs),
+    /// Analyse the inner (v, omega) loop against Table II; write Figure 5.
+    Inner(inner::InnerArgs),
+    /// Tune the PI inner loop by fixed-structure H-infinity synthesis (eq. 4).
+    Tune(tune::TuneArgs),
 }
 
 /// Parses the arguments, runs the command, and maps errors to exit statuses (2 for bad input).
@@ -77,6 +83,8 @@ pub fn main() -> ExitCode {
         Command::Run(a) => run::run(a),
         Command::Study(a) => study::run(a),
         Command::Validate(a) => validate::run(a),
+        Command::Inner(a) => inner::run(a),
+        Command::Tune(a) => tune::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
