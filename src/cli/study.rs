@@ -228,7 +228,7 @@ fn racing(a: StudyArgs) -> Result<(), CliError> {
     let pb = super::progress_bar(0.0, "racing study", a.json);
     pb.set_length((2 * horizons.len() * plants.len()) as u64);
     let dir = a.scenes.clone().unwrap_or_else(|| bundled("racing"));
-    let results = run_racing_study(&dir, &horizons, &plants, || pb.inc(1))?;
+    let results = run_racing_study(&dir, &horizons, &plants, a.no_back_emf, || pb.inc(1))?;
     pb.finish_and_clear();
     let mut text = String::new();
     let mut json_rows = Vec::new();

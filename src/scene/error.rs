@@ -113,6 +113,9 @@ pub fn field_before(src: &str, line: usize, col: usize) -> Option<String> {
 }
 
 fn find_key(code: &str, name: &str) -> Option<usize> {
+    if name.is_empty() {
+        return None;
+    }
     let bytes = code.as_bytes();
     let mut start = 0;
     while let Some(i) = code[start..].find(name) {

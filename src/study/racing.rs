@@ -22,16 +22,23 @@ pub struct RacingRow {
     pub result: RunResult,
 }
 
-/// Runs both race scenes found in `dir` at every horizon on every plant.
+/// Runs both race scenes found in `dir` at every horizon on every plant (with k_b = 0 when
+/// `no_back_emf`).
 pub fn run_racing_study(
     dir: &Path,
     horizons: &[usize],
     plants: &[PlantKind],
+    no_back_emf: bool,
     on_done: impl Fn() + Sync,
 ) -> Result<Vec<(PlantKind, Vec<RacingRow>)>, SceneError> {
     let mut jobs = Vec::new();
     for &(robot, file) in &RACE_SCENES {
-        let scene = load_scene(&dir.join(file))?;
+        let mut scene = load_scene(&dir.join(file))?;
+        if no_back_emf {
+            for (_, r) in &mut scene.robots {
+                r.motor.back_emf_constant = 0.0;
+            }
+        }
         for &h in horizons {
             let mut s = scene.clone();
             if let Task::Racing { mpc, .. } = &mut s.spec.task {
