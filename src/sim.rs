@@ -53,6 +53,9 @@ pub struct SimConfig {
     pub plant_substeps: usize,
     /// Longest run, s.
     pub t_final: f64,
+    /// End the run (as [`Outcome::Aborted`]) when the chassis hits a wall: on a race track a
+    /// real robot's lap ends there.
+    pub stop_on_collision: bool,
 }
 
 impl Default for SimConfig {
@@ -62,6 +65,7 @@ impl Default for SimConfig {
             inner_rate_hz: 1000.0,
             plant_substeps: 1,
             t_final: 10.0,
+            stop_on_collision: false,
         }
     }
 }
@@ -260,7 +264,18 @@ pub fn simulate(
         for _ in 0..substeps {
             plant.step(e_r, e_l, dt_plant);
         }
-        rec.events.extend(plant.drain_events());
+        let events = plant.drain_events();
+        let hit = events.iter().find_map(|e| match e {
+            PlantEvent::Collision { t, x, y } => Some((*t, *x, *y)),
+        });
+        rec.events.extend(events);
+        if let (true, Some((t, x, y))) = (cfg.stop_on_collision, hit) {
+            outcome = Outcome::Aborted {
+                t,
+                reason: format!("the chassis hit a track wall at ({x:.2}, {y:.2}) m"),
+            };
+            break;
+        }
     }
     rec.outcome = Some(outcome);
     rec

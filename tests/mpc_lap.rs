@@ -45,6 +45,7 @@ fn run_lap(robot_file: &str, gains: PiGains, horizon: usize) -> LapResult {
         inner_rate_hz: 1000.0,
         plant_substeps: 1,
         t_final: 120.0,
+        stop_on_collision: false,
     };
     let start = Instant::now();
     let rec = simulate(&mut plant, &mut inner, &mut mpc, &sim, |_| {});

@@ -58,9 +58,17 @@ fn table2_claim(robot: &Robot) -> Claim {
         };
         let pairs = [
             ("B_v", ch[0].bandwidth.unwrap_or(f64::NAN), paper.b_v),
-            ("B_omega", ch[1].bandwidth.unwrap_or(f64::NAN), paper.b_omega),
+            (
+                "B_omega",
+                ch[1].bandwidth.unwrap_or(f64::NAN),
+                paper.b_omega,
+            ),
             ("v_overshoot", ch[0].step.overshoot, paper.v_overshoot),
-            ("omega_overshoot", ch[1].step.overshoot, paper.omega_overshoot),
+            (
+                "omega_overshoot",
+                ch[1].step.overshoot,
+                paper.omega_overshoot,
+            ),
             ("v_settling", ch[0].step.settling_time, paper.v_ts),
             ("omega_settling", ch[1].step.settling_time, paper.omega_ts),
             ("v_rise", ch[0].step.rise_time, paper.v_tr),
@@ -72,7 +80,10 @@ fn table2_claim(robot: &Robot) -> Claim {
         for (k, ours, theirs) in pairs {
             total += 1;
             ok += ((ours - theirs).abs() <= 0.1 * theirs.abs()) as usize;
-            m.insert(k.into(), serde_json::json!({"ours": crate::report::finite_or_null(ours), "paper": theirs}));
+            m.insert(
+                k.into(),
+                serde_json::json!({"ours": crate::report::finite_or_null(ours), "paper": theirs}),
+            );
         }
         value.insert(name.into(), serde_json::Value::Object(m));
     }
@@ -169,9 +180,10 @@ pub fn run(a: ReproduceArgs) -> Result<(), CliError> {
         for id in ["C14", "C15"] {
             let mut per_plant = Vec::new();
             for (p, rows) in &racing {
-                if let Some((_, v, reasons)) = crate::study::racing::racing_verdicts(rows, &horizons)
-                    .into_iter()
-                    .find(|c| c.0 == id)
+                if let Some((_, v, reasons)) =
+                    crate::study::racing::racing_verdicts(rows, &horizons)
+                        .into_iter()
+                        .find(|c| c.0 == id)
                 {
                     per_plant.push((
                         p.name(),

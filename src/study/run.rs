@@ -154,6 +154,7 @@ pub fn run_case(
         inner_rate_hz: spec.inner.rate_hz,
         plant_substeps: spec.plant.substeps,
         t_final: scene.duration(),
+        stop_on_collision: matches!(spec.task, Task::Racing { .. }),
     };
     let record = simulate(p.as_mut(), &mut inner, outer_ref, &cfg, on_tick);
     let mut metrics = match &spec.task {

@@ -164,6 +164,7 @@ pub fn departure_study(scene: &Scene, other: PlantKind, amplitudes: &[f64]) -> V
                     inner_rate_hz: scene.spec.inner.rate_hz,
                     plant_substeps: scene.spec.plant.substeps,
                     t_final: 3.0,
+                    stop_on_collision: false,
                 };
                 simulate(plant, &mut inner, &mut outer, &cfg, |_| {})
             };
