@@ -4,7 +4,7 @@ use super::{progress_bar, CliError};
 use crate::report::json::finite_or_null;
 use crate::report::run_report::write_run;
 use crate::scene::{load_scene, PlantKind};
-use crate::study::run_case;
+use crate::study::run::run_case_dumping;
 use rayon::prelude::*;
 use std::path::PathBuf;
 
@@ -22,6 +22,13 @@ pub struct RunArgs {
     /// Print one JSON object per plant and robot on stdout (no progress bars).
     #[arg(long)]
     pub json: bool,
+    /// Overrides the racing MPC's horizon H_p.
+    #[arg(long)]
+    pub horizon: Option<usize>,
+    /// Writes every MPC step's QP (P, q, A, b, cones, solution) as JSON into this folder
+    /// (one subfolder per robot and plant).
+    #[arg(long)]
+    pub dump_qp: Option<PathBuf>,
 }
 
 /// Parses a `--plant` value.
@@ -40,7 +47,25 @@ pub fn parse_plants(arg: Option<&str>, default: PlantKind) -> Result<Vec<PlantKi
 
 /// Runs the command.
 pub fn run(a: RunArgs) -> Result<(), CliError> {
-    let scene = load_scene(&a.scene)?;
+    let mut scene = load_scene(&a.scene)?;
+    if let Some(h) = a.horizon {
+        match &mut scene.spec.task {
+            crate::scene::Task::Racing { mpc, .. } => {
+                if h == 0 || h > crate::scene::schema::MAX_HORIZON {
+                    return Err(CliError::Input(format!(
+                        "--horizon: must be between 1 and {}, got {h}",
+                        crate::scene::schema::MAX_HORIZON
+                    )));
+                }
+                mpc.horizon = h;
+            }
+            _ => {
+                return Err(CliError::Input(
+                    "--horizon applies to racing scenes only".into(),
+                ))
+            }
+        }
+    }
     let plants = parse_plants(a.plant.as_deref(), scene.spec.plant.default)?;
     let out = a
         .out
@@ -56,7 +81,16 @@ pub fn run(a: RunArgs) -> Result<(), CliError> {
         .map(|&(i, p)| {
             let label = format!("{} {}", scene.robots[i].0.name, p.name());
             let pb = multi.add(progress_bar(duration, &label, a.json));
-            let r = run_case(&scene, i, p, |t| pb.set_position((t * 1000.0) as u64));
+            let dump = a
+                .dump_qp
+                .as_ref()
+                .map(|d| d.join(format!("{}-{}", scene.robots[i].0.name, p.name())));
+            if let Some(d) = &dump {
+                let _ = std::fs::create_dir_all(d);
+            }
+            let r = run_case_dumping(&scene, i, p, dump.as_deref(), |t| {
+                pb.set_position((t * 1000.0) as u64)
+            });
             pb.finish();
             r
         })

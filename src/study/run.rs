@@ -54,6 +54,49 @@ pub fn run_case(
     plant: PlantKind,
     on_tick: impl FnMut(f64),
 ) -> RunResult {
+    run_case_dumping(scene, case, plant, None, on_tick)
+}
+
+/// An MPC that writes each step's QP as JSON (`qp-00000.json`, ...; the format is documented on
+/// [`crate::control::mpc::qp::QpExport`]) into a folder.
+struct DumpingMpc<'a> {
+    mpc: &'a mut RacingMpc,
+    dir: Option<std::path::PathBuf>,
+    step: usize,
+    errors: usize,
+}
+
+impl OuterLoop for DumpingMpc<'_> {
+    fn command(&mut self, m: &Measurement) -> Command {
+        let c = self.mpc.command(m);
+        if let (Some(dir), Some(qp)) = (&self.dir, self.mpc.export_qp()) {
+            let path = dir.join(format!("qp-{:05}.json", self.step));
+            if qp.write_json(&path).is_err() {
+                self.errors += 1;
+            }
+        }
+        self.step += 1;
+        c
+    }
+    fn telemetry(&self) -> Vec<(&'static str, f64)> {
+        self.mpc.telemetry()
+    }
+    fn finished(&self, m: &Measurement) -> bool {
+        self.mpc.finished(m)
+    }
+    fn abort(&self) -> Option<String> {
+        self.mpc.abort()
+    }
+}
+
+/// [`run_case`], writing each MPC step's QP into `dump_qp` when given (racing scenes only).
+pub fn run_case_dumping(
+    scene: &Scene,
+    case: usize,
+    plant: PlantKind,
+    dump_qp: Option<&std::path::Path>,
+    on_tick: impl FnMut(f64),
+) -> RunResult {
     let (rc, robot) = &scene.robots[case];
     let spec = &scene.spec;
     let gains = rc.gains.gains();
@@ -137,8 +180,14 @@ pub fn run_case(
             Box::new(NoOuter)
         }
     };
-    let outer_ref: &mut dyn OuterLoop = match mpc_ctl.as_mut() {
-        Some(m) => m,
+    let mut dumping = mpc_ctl.as_mut().map(|m| DumpingMpc {
+        mpc: m,
+        dir: dump_qp.map(|d| d.to_path_buf()),
+        step: 0,
+        errors: 0,
+    });
+    let outer_ref: &mut dyn OuterLoop = match dumping.as_mut() {
+        Some(d) => d,
         None => outer.as_mut(),
     };
     if let Task::Tracking { reference, .. } = &spec.task {
@@ -157,6 +206,12 @@ pub fn run_case(
         stop_on_collision: matches!(spec.task, Task::Racing { .. }),
     };
     let record = simulate(p.as_mut(), &mut inner, outer_ref, &cfg, on_tick);
+    if let Some(d) = &dumping {
+        if d.errors > 0 {
+            notes.push(format!("{} QP files could not be written", d.errors));
+        }
+    }
+    drop(dumping);
     let mut metrics = match &spec.task {
         Task::Tracking { reference, .. } => {
             tracking_metrics(&record, reference.max_curvature() * reference.speed)
