@@ -265,9 +265,13 @@ pub fn simulate(
             plant.step(e_r, e_l, dt_plant);
         }
         let events = plant.drain_events();
-        let hit = events.iter().find_map(|e| match e {
-            PlantEvent::Collision { t, x, y } => Some((*t, *x, *y)),
-        });
+        // Every plant event is a collision so far: the first one is the hit.
+        let hit = events
+            .iter()
+            .map(|e| match e {
+                PlantEvent::Collision { t, x, y } => (*t, *x, *y),
+            })
+            .next();
         rec.events.extend(events);
         if let (true, Some((t, x, y))) = (cfg.stop_on_collision, hit) {
             outcome = Outcome::Aborted {
