@@ -143,9 +143,34 @@ pub fn run(a: ReproduceArgs) -> Result<(), CliError> {
         for map in ["stability", "dc-gain", "sigma"] {
             figs.extend(super::analyze::write_map(&robot, map, &dir)?);
         }
+        // Figure 5 and Table II of our loop (P1 with D-I, at (2, 1.2)).
+        {
+            let p1 = robot.clone().with_cg_offset(0.04);
+            if let Ok(la) =
+                crate::control::LoopAnalysis::for_robot(&p1, 2.0, 1.2, &crate::control::PiGains::D1)
+            {
+                figs.extend(super::inner::write_inner_outputs(&dir, &p1, 2.0, 1.2, &la)?);
+            }
+        }
         let mut claims: Vec<Claim> = model_claims(&robot, None);
-        // Tracking study (C12, C13) on the chosen plants.
-        let rows = run_tracking_study(&bundled("tracking"), &plants, variant != "table1", || {})?;
+        // Tracking study (C12, C13) on the chosen plants, with Figure 6 per scene and plant.
+        let pb = super::progress_bar(0.0, &format!("{variant} tracking"), false);
+        pb.set_length((6 * plants.len()) as u64);
+        let rows = run_tracking_study(&bundled("tracking"), &plants, variant != "table1", || {
+            pb.inc(1)
+        })?;
+        pb.finish_and_clear();
+        for (_, r) in &rows {
+            for row in r {
+                let sub = dir.join("tracking").join(&row.result.scene);
+                let files = crate::report::run_report::write_run(&row.result, &sub)?;
+                figs.extend(files.into_iter().filter(|f| {
+                    let n = f.to_string_lossy();
+                    n.contains("pi3")
+                        && (n.ends_with("-errors.png") || n.ends_with("-voltages.png"))
+                }));
+            }
+        }
         for id in ["C12", "C13"] {
             let mut plants_v = Vec::new();
             for (p, r) in &rows {
@@ -170,13 +195,52 @@ pub fn run(a: ReproduceArgs) -> Result<(), CliError> {
         }
         claims.push(table2_claim(&robot));
         let horizons = [10usize, 15, 20, 25];
+        let pb = super::progress_bar(0.0, &format!("{variant} racing"), false);
+        pb.set_length((2 * horizons.len() * plants.len()) as u64);
         let racing = crate::study::racing::run_racing_study(
             &bundled("racing"),
             &horizons,
             &plants,
             variant != "table1",
-            || {},
+            || pb.inc(1),
         )?;
+        pb.finish_and_clear();
+        // Figures 9 and 10: paths on the track at H_p = 15 and 25, voltages, lap time vs H_p.
+        for (p, rows) in &racing {
+            for r in rows.iter().filter(|r| r.horizon == 15 || r.horizon == 25) {
+                let sub = dir
+                    .join("racing")
+                    .join(format!("{}-h{}", r.result.scene, r.horizon));
+                let files = crate::report::run_report::write_run(&r.result, &sub)?;
+                figs.extend(files.into_iter().filter(|f| {
+                    let n = f.to_string_lossy();
+                    n.ends_with("-path.png") || (r.horizon == 15 && n.ends_with("-voltages.png"))
+                }));
+            }
+            let mut panel = crate::report::Panel::new(
+                format!("Lap time against horizon ({} plant)", p.name()),
+                "prediction horizon H_p",
+                "lap time (s)",
+            );
+            for robot_name in ["P1", "P2"] {
+                let (x, y): (Vec<f64>, Vec<f64>) = horizons
+                    .iter()
+                    .map(|&h| {
+                        let lap = rows
+                            .iter()
+                            .find(|r| r.robot == robot_name && r.horizon == h)
+                            .and_then(|r| r.result.metrics.get("lap_time_s").copied())
+                            .unwrap_or(f64::NAN);
+                        (h as f64, lap)
+                    })
+                    .unzip();
+                panel = panel.line(robot_name, x, y);
+            }
+            figs.extend(
+                crate::report::Figure::single(panel)
+                    .save(&dir, &format!("lap-time-vs-horizon-{}", p.name()))?,
+            );
+        }
         for id in ["C14", "C15"] {
             let mut per_plant = Vec::new();
             for (p, rows) in &racing {

@@ -63,6 +63,16 @@ pub fn write_run(r: &RunResult, dir: &Path) -> Result<Vec<PathBuf>, ReportError>
         path = path.dashed("reference", xr.to_vec(), yr.to_vec());
     }
     path = path.line("robot", rec.x.clone(), rec.y.clone());
+    for (i, h) in r.horizons.iter().enumerate() {
+        let label = if i == 0 {
+            "MPC predicted horizon (every 1 s)"
+        } else {
+            ""
+        };
+        let (hx, hy): (Vec<f64>, Vec<f64>) = h.iter().copied().unzip();
+        path =
+            path.series(super::Series::new(label, hx, hy, super::SeriesStyle::Line).with_color(3));
+    }
     files.extend(Figure::grid(title.clone(), vec![path], 1).save(dir, &format!("{stem}-path"))?);
     if let (Some(xe), Some(ye), Some(te)) =
         (rec.extra("x_e"), rec.extra("y_e"), rec.extra("theta_e"))

@@ -41,6 +41,8 @@ pub struct RunResult {
     pub notes: Vec<String>,
     /// Track borders (for figures), empty without a track.
     pub borders: Vec<Vec<(f64, f64)>>,
+    /// MPC predicted horizons (x, y), one every [`HORIZON_EVERY`] steps; empty without an MPC.
+    pub horizons: Vec<Vec<(f64, f64)>>,
 }
 
 /// Friction use above which a real robot would slip.
@@ -57,14 +59,19 @@ pub fn run_case(
     run_case_dumping(scene, case, plant, None, on_tick)
 }
 
-/// An MPC that writes each step's QP as JSON (`qp-00000.json`, ...; the format is documented on
-/// [`crate::control::mpc::qp::QpExport`]) into a folder.
+/// An MPC that keeps a predicted horizon every [`HORIZON_EVERY`] steps (for figures) and, when
+/// given a folder, writes each step's QP as JSON (`qp-00000.json`, ...; the format is documented
+/// on [`crate::control::mpc::qp::QpExport`]).
 struct DumpingMpc<'a> {
     mpc: &'a mut RacingMpc,
     dir: Option<std::path::PathBuf>,
     step: usize,
     errors: usize,
+    horizons: Vec<Vec<(f64, f64)>>,
 }
+
+/// One predicted horizon is kept every this many MPC steps (1 s at 15 Hz).
+pub const HORIZON_EVERY: usize = 15;
 
 impl OuterLoop for DumpingMpc<'_> {
     fn command(&mut self, m: &Measurement) -> Command {
@@ -74,6 +81,9 @@ impl OuterLoop for DumpingMpc<'_> {
             if qp.write_json(&path).is_err() {
                 self.errors += 1;
             }
+        }
+        if self.step % HORIZON_EVERY == 0 {
+            self.horizons.push(self.mpc.predicted_path());
         }
         self.step += 1;
         c
@@ -185,6 +195,7 @@ pub fn run_case_dumping(
         dir: dump_qp.map(|d| d.to_path_buf()),
         step: 0,
         errors: 0,
+        horizons: Vec::new(),
     });
     let outer_ref: &mut dyn OuterLoop = match dumping.as_mut() {
         Some(d) => d,
@@ -206,6 +217,10 @@ pub fn run_case_dumping(
         stop_on_collision: matches!(spec.task, Task::Racing { .. }),
     };
     let record = simulate(p.as_mut(), &mut inner, outer_ref, &cfg, on_tick);
+    let horizons = dumping
+        .as_mut()
+        .map(|d| std::mem::take(&mut d.horizons))
+        .unwrap_or_default();
     if let Some(d) = &dumping {
         if d.errors > 0 {
             notes.push(format!("{} QP files could not be written", d.errors));
@@ -288,6 +303,7 @@ pub fn run_case_dumping(
         outcome,
         notes,
         borders: walls,
+        horizons,
     }
 }
 
