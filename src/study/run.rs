@@ -82,7 +82,7 @@ impl OuterLoop for DumpingMpc<'_> {
                 self.errors += 1;
             }
         }
-        if self.step % HORIZON_EVERY == 0 {
+        if self.step.is_multiple_of(HORIZON_EVERY) {
             self.horizons.push(self.mpc.predicted_path());
         }
         self.step += 1;
