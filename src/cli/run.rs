@@ -1,7 +1,6 @@
 //! `diffdrive run SCENE.ron [--plant lpv|nonlinear|physics|all] [--out DIR] [--json]`.
 
 use super::{progress_bar, CliError};
-use crate::report::json::finite_or_null;
 use crate::report::run_report::write_run;
 use crate::scene::{load_scene, PlantKind};
 use crate::study::run::run_case_dumping;
@@ -98,11 +97,7 @@ pub fn run(a: RunArgs) -> Result<(), CliError> {
     for r in &results {
         let files = write_run(r, &out)?;
         if a.json {
-            let metrics: serde_json::Map<String, serde_json::Value> = r
-                .metrics
-                .iter()
-                .map(|(k, v)| (k.clone(), finite_or_null(*v)))
-                .collect();
+            let metrics = r.metrics_json();
             let obj = serde_json::json!({
                 "scene": r.scene,
                 "robot": r.robot,

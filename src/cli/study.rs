@@ -159,10 +159,22 @@ fn tracking(a: StudyArgs) -> Result<(), CliError> {
         }
     }
     let obj = serde_json::json!({"rows": json_rows, "verdicts": json_verdicts});
-    write_json_value(&out.join("tracking.json"), &obj)?;
-    std::fs::write(out.join("tracking.txt"), &text)
-        .map_err(|e| CliError::Runtime(format!("cannot write: {e}")))?;
-    if a.json {
+    finish(&out, "tracking", &obj, &text, a.json)
+}
+
+/// Writes a study's `<stem>.json` and `<stem>.txt` into `out`, then prints the JSON or the text.
+fn finish(
+    out: &Path,
+    stem: &str,
+    obj: &serde_json::Value,
+    text: &str,
+    json: bool,
+) -> Result<(), CliError> {
+    write_json_value(&out.join(format!("{stem}.json")), obj)?;
+    let txt = out.join(format!("{stem}.txt"));
+    std::fs::write(&txt, text)
+        .map_err(|e| CliError::Runtime(format!("cannot write {}: {e}", txt.display())))?;
+    if json {
         println!("{obj}");
     } else {
         print!("{text}");
@@ -252,12 +264,7 @@ fn racing(a: StudyArgs) -> Result<(), CliError> {
                 m("mpc_step_ms_median"),
                 r.result.outcome
             ));
-            let mj: serde_json::Map<String, serde_json::Value> = r
-                .result
-                .metrics
-                .iter()
-                .map(|(k, v)| (k.clone(), finite_or_null(*v)))
-                .collect();
+            let mj = r.result.metrics_json();
             json_rows.push(serde_json::json!({"plant": plant.name(), "robot": r.robot,
                 "horizon": r.horizon, "outcome": r.result.outcome, "metrics": mj}));
         }
@@ -303,14 +310,5 @@ fn racing(a: StudyArgs) -> Result<(), CliError> {
     }
     let obj =
         serde_json::json!({"horizons": horizons, "rows": json_rows, "verdicts": json_verdicts});
-    write_json_value(&out.join("racing.json"), &obj)?;
-    std::fs::write(out.join("racing.txt"), &text)
-        .map_err(|e| CliError::Runtime(format!("cannot write: {e}")))?;
-    if a.json {
-        println!("{obj}");
-    } else {
-        print!("{text}");
-        println!("\nwrote {}", out.display());
-    }
-    Ok(())
+    finish(&out, "racing", &obj, &text, a.json)
 }

@@ -117,17 +117,8 @@ impl Plant for LpvModelPlant {
     }
 
     fn measurement(&self) -> Measurement {
-        let (wr, wl) = wheel_speeds(&self.robot, self.x[0], self.x[1]);
-        Measurement {
-            t: self.t,
-            pose: self.pose,
-            v: self.x[0],
-            omega: self.x[1],
-            i_r: self.x[2],
-            i_l: self.x[3],
-            wheel_speed_r: wr,
-            wheel_speed_l: wl,
-        }
+        let x = &self.x;
+        Measurement::from_motion(&self.robot, self.t, self.pose, (x[0], x[1]), (x[2], x[3]))
     }
 
     fn contact_forces(&self) -> Option<ContactForces> {

@@ -38,6 +38,28 @@ pub struct Measurement {
 }
 
 impl Measurement {
+    /// The measurement of a plant in state (v, omega, i_r, i_l) at `pose`, time `t`; the wheel
+    /// speeds follow from the rolling constraint.
+    pub fn from_motion(
+        robot: &crate::robot::Robot,
+        t: f64,
+        pose: Pose,
+        (v, omega): (f64, f64),
+        (i_r, i_l): (f64, f64),
+    ) -> Measurement {
+        let (wheel_speed_r, wheel_speed_l) = crate::model::wheel_speeds(robot, v, omega);
+        Measurement {
+            t,
+            pose,
+            v,
+            omega,
+            i_r,
+            i_l,
+            wheel_speed_r,
+            wheel_speed_l,
+        }
+    }
+
     /// True when every component is finite.
     pub fn is_finite(&self) -> bool {
         [

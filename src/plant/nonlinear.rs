@@ -75,17 +75,7 @@ impl Plant for NonlinearPlant {
 
     fn measurement(&self) -> Measurement {
         let s = &self.state;
-        let (wr, wl) = wheel_speeds(&self.robot, s.v, s.omega);
-        Measurement {
-            t: self.t,
-            pose: s.pose,
-            v: s.v,
-            omega: s.omega,
-            i_r: s.i_r,
-            i_l: s.i_l,
-            wheel_speed_r: wr,
-            wheel_speed_l: wl,
-        }
+        Measurement::from_motion(&self.robot, self.t, s.pose, (s.v, s.omega), (s.i_r, s.i_l))
     }
 
     fn contact_forces(&self) -> Option<ContactForces> {

@@ -45,6 +45,16 @@ pub struct RunResult {
     pub horizons: Vec<Vec<(f64, f64)>>,
 }
 
+impl RunResult {
+    /// The metrics as a JSON object (non-finite values become null).
+    pub fn metrics_json(&self) -> serde_json::Map<String, serde_json::Value> {
+        self.metrics
+            .iter()
+            .map(|(k, v)| (k.clone(), crate::report::finite_or_null(*v)))
+            .collect()
+    }
+}
+
 /// Friction use above which a real robot would slip.
 pub const SLIP_THRESHOLD: f64 = 1.0;
 
