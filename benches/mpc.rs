@@ -9,7 +9,7 @@ use diffdrive::control::{Discretization, PiController, PiGains};
 use diffdrive::model::Pose;
 use diffdrive::plant::{LpvModelPlant, Plant};
 use diffdrive::robot::Robot;
-use diffdrive::track::load_track;
+use diffdrive::scene::load_track;
 use std::path::Path;
 use std::time::{Duration, Instant};
 

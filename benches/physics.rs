@@ -3,11 +3,12 @@
 //! factor is 10 s divided by the time of that run).
 
 use criterion::{criterion_group, criterion_main, Criterion};
+use diffdrive::control::{Command, ScriptedCommands};
 use diffdrive::control::{Discretization, PiController, PiGains};
 use diffdrive::model::Pose;
 use diffdrive::plant::{PhysicsPlant, Plant};
 use diffdrive::robot::Robot;
-use diffdrive::sim::{simulate, Command, ScriptedCommands, SimConfig};
+use diffdrive::sim::{simulate, SimConfig};
 use std::hint::black_box;
 
 fn robot() -> Robot {
@@ -40,7 +41,7 @@ fn benches(c: &mut Criterion) {
                 t_final: 10.0,
                 ..Default::default()
             };
-            black_box(simulate(&mut plant, &mut pi, &mut outer, &cfg, |_| {}))
+            black_box(simulate(&mut plant, &mut pi, &mut outer, &cfg, &mut ()))
         })
     });
     g.finish();

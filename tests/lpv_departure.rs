@@ -5,7 +5,8 @@
 //! physics plant the same study has a floor of a few mrad/s from its first-order 1 ms step,
 //! which `diffdrive validate` reports.)
 
-use diffdrive::scene::{load_scene, PlantKind};
+use diffdrive::plant::PlantKind;
+use diffdrive::scene::load_scene;
 use diffdrive::study::validate::departure_study;
 use std::path::Path;
 

@@ -7,7 +7,7 @@ use diffdrive::control::{Discretization, PiController, PiGains};
 use diffdrive::model::Pose;
 use diffdrive::plant::{LpvModelPlant, Plant};
 use diffdrive::robot::Robot;
-use diffdrive::track::load_track;
+use diffdrive::scene::load_track;
 use std::path::Path;
 
 /// QPs of an MPC run at a few instants (straights and corners).

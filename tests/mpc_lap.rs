@@ -6,8 +6,9 @@ use diffdrive::control::{Discretization, PiController, PiGains};
 use diffdrive::model::Pose;
 use diffdrive::plant::{LpvModelPlant, Plant};
 use diffdrive::scene::load_robot;
+use diffdrive::scene::load_track;
 use diffdrive::sim::{simulate, SimConfig};
-use diffdrive::track::{analyse_run, load_track, Footprint};
+use diffdrive::track::{analyse_run, Footprint};
 use std::path::Path;
 use std::time::Instant;
 
@@ -46,9 +47,10 @@ fn run_lap(robot_file: &str, gains: PiGains, horizon: usize) -> LapResult {
         plant_substeps: 1,
         t_final: 120.0,
         stop_on_collision: false,
+        task_ends_at_t_final: false,
     };
     let start = Instant::now();
-    let rec = simulate(&mut plant, &mut inner, &mut mpc, &sim, |_| {});
+    let rec = simulate(&mut plant, &mut inner, &mut mpc, &sim, &mut ());
     let wall_s = start.elapsed().as_secs_f64();
     assert_eq!(
         rec.outcome.as_ref().map(|o| o.name()),

@@ -5,11 +5,12 @@
 //! D-II). The reference numbers are `model::contact_forces` evaluated at the physics plant's own
 //! measured state and wheel torques; the rates come from `model::nonlinear_rhs` (about zero).
 
+use diffdrive::control::{Command, ScriptedCommands};
 use diffdrive::control::{Discretization, PiController, PiGains};
 use diffdrive::model::{contact_forces, nonlinear_rhs, NonlinearState, Pose};
 use diffdrive::plant::{PhysicsPlant, Plant};
 use diffdrive::robot::Robot;
-use diffdrive::sim::{simulate, Command, Outcome, ScriptedCommands, SimConfig};
+use diffdrive::sim::{simulate, Outcome, SimConfig};
 
 fn check(d: f64, gains: PiGains) {
     let robot = Robot::table1().with_cg_offset(d);
@@ -23,7 +24,7 @@ fn check(d: f64, gains: PiGains) {
         t_final: 6.0,
         ..Default::default()
     };
-    let rec = simulate(&mut plant, &mut pi, &mut outer, &cfg, |_| {});
+    let rec = simulate(&mut plant, &mut pi, &mut outer, &cfg, &mut ());
     assert_eq!(rec.outcome, Some(Outcome::Completed));
     let n = rec.len() - 1;
     let m = plant.measurement();

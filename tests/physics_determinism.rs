@@ -4,11 +4,12 @@
 //! first run's own record; the divergences are provoked by an infinite and an absurd (1e6 m/s)
 //! speed command.
 
+use diffdrive::control::{Command, ScriptedCommands};
 use diffdrive::control::{Discretization, PiController, PiGains};
 use diffdrive::model::Pose;
 use diffdrive::plant::{PhysicsPlant, Plant};
 use diffdrive::robot::Robot;
-use diffdrive::sim::{simulate, Command, Outcome, Record, ScriptedCommands, SimConfig};
+use diffdrive::sim::{simulate, Outcome, Record, SimConfig};
 
 fn run(v_c: f64, t_final: f64) -> Record {
     let robot = Robot::table1().with_cg_offset(-0.04);
@@ -23,7 +24,7 @@ fn run(v_c: f64, t_final: f64) -> Record {
         t_final,
         ..Default::default()
     };
-    simulate(&mut plant, &mut pi, &mut outer, &cfg, |_| {})
+    simulate(&mut plant, &mut pi, &mut outer, &cfg, &mut ())
 }
 
 fn bits(x: &[f64]) -> Vec<u64> {
@@ -78,7 +79,7 @@ fn non_finite_state_is_reported_not_a_panic() {
     let rec = run(f64::INFINITY, 2.0);
     println!("{:?}", rec.outcome);
     match rec.outcome {
-        Some(Outcome::Diverged { t, reason }) => {
+        Some(Outcome::Diverged { t, why: reason }) => {
             assert!((t - 1e-3).abs() < 1e-12, "t = {t}");
             assert!(reason.contains("non-finite"), "{reason}");
         }
@@ -91,7 +92,7 @@ fn runaway_is_reported_with_its_time() {
     let rec = run(1e6, 2.0);
     println!("{:?}", rec.outcome);
     match rec.outcome {
-        Some(Outcome::Diverged { t, reason }) => {
+        Some(Outcome::Diverged { t, why: reason }) => {
             assert!(t > 0.0 && t < 0.1, "t = {t}");
             assert!(reason.contains("exceeds"), "{reason}");
         }

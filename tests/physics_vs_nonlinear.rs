@@ -6,11 +6,12 @@
 //! of steps in v_c and omega_c, a chirp in omega_c and a steady turn at (2 m/s, 1.2 rad/s).
 //! The reference numbers are the nonlinear plant's own record.
 
+use diffdrive::control::{Command, ScriptedCommands};
 use diffdrive::control::{Discretization, PiController, PiGains};
 use diffdrive::model::Pose;
 use diffdrive::plant::{NonlinearPlant, PhysicsPlant, Plant};
 use diffdrive::robot::Robot;
-use diffdrive::sim::{simulate, Command, Outcome, Record, ScriptedCommands, SimConfig};
+use diffdrive::sim::{simulate, Outcome, Record, SimConfig};
 
 /// Steps (0-3 s), a chirp in omega_c from 0.2 to 2 Hz (3-6 s), a steady turn (6-10 s).
 fn command(t: f64) -> Command {
@@ -53,7 +54,13 @@ fn run(plant: &mut dyn Plant, robot: &Robot, gains: PiGains) -> Record {
         t_final: 10.0,
         ..Default::default()
     };
-    let rec = simulate(plant, &mut pi, &mut ScriptedCommands(command), &cfg, |_| {});
+    let rec = simulate(
+        plant,
+        &mut pi,
+        &mut ScriptedCommands(command),
+        &cfg,
+        &mut (),
+    );
     assert_eq!(rec.outcome, Some(Outcome::Completed), "{}", plant.name());
     rec
 }

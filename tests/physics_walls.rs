@@ -7,11 +7,12 @@
 //! The robots have a 12 V supply: without a clamp the PI integrator winds up against the wall
 //! and pushes with kilonewtons, which no bumper (and no soft contact) withstands.
 
+use diffdrive::control::{Command, ScriptedCommands};
 use diffdrive::control::{Discretization, PiController, PiGains};
 use diffdrive::model::Pose;
 use diffdrive::plant::{PhysicsPlant, PlantEvent};
 use diffdrive::robot::Robot;
-use diffdrive::sim::{simulate, Command, Outcome, ScriptedCommands, SimConfig};
+use diffdrive::sim::{simulate, Outcome, SimConfig};
 
 const WALL_X: f64 = 1.5;
 
@@ -35,7 +36,7 @@ fn driving_into_a_wall_stops_at_it_and_reports_a_collision() {
         t_final: 4.0,
         ..Default::default()
     };
-    let rec = simulate(&mut plant, &mut pi, &mut outer, &cfg, |_| {});
+    let rec = simulate(&mut plant, &mut pi, &mut outer, &cfg, &mut ());
     assert_eq!(rec.outcome, Some(Outcome::Completed));
     println!("events: {:?}", rec.events);
     let Some(PlantEvent::Collision { t, x, y }) = rec.events.first().cloned() else {
@@ -89,7 +90,7 @@ fn turning_along_a_wall_keeps_the_chassis_inside() {
         t_final: 8.0,
         ..Default::default()
     };
-    let rec = simulate(&mut plant, &mut pi, &mut outer, &cfg, |_| {});
+    let rec = simulate(&mut plant, &mut pi, &mut outer, &cfg, &mut ());
     assert_eq!(rec.outcome, Some(Outcome::Completed));
     println!("events: {:?}", rec.events);
     assert!(!rec.events.is_empty());

@@ -1,6 +1,7 @@
 //! Track geometry: the bundled tracks' sizes, projection, curvature, validation errors.
 
-use diffdrive::track::{analyse_run, load_track, parse_track, Footprint, LapCounter, Track};
+use diffdrive::scene::{load_track, parse_track};
+use diffdrive::track::{analyse_run, Footprint, LapCounter, Track};
 use nalgebra::Vector2;
 use std::path::{Path, PathBuf};
 

@@ -3,11 +3,12 @@
 //! at the weights' targets for P1 and P2 of Table I).
 
 use diffdrive::control::{
-    load_weights, tune, LoopAnalysis, PiGains, TuneOptions, TuningProblem, Weight, Weights,
+    tune, LoopAnalysis, PiGains, TuneOptions, TuningProblem, Weight, Weights,
 };
 use diffdrive::linear::{hinf_norm, logspace, sigma_max};
 use diffdrive::model::LpvPlant;
 use diffdrive::scene::load_robot;
+use diffdrive::scene::load_weights;
 use nalgebra::{Complex, DMatrix};
 use std::path::{Path, PathBuf};
 

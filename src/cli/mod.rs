@@ -99,6 +99,48 @@ pub fn main() -> ExitCode {
     }
 }
 
+/// The `--plant` choices: one plant, or all three.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum PlantChoice {
+    /// The paper's LPV model.
+    Lpv,
+    /// The full nonlinear model.
+    Nonlinear,
+    /// The Rapier rigid-body plant.
+    Physics,
+    /// All three, in that order.
+    All,
+}
+
+impl PlantChoice {
+    /// The plants chosen; `None` (no flag) is the scene's `default`.
+    pub fn resolve(
+        choice: Option<PlantChoice>,
+        default: crate::plant::PlantKind,
+    ) -> Vec<crate::plant::PlantKind> {
+        use crate::plant::PlantKind;
+        match choice {
+            None => vec![default],
+            Some(PlantChoice::Lpv) => vec![PlantKind::Lpv],
+            Some(PlantChoice::Nonlinear) => vec![PlantKind::Nonlinear],
+            Some(PlantChoice::Physics) => vec![PlantKind::Physics],
+            Some(PlantChoice::All) => PlantKind::ALL.to_vec(),
+        }
+    }
+}
+
+/// What the report of run `r` shows.
+pub fn view(r: &crate::study::RunResult) -> crate::report::run_report::RunView<'_> {
+    crate::report::run_report::RunView {
+        scene: &r.scene,
+        robot: &r.robot,
+        plant: r.plant.name(),
+        record: &r.record,
+        borders: &r.borders,
+        horizons: &r.horizons,
+    }
+}
+
 /// A progress bar on stderr for a run of `total` simulated seconds, hidden when `quiet`.
 pub fn progress_bar(total: f64, label: &str, quiet: bool) -> indicatif::ProgressBar {
     if quiet {

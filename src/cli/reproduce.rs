@@ -4,9 +4,10 @@
 
 use super::study::bundled;
 use super::CliError;
+use crate::plant::PlantKind;
 use crate::report::write_json_value;
 use crate::robot::Robot;
-use crate::scene::{load_robot, PlantKind};
+use crate::scene::load_robot;
 use crate::study::claims::{model_claims, Claim};
 use crate::study::tracking::{run_tracking_study, verdicts};
 use std::fmt::Write as _;
@@ -163,7 +164,7 @@ pub fn run(a: ReproduceArgs) -> Result<(), CliError> {
         for (_, r) in &rows {
             for row in r {
                 let sub = dir.join("tracking").join(&row.result.scene);
-                let files = crate::report::run_report::write_run(&row.result, &sub)?;
+                let files = crate::report::run_report::write_run(&super::view(&row.result), &sub)?;
                 figs.extend(files.into_iter().filter(|f| {
                     let n = f.to_string_lossy();
                     n.contains("pi3")
@@ -211,7 +212,7 @@ pub fn run(a: ReproduceArgs) -> Result<(), CliError> {
                 let sub = dir
                     .join("racing")
                     .join(format!("{}-h{}", r.result.scene, r.horizon));
-                let files = crate::report::run_report::write_run(&r.result, &sub)?;
+                let files = crate::report::run_report::write_run(&super::view(&r.result), &sub)?;
                 figs.extend(files.into_iter().filter(|f| {
                     let n = f.to_string_lossy();
                     n.ends_with("-path.png") || (r.horizon == 15 && n.ends_with("-voltages.png"))
@@ -229,7 +230,7 @@ pub fn run(a: ReproduceArgs) -> Result<(), CliError> {
                         let lap = rows
                             .iter()
                             .find(|r| r.robot == robot_name && r.horizon == h)
-                            .and_then(|r| r.result.metrics.get("lap_time_s").copied())
+                            .and_then(|r| r.result.metrics.racing().map(|m| m.lap_time_s))
                             .unwrap_or(f64::NAN);
                         (h as f64, lap)
                     })

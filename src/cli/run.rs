@@ -1,9 +1,10 @@
 //! `diffdrive run SCENE.ron [--plant lpv|nonlinear|physics|all] [--out DIR] [--json]`.
 
-use super::{progress_bar, CliError};
+use super::{progress_bar, view, CliError, PlantChoice};
+use crate::plant::PlantKind;
 use crate::report::run_report::write_run;
-use crate::scene::{load_scene, PlantKind};
-use crate::study::run::run_case_dumping;
+use crate::scene::{load_scene, SceneTask};
+use crate::study::{run_case_with, RunOptions, RunResult};
 use rayon::prelude::*;
 use std::path::PathBuf;
 
@@ -12,9 +13,9 @@ use std::path::PathBuf;
 pub struct RunArgs {
     /// The scene file.
     pub scene: PathBuf,
-    /// Which plant: lpv, nonlinear, physics or all (default: the scene's).
-    #[arg(long)]
-    pub plant: Option<String>,
+    /// Which plant (default: the scene's `plant.default`).
+    #[arg(long, value_enum)]
+    pub plant: Option<PlantChoice>,
     /// Where to write CSV and figures (default out/<scene name>).
     #[arg(long)]
     pub out: Option<PathBuf>,
@@ -30,42 +31,24 @@ pub struct RunArgs {
     pub dump_qp: Option<PathBuf>,
 }
 
-/// Parses a `--plant` value.
-pub fn parse_plants(arg: Option<&str>, default: PlantKind) -> Result<Vec<PlantKind>, CliError> {
-    match arg {
-        None => Ok(vec![default]),
-        Some("all") => Ok(PlantKind::ALL.to_vec()),
-        Some("lpv") => Ok(vec![PlantKind::Lpv]),
-        Some("nonlinear") => Ok(vec![PlantKind::Nonlinear]),
-        Some("physics") => Ok(vec![PlantKind::Physics]),
-        Some(other) => Err(CliError::Input(format!(
-            "--plant: unknown plant `{other}` (expected lpv, nonlinear, physics or all)"
-        ))),
-    }
-}
-
 /// Runs the command.
 pub fn run(a: RunArgs) -> Result<(), CliError> {
     let mut scene = load_scene(&a.scene)?;
     if let Some(h) = a.horizon {
-        match &mut scene.spec.task {
-            crate::scene::Task::Racing { mpc, .. } => {
-                if h == 0 || h > crate::scene::schema::MAX_HORIZON {
-                    return Err(CliError::Input(format!(
-                        "--horizon: must be between 1 and {}, got {h}",
-                        crate::scene::schema::MAX_HORIZON
-                    )));
-                }
-                mpc.horizon = h;
-            }
-            _ => {
-                return Err(CliError::Input(
-                    "--horizon applies to racing scenes only".into(),
-                ))
-            }
+        let SceneTask::Racing { mpc, .. } = &mut scene.task else {
+            return Err(CliError::Input(
+                "--horizon applies to racing scenes only".into(),
+            ));
+        };
+        if h == 0 || h > crate::scene::schema::MAX_HORIZON {
+            return Err(CliError::Input(format!(
+                "--horizon: must be between 1 and {}, got {h}",
+                crate::scene::schema::MAX_HORIZON
+            )));
         }
+        mpc.horizon = h;
     }
-    let plants = parse_plants(a.plant.as_deref(), scene.spec.plant.default)?;
+    let plants = PlantChoice::resolve(a.plant, scene.spec.plant.default);
     let out = a
         .out
         .clone()
@@ -75,19 +58,20 @@ pub fn run(a: RunArgs) -> Result<(), CliError> {
         .collect();
     let multi = indicatif::MultiProgress::new();
     let duration = scene.duration();
-    let results: Vec<_> = jobs
+    let results: Vec<RunResult> = jobs
         .par_iter()
         .map(|&(i, p)| {
             let label = format!("{} {}", scene.robots[i].0.name, p.name());
             let pb = multi.add(progress_bar(duration, &label, a.json));
-            let dump = a
+            let dump_qp = a
                 .dump_qp
                 .as_ref()
                 .map(|d| d.join(format!("{}-{}", scene.robots[i].0.name, p.name())));
-            if let Some(d) = &dump {
+            if let Some(d) = &dump_qp {
                 let _ = std::fs::create_dir_all(d);
             }
-            let r = run_case_dumping(&scene, i, p, dump.as_deref(), |t| {
+            let opts = RunOptions { dump_qp };
+            let r = run_case_with(&scene, i, p, &opts, |t| {
                 pb.set_position((t * 1000.0) as u64)
             });
             pb.finish();
@@ -95,17 +79,16 @@ pub fn run(a: RunArgs) -> Result<(), CliError> {
         })
         .collect();
     for r in &results {
-        let files = write_run(r, &out)?;
+        let files = write_run(&view(r), &out)?;
         if a.json {
-            let metrics = r.metrics_json();
             let obj = serde_json::json!({
                 "scene": r.scene,
                 "robot": r.robot,
                 "plant": r.plant.name(),
-                "completed": r.outcome.starts_with("completed"),
-                "outcome": r.outcome,
+                "completed": r.outcome.is_completed(),
+                "outcome": r.label(),
                 "notes": r.notes,
-                "metrics": metrics,
+                "metrics": r.metrics.to_json(),
                 "files": files.iter().map(|f| f.display().to_string()).collect::<Vec<_>>(),
             });
             println!("{obj}");
@@ -115,12 +98,12 @@ pub fn run(a: RunArgs) -> Result<(), CliError> {
                 r.scene,
                 r.robot,
                 r.plant.name(),
-                r.outcome
+                r.label()
             );
             for n in &r.notes {
                 println!("  {n}");
             }
-            for (k, v) in &r.metrics {
+            for (k, v) in r.metrics.entries() {
                 println!("  {k:<24} {v:.6}");
             }
         }

@@ -1,10 +1,11 @@
 //! `diffdrive study tracking [--plant ...] [--out DIR] [--scenes DIR]`.
 
-use super::run::parse_plants;
-use super::CliError;
+use super::{CliError, PlantChoice};
+use crate::plant::PlantKind;
 use crate::report::{finite_or_null, write_json_value, Figure, Panel};
-use crate::scene::PlantKind;
-use crate::study::tracking::{run_tracking_study, verdicts, CURVATURES, DESIGNS};
+use crate::study::tracking::{
+    metric as tracking_metric, run_tracking_study, verdicts, Getter, CURVATURES, DESIGNS, TABLE,
+};
 use std::path::{Path, PathBuf};
 
 /// Arguments of `study`.
@@ -12,9 +13,9 @@ use std::path::{Path, PathBuf};
 pub struct StudyArgs {
     /// Which study: `tracking`.
     pub which: String,
-    /// Which plant: lpv, nonlinear, physics or all (default all).
-    #[arg(long)]
-    pub plant: Option<String>,
+    /// Which plant (default: all for `tracking`, lpv for `racing`).
+    #[arg(long, value_enum)]
+    pub plant: Option<PlantChoice>,
     /// Output directory (default out/study-<which>).
     #[arg(long)]
     pub out: Option<PathBuf>,
@@ -57,9 +58,9 @@ pub fn run(a: StudyArgs) -> Result<(), CliError> {
 }
 
 fn tracking(a: StudyArgs) -> Result<(), CliError> {
-    let plants = match a.plant.as_deref() {
+    let plants = match a.plant {
         None => PlantKind::ALL.to_vec(),
-        s => parse_plants(s, PlantKind::Physics)?,
+        s => PlantChoice::resolve(s, PlantKind::Physics),
     };
     let dir = a.scenes.clone().unwrap_or_else(|| bundled("tracking"));
     let out = a
@@ -72,38 +73,28 @@ fn tracking(a: StudyArgs) -> Result<(), CliError> {
     pb.set_length((6 * plants.len()) as u64);
     let results = run_tracking_study(&dir, &plants, a.no_back_emf, || pb.inc(1))?;
     pb.finish_and_clear();
-    let metrics = [
-        "max_abs_x_error",
-        "max_abs_y_error",
-        "max_abs_heading_error",
-        "rms_y_error",
-        "max_abs_delta_voltage",
-        "max_abs_voltage",
-        "omega_overshoot",
-        "max_friction_use",
-    ];
     let mut json_rows = Vec::new();
     let mut json_verdicts = Vec::new();
     let mut text = String::new();
     for (plant, rows) in &results {
         text.push_str(&format!("\n== plant: {} ==\n", plant.name()));
         text.push_str(&format!("{:<8} {:<8}", "design", "kappa"));
-        for m in &metrics {
+        for (m, _) in &TABLE {
             text.push_str(&format!(" {:>22}", m));
         }
         text.push_str("  outcome\n");
         for r in rows {
             text.push_str(&format!("{:<8} {:<8.4}", r.design, r.curvature));
             let mut mj = serde_json::Map::new();
-            for m in &metrics {
-                let v = r.result.metrics.get(*m).copied().unwrap_or(f64::NAN);
+            for (m, get) in &TABLE {
+                let v = r.result.metrics.tracking().map_or(f64::NAN, get);
                 text.push_str(&format!(" {v:>22.5}"));
                 mj.insert(m.to_string(), finite_or_null(v));
             }
-            text.push_str(&format!("  {}\n", r.result.outcome));
+            text.push_str(&format!("  {}\n", r.result.label()));
             json_rows.push(serde_json::json!({
                 "plant": plant.name(), "design": r.design, "curvature": r.curvature,
-                "outcome": r.result.outcome, "metrics": mj,
+                "outcome": r.result.label(), "metrics": mj,
             }));
         }
         for v in verdicts(*plant, rows) {
@@ -123,22 +114,20 @@ fn tracking(a: StudyArgs) -> Result<(), CliError> {
         // Figure: the C12/C13 metrics against curvature for both designs.
         let ks: Vec<f64> = CURVATURES.iter().map(|c| c.1).collect();
         let mut panels = Vec::new();
-        for (m, unit) in [
-            ("max_abs_y_error", "m"),
-            ("max_abs_heading_error", "rad"),
-            ("max_abs_delta_voltage", "V"),
-            ("omega_overshoot", "%"),
-        ] {
+        let figure: [(&str, &str, Getter); 4] = [
+            ("max_abs_y_error", "m", |m| m.max_abs_y_error),
+            ("max_abs_heading_error", "rad", |m| m.max_abs_heading_error),
+            ("max_abs_delta_voltage", "V", |m| {
+                m.common.max_abs_delta_voltage
+            }),
+            ("omega_overshoot", "%", |m| m.omega_overshoot),
+        ];
+        for (m, unit, get) in figure {
             let mut p = Panel::new(m, "corner curvature (rad/m)", unit);
             for &(_, design, _) in &DESIGNS {
                 let ys: Vec<f64> = ks
                     .iter()
-                    .map(|&k| {
-                        rows.iter()
-                            .find(|r| r.design == design && (r.curvature - k).abs() < 1e-12)
-                            .and_then(|r| r.result.metrics.get(m).copied())
-                            .unwrap_or(f64::NAN)
-                    })
+                    .map(|&k| tracking_metric(rows, design, k, get))
                     .collect();
                 p = p.line(design, ks.clone(), ys);
             }
@@ -155,7 +144,10 @@ fn tracking(a: StudyArgs) -> Result<(), CliError> {
         .with_size(1100, 800)
         .save(&out, &format!("tracking-{}", plant.name()))?;
         for r in rows {
-            crate::report::run_report::write_run(&r.result, &out.join(&r.result.scene))?;
+            crate::report::run_report::write_run(
+                &super::view(&r.result),
+                &out.join(&r.result.scene),
+            )?;
         }
     }
     let obj = serde_json::json!({"rows": json_rows, "verdicts": json_verdicts});
@@ -226,10 +218,7 @@ pub fn parse_horizons(arg: Option<&str>) -> Result<Vec<usize>, CliError> {
 
 fn racing(a: StudyArgs) -> Result<(), CliError> {
     use crate::study::racing::{racing_verdicts, run_racing_study};
-    let plants = match a.plant.as_deref() {
-        None => vec![PlantKind::Lpv],
-        s => parse_plants(s, PlantKind::Lpv)?,
-    };
+    let plants = PlantChoice::resolve(a.plant, PlantKind::Lpv);
     let horizons = parse_horizons(a.horizons.as_deref())?;
     let out = a
         .out
@@ -251,22 +240,22 @@ fn racing(a: StudyArgs) -> Result<(), CliError> {
         let mut sorted = rows.clone();
         sorted.sort_by_key(|r| (r.robot, r.horizon));
         for r in &sorted {
-            let m = |k: &str| r.result.metrics.get(k).copied().unwrap_or(f64::NAN);
+            let rm = r.result.metrics.racing().copied().unwrap_or_default();
             text.push_str(&format!(
                 "{:<6} {:>3} {:>11.2} {:>11} {:>16.3} {:>12} {:>13.2} {:>14.3}  {}\n",
                 r.robot,
                 r.horizon,
-                m("lap_time_s"),
-                m("track_violations"),
-                m("max_violation_m"),
-                m("qp_failures"),
-                m("max_abs_delta_voltage"),
-                m("mpc_step_ms_median"),
-                r.result.outcome
+                rm.lap_time_s,
+                rm.track_violations,
+                rm.max_violation_m,
+                rm.qp_failures,
+                rm.common.max_abs_delta_voltage,
+                rm.mpc_step_ms_median,
+                r.result.label()
             ));
-            let mj = r.result.metrics_json();
+            let mj = r.result.metrics.to_json();
             json_rows.push(serde_json::json!({"plant": plant.name(), "robot": r.robot,
-                "horizon": r.horizon, "outcome": r.result.outcome, "metrics": mj}));
+                "horizon": r.horizon, "outcome": r.result.label(), "metrics": mj}));
         }
         for (claim, v, reasons) in racing_verdicts(rows, &horizons) {
             text.push_str(&format!("{claim} on {}: {}\n", plant.name(), v.label()));
@@ -288,11 +277,7 @@ fn racing(a: StudyArgs) -> Result<(), CliError> {
                 .map(|r| {
                     (
                         r.horizon as f64,
-                        r.result
-                            .metrics
-                            .get("lap_time_s")
-                            .copied()
-                            .unwrap_or(f64::NAN),
+                        r.result.metrics.racing().map_or(f64::NAN, |m| m.lap_time_s),
                     )
                 })
                 .collect();
@@ -303,7 +288,7 @@ fn racing(a: StudyArgs) -> Result<(), CliError> {
         Figure::single(p).save(&out, &format!("lap-time-vs-horizon-{}", plant.name()))?;
         for r in rows.iter().filter(|r| r.horizon == 15 || r.horizon == 25) {
             crate::report::run_report::write_run(
-                &r.result,
+                &super::view(&r.result),
                 &out.join(format!("{}-h{}", r.result.scene, r.horizon)),
             )?;
         }

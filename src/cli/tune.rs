@@ -5,10 +5,9 @@
 
 use super::inner::{analysis_json, check_gains, paper_design_for, print_comparison, PlantArgs};
 use super::CliError;
-use crate::control::{
-    load_weights, tune, LoopAnalysis, PaperTable2, TuneOptions, TuningProblem, Weights,
-};
+use crate::control::{tune, LoopAnalysis, PaperTable2, TuneOptions, TuningProblem, Weights};
 use crate::report::json::finite_or_null;
+use crate::scene::load_weights;
 use serde_json::json;
 use std::path::PathBuf;
 

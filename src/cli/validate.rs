@@ -1,8 +1,9 @@
 //! `diffdrive validate SCENE.ron [--json] [--out DIR]`.
 
 use super::CliError;
+use crate::plant::PlantKind;
 use crate::report::{finite_or_null, write_json_value, Figure, Panel};
-use crate::scene::{load_scene, PlantKind, Task};
+use crate::scene::{load_scene, SceneTask};
 use crate::study::validate::{departure_study, signal, validate};
 use std::path::PathBuf;
 
@@ -25,7 +26,7 @@ pub const AMPLITUDES: [f64; 7] = [0.0, 0.01, 0.02, 0.1, 0.25, 0.5, 1.0];
 /// Runs the command.
 pub fn run(a: ValidateArgs) -> Result<(), CliError> {
     let scene = load_scene(&a.scene)?;
-    if !matches!(scene.spec.task, Task::Commands { .. }) {
+    if !matches!(scene.task, SceneTask::Commands { .. }) {
         return Err(CliError::Input(format!(
             "{}: validate needs a scene whose task is Commands(sequence: [...])",
             a.scene.display()
@@ -96,7 +97,7 @@ pub fn run(a: ValidateArgs) -> Result<(), CliError> {
             "range": finite_or_null(c.range),
         })).collect::<Vec<_>>(),
         "outcomes": runs.iter().map(|r| serde_json::json!({
-            "robot": r.robot, "plant": r.plant.name(), "outcome": r.outcome,
+            "robot": r.robot, "plant": r.plant.name(), "outcome": r.label(),
         })).collect::<Vec<_>>(),
         "departure": dep.iter().map(|d| serde_json::json!({
             "robot": d.robot, "a": "lpv-frozen", "b": "physics", "omega_step": d.amplitude,
@@ -133,8 +134,8 @@ pub fn run(a: ValidateArgs) -> Result<(), CliError> {
         );
     }
     for r in &runs {
-        if !r.outcome.starts_with("completed") {
-            println!("{} on {}: {}", r.robot, r.plant.name(), r.outcome);
+        if !r.outcome.is_completed() {
+            println!("{} on {}: {}", r.robot, r.plant.name(), r.label());
         }
     }
     println!("wrote {}", out.display());

@@ -4,6 +4,7 @@ pub mod closed_loop;
 pub mod hinf_tuning;
 pub mod loop_analysis;
 pub mod mpc;
+pub mod outer;
 pub mod pi;
 pub mod tracking;
 pub mod weights;
@@ -13,6 +14,7 @@ pub use hinf_tuning::{tune, StartResult, TuneError, TuneOptions, TuneResult, Tun
 pub use loop_analysis::{
     closed_loop_system, ChannelMetrics, LoopAnalysis, LoopTransfers, PaperTable2, Peak, Peaks,
 };
+pub use outer::{Command, OuterLoop, ScriptedCommands};
 pub use pi::{Discretization, PiController, PiGains};
 pub use tracking::{TrackingController, TrackingDesign, TrackingGains};
-pub use weights::{load_weights, Weight, Weights};
+pub use weights::{Weight, Weights};

@@ -5,10 +5,10 @@
 //! the gain design from (zeta_1, omega_n1, zeta_2, omega_n2, v_r, omega_r), the bandwidth
 //! guidelines (14-15), and the linearised error dynamics (13).
 
+use crate::control::{Command, OuterLoop};
 use crate::model::Pose;
 use crate::plant::Measurement;
 use crate::reference::Reference;
-use crate::sim::{Command, OuterLoop};
 use nalgebra::Matrix3;
 use serde::{Deserialize, Serialize};
 

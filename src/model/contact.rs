@@ -6,8 +6,22 @@
 //! constraints act on the same rigid-body direction: only their sum is determined). Each wheel's
 //! spin balance I_w omega_w' = tau_w - r F_x gives its longitudinal force.
 
-use crate::plant::ContactForces;
 use crate::robot::Robot;
+
+/// The forces each wheel contact must carry, in the body frame, and how much of the available
+/// friction they use. Normal loads come from a static balance of the c.g. over the two wheels and
+/// the caster.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct ContactForces {
+    /// Longitudinal (forward) force at the right and left contacts, N.
+    pub longitudinal: [f64; 2],
+    /// Lateral (leftward) force at the right and left contacts, N.
+    pub lateral: [f64; 2],
+    /// Normal load on the right and left wheels, N.
+    pub normal: [f64; 2],
+    /// |F| / (mu N) for the right and left wheels: above 1 a real robot would slip.
+    pub friction_use: [f64; 2],
+}
 
 /// Contact forces for speed `v`, yaw rate `omega`, their rates `dv`, `domega`, and the wheel
 /// torques (`tau_r`, `tau_l`, N m) the motors apply.

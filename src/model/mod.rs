@@ -8,7 +8,7 @@ pub mod lpv_plant;
 pub mod motor;
 pub mod nonlinear;
 
-pub use contact::contact_forces;
+pub use contact::{contact_forces, ContactForces};
 pub use dynamics::{accelerations, mechanical_eigenvalues, LinearDynamics};
 pub use kinematics::{unicycle_rhs, LpvKinematics, Pose};
 pub use lpv_plant::{input_map, LpvPlant};

@@ -1,9 +1,8 @@
 //! Building a plant of a given kind for a robot.
 
-use super::{LpvModelPlant, NonlinearPlant, PhysicsPlant, Plant};
+use super::{LpvModelPlant, NonlinearPlant, PhysicsPlant, Plant, PlantKind, PlantSettings};
 use crate::model::Pose;
 use crate::robot::Robot;
-use crate::scene::schema::{PlantKind, PlantSettings};
 
 /// A plant of `kind` for `robot`, at rest at `pose`, with the scene's plant settings and the
 /// given static walls (polylines, m; only the physics plant has walls).

@@ -6,15 +6,19 @@
 
 use crate::model::Pose;
 
+pub use crate::model::ContactForces;
+
 mod factory;
 mod lpv;
 mod nonlinear;
 mod physics;
+mod settings;
 
 pub use factory::build_plant;
 pub use lpv::LpvModelPlant;
 pub use nonlinear::NonlinearPlant;
 pub use physics::{PhysicsPlant, CONTACT_DISTANCE, WALL_SOLVER_ITERATIONS};
+pub use settings::{PlantKind, PlantSettings};
 
 /// What a plant exposes to the controllers and to the record.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -77,21 +81,6 @@ impl Measurement {
         .iter()
         .all(|x| x.is_finite())
     }
-}
-
-/// The forces each wheel contact must carry, in the body frame, and how much of the available
-/// friction they use. Normal loads come from a static balance of the c.g. over the two wheels and
-/// the caster.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct ContactForces {
-    /// Longitudinal (forward) force at the right and left contacts, N.
-    pub longitudinal: [f64; 2],
-    /// Lateral (leftward) force at the right and left contacts, N.
-    pub lateral: [f64; 2],
-    /// Normal load on the right and left wheels, N.
-    pub normal: [f64; 2],
-    /// |F| / (mu N) for the right and left wheels: above 1 a real robot would slip.
-    pub friction_use: [f64; 2],
 }
 
 /// Something that happened inside a plant during a step.

@@ -3,18 +3,35 @@
 //! paper's Figure 6).
 
 use super::{CsvTable, Figure, Panel, ReportError};
-use crate::study::RunResult;
+use crate::sim::Record;
 use std::path::{Path, PathBuf};
+
+/// What the report of one run shows: its labels, its record and the overlays of its path figure.
+#[derive(Clone, Copy, Debug)]
+pub struct RunView<'a> {
+    /// Scene name.
+    pub scene: &'a str,
+    /// Robot name.
+    pub robot: &'a str,
+    /// Plant name (`lpv`, `nonlinear`, `physics`).
+    pub plant: &'a str,
+    /// The time series.
+    pub record: &'a Record,
+    /// Track borders (polylines, m), empty without a track.
+    pub borders: &'a [Vec<(f64, f64)>],
+    /// Predicted horizons (polylines, m) to draw on the path, empty without an MPC.
+    pub horizons: &'a [Vec<(f64, f64)>],
+}
 
 /// Writes `<robot>-<plant>.csv` and `<robot>-<plant>-{path,errors,voltages,velocities}` figures
 /// (SVG and PNG) into `dir`; returns the files written.
-pub fn write_run(r: &RunResult, dir: &Path) -> Result<Vec<PathBuf>, ReportError> {
+pub fn write_run(r: &RunView, dir: &Path) -> Result<Vec<PathBuf>, ReportError> {
     std::fs::create_dir_all(dir).map_err(|e| ReportError::CreateDir {
         path: dir.to_path_buf(),
         source: e,
     })?;
-    let rec = &r.record;
-    let stem = format!("{}-{}", r.robot, r.plant.name());
+    let rec = r.record;
+    let stem = format!("{}-{}", r.robot, r.plant);
     let delta: Vec<f64> = rec.e_r.iter().zip(&rec.e_l).map(|(a, b)| a - b).collect();
     let mut table = CsvTable::new(
         [
@@ -50,7 +67,7 @@ pub fn write_run(r: &RunResult, dir: &Path) -> Result<Vec<PathBuf>, ReportError>
     let csv = dir.join(format!("{stem}.csv"));
     table.write(&csv)?;
     let mut files = vec![csv];
-    let title = format!("{} — {} on the {} plant", r.scene, r.robot, r.plant.name());
+    let title = format!("{} — {} on the {} plant", r.scene, r.robot, r.plant);
     let t = &rec.t;
     let mut path = Panel::new("Path", "x (m)", "y (m)").equal_aspect();
     for (i, b) in r.borders.iter().enumerate() {

@@ -6,9 +6,14 @@ mod load;
 mod robot_file;
 mod scene_file;
 pub mod schema;
+mod task;
+mod track_file;
+mod weights_file;
 
 pub use error::{field_before, line_col, locate_field, SceneError};
 pub use load::{load_ron, parse_ron, Loaded};
 pub use robot_file::{check_robot, load_robot, parse_robot};
-pub use scene_file::{load_scene, locate_item_field, Scene};
-pub use schema::{CommandPiece, GainsSpec, PlantKind, RobotCase, SceneSpec, Task};
+pub use scene_file::{load_scene, locate_item_field, Scene, SceneTask};
+pub use schema::{CommandPiece, GainsSpec, RobotCase, SceneSpec, Task};
+pub use track_file::{load_track, parse_track, TrackFile};
+pub use weights_file::load_weights;

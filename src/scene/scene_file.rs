@@ -4,42 +4,88 @@
 use super::error::{line_col, locate_field, SceneError};
 use super::load::load_ron;
 use super::robot_file::load_robot;
-use super::schema::{CommandPiece, RobotCase, SceneSpec, Task, TrackingGainsSpec};
+use super::schema::{CommandPiece, RobotCase, SceneSpec};
+use crate::control::mpc::MpcConfig;
 use crate::control::tracking::TrackingGains;
+use crate::reference::Reference;
 use crate::robot::Robot;
+use crate::track::Track;
 use std::path::{Path, PathBuf};
 
-/// A validated scene with its robots loaded.
+/// A validated scene with its robots loaded and its task resolved.
 #[derive(Clone, Debug)]
 pub struct Scene {
-    /// The parsed file.
+    /// The parsed file (name, inner loop, plant settings; read the task from [`Scene::task`]).
     pub spec: SceneSpec,
     /// The robots, in the order of `spec.robots`, with `cg_offset` overrides applied.
     pub robots: Vec<(RobotCase, Robot)>,
     /// Where the scene file is.
     pub path: PathBuf,
-    /// The race track of a racing scene, scaled and validated.
-    pub track: Option<crate::track::Track>,
+    /// The task, validated, with its track loaded and its controller settings converted.
+    pub task: SceneTask,
+}
+
+/// A scene's task with everything it needs: no lookups or `expect`s left for the runner.
+#[derive(Clone, Debug)]
+pub enum SceneTask {
+    /// A scripted sequence of (v_c, omega_c) commands fed straight to the inner loop.
+    Commands {
+        /// The pieces, played in order.
+        sequence: Vec<CommandPiece>,
+    },
+    /// Trajectory tracking with the Lyapunov tracker.
+    Tracking {
+        /// Outer-loop rate, Hz.
+        rate_hz: f64,
+        /// The tracker's gains (designed from the guideline or given).
+        gains: TrackingGains,
+        /// The path to follow.
+        reference: Reference,
+    },
+    /// Racing with the progress-maximising MPC.
+    Racing {
+        /// The track, scaled and checked against every robot's width.
+        track: Box<Track>,
+        /// The MPC's settings (including the laps to drive).
+        mpc: MpcConfig,
+        /// Longest run, s.
+        max_time: f64,
+    },
 }
 
 impl Scene {
     /// The tracker gains of a tracking scene.
     pub fn tracking_gains(&self) -> Option<TrackingGains> {
-        match &self.spec.task {
-            Task::Tracking { gains, .. } => Some(match gains {
-                TrackingGainsSpec::Design(d) => d.gains(),
-                TrackingGainsSpec::Gains(g) => *g,
-            }),
+        match &self.task {
+            SceneTask::Tracking { gains, .. } => Some(*gains),
             _ => None,
         }
     }
 
-    /// Duration of the task, s: the command sequence's length, or the reference's travel time.
+    /// The race track of a racing scene.
+    pub fn track(&self) -> Option<&Track> {
+        match &self.task {
+            SceneTask::Racing { track, .. } => Some(track),
+            _ => None,
+        }
+    }
+
+    /// Duration of the task, s: the command sequence's length, the reference's travel time, or
+    /// the race's time limit.
     pub fn duration(&self) -> f64 {
-        match &self.spec.task {
-            Task::Commands { sequence } => sequence.iter().map(CommandPiece::duration).sum(),
-            Task::Tracking { reference, .. } => reference.duration(),
-            Task::Racing { max_time, .. } => *max_time,
+        match &self.task {
+            SceneTask::Commands { sequence } => sequence.iter().map(CommandPiece::duration).sum(),
+            SceneTask::Tracking { reference, .. } => reference.duration(),
+            SceneTask::Racing { max_time, .. } => *max_time,
+        }
+    }
+
+    /// The outer loop's rate, Hz (for a scripted sequence: the inner rate).
+    pub fn outer_rate_hz(&self) -> f64 {
+        match &self.task {
+            SceneTask::Commands { .. } => self.spec.inner.rate_hz,
+            SceneTask::Tracking { rate_hz, .. } => *rate_hz,
+            SceneTask::Racing { mpc, .. } => mpc.rate_hz,
         }
     }
 }
@@ -110,228 +156,103 @@ fn byte_of(src: &str, (line, col): (usize, usize)) -> usize {
     off
 }
 
+/// Where errors of one scene file point: the file and its text.
+pub(crate) struct Locator<'a> {
+    /// The scene file.
+    pub path: &'a Path,
+    /// Its text.
+    pub src: &'a str,
+}
+
+impl Locator<'_> {
+    /// An error at the first `field:` of the file.
+    pub fn err(&self, field: &str, msg: String) -> SceneError {
+        SceneError::field(self.path, self.src, field, msg)
+    }
+
+    /// An error at `field` of item `i` of the list `list`.
+    pub fn item_err(&self, list: &str, i: usize, field: &str, msg: String) -> SceneError {
+        let pos = locate_item_field(self.src, list, i, field).unwrap_or((1, 1));
+        SceneError::at(self.path, pos, Some(format!("{list}[{i}].{field}")), msg)
+    }
+}
+
 /// Loads and validates a scene file and the robot files it names.
 pub fn load_scene(path: &Path) -> Result<Scene, SceneError> {
     let loaded = load_ron::<SceneSpec>(path)?;
-    let src = &loaded.source;
     let spec = loaded.value;
-    let err = |field: &str, msg: String| SceneError::field(path, src, field, msg);
-    let item_err = |list: &str, i: usize, field: &str, msg: String| {
-        let pos = locate_item_field(src, list, i, field).unwrap_or((1, 1));
-        SceneError::at(path, pos, Some(format!("{list}[{i}].{field}")), msg)
+    let at = Locator {
+        path,
+        src: &loaded.source,
     };
+    let robots = load_robots(&spec, &at)?;
+    check_inner_and_plant(&spec, &at)?;
+    let task = super::task::validate_task(&spec, &robots, &at)?;
+    Ok(Scene {
+        spec,
+        robots,
+        path: path.to_path_buf(),
+        task,
+    })
+}
+
+/// The scene's robots, loaded from their files with the scene's overrides applied.
+fn load_robots(spec: &SceneSpec, at: &Locator) -> Result<Vec<(RobotCase, Robot)>, SceneError> {
     if spec.robots.is_empty() {
-        return Err(err("robots", "a scene needs at least one robot".into()));
+        return Err(at.err("robots", "a scene needs at least one robot".into()));
     }
-    let dir = path.parent().unwrap_or(Path::new("."));
+    let dir = at.path.parent().unwrap_or(Path::new("."));
     let mut robots = Vec::new();
     for (i, case) in spec.robots.iter().enumerate() {
         let file = dir.join(&case.file);
         let mut robot = load_robot(&file).map_err(|mut e| {
             if e.line == 0 {
                 // The robot file itself is missing: point at the reference to it.
-                let pos = locate_item_field(src, "robots", i, "file").unwrap_or((1, 1));
-                e = SceneError::at(path, pos, Some(format!("robots[{i}].file")), e.to_string());
+                let pos = locate_item_field(at.src, "robots", i, "file").unwrap_or((1, 1));
+                e = SceneError::at(
+                    at.path,
+                    pos,
+                    Some(format!("robots[{i}].file")),
+                    e.to_string(),
+                );
             }
             e
         })?;
         if let Some(d) = case.cg_offset {
             robot.cg_offset = d;
             if let Some(bad) = robot.validate().into_iter().next() {
-                return Err(item_err("robots", i, "cg_offset", bad.reason));
+                return Err(at.item_err("robots", i, "cg_offset", bad.reason));
             }
         }
         if let Some((f, why)) = case.gains.gains().validate().into_iter().next() {
-            return Err(item_err("robots", i, "gains", format!("{f} {why}")));
+            return Err(at.item_err("robots", i, "gains", format!("{f} {why}")));
         }
         robots.push((case.clone(), robot));
     }
+    Ok(robots)
+}
+
+/// The inner loop's rate and the plant settings.
+fn check_inner_and_plant(spec: &SceneSpec, at: &Locator) -> Result<(), SceneError> {
     let rate = spec.inner.rate_hz;
     if !rate.is_finite() || rate <= 0.0 || rate > 1e6 {
-        return Err(err(
+        return Err(at.err(
             "rate_hz",
             format!("the inner-loop rate must be in (0, 1e6] Hz, got {rate}"),
         ));
     }
     if spec.plant.substeps == 0 || spec.plant.substeps > 10_000 {
-        return Err(err(
+        return Err(at.err(
             "substeps",
             format!("must be between 1 and 10000, got {}", spec.plant.substeps),
         ));
     }
     let relin = spec.plant.lpv_relinearize_period;
     if !relin.is_finite() || relin <= 0.0 {
-        return Err(err(
+        return Err(at.err(
             "lpv_relinearize_period",
             format!("must be finite and positive, got {relin}"),
         ));
     }
-    match &spec.task {
-        Task::Racing { .. } => {}
-        Task::Commands { sequence } => {
-            if sequence.is_empty() {
-                return Err(err("sequence", "the command sequence is empty".into()));
-            }
-            for (i, p) in sequence.iter().enumerate() {
-                let d = p.duration();
-                if !d.is_finite() || d <= 0.0 {
-                    return Err(item_err(
-                        "sequence",
-                        i,
-                        "duration",
-                        format!("must be finite and positive, got {d}"),
-                    ));
-                }
-                let values: Vec<(&str, f64)> = match *p {
-                    CommandPiece::Hold { v_c, omega_c, .. } => {
-                        vec![("v_c", v_c), ("omega_c", omega_c)]
-                    }
-                    CommandPiece::Sweep {
-                        v_c,
-                        omega_c,
-                        amplitude,
-                        f0_hz,
-                        f1_hz,
-                        ..
-                    } => {
-                        for (f, v) in [("f0_hz", f0_hz), ("f1_hz", f1_hz)] {
-                            if !v.is_finite() || v <= 0.0 {
-                                return Err(item_err(
-                                    "sequence",
-                                    i,
-                                    f,
-                                    format!("must be finite and positive, got {v}"),
-                                ));
-                            }
-                        }
-                        vec![("v_c", v_c), ("omega_c", omega_c), ("amplitude", amplitude)]
-                    }
-                };
-                for (f, v) in values {
-                    if !v.is_finite() {
-                        return Err(item_err(
-                            "sequence",
-                            i,
-                            f,
-                            format!("must be finite, got {v}"),
-                        ));
-                    }
-                }
-            }
-        }
-        Task::Tracking {
-            rate_hz,
-            gains,
-            reference,
-        } => {
-            if !rate_hz.is_finite() || *rate_hz <= 0.0 || *rate_hz > rate {
-                return Err(err(
-                    "task.rate_hz",
-                    format!(
-                        "the outer-loop rate must be positive and at most the inner rate \
-                         {rate} Hz, got {rate_hz}"
-                    ),
-                ));
-            }
-            let problems = match gains {
-                TrackingGainsSpec::Design(d) => d.validate(),
-                TrackingGainsSpec::Gains(g) => g.validate(),
-            };
-            if let Some((f, why)) = problems.into_iter().next() {
-                return Err(err(&format!("gains.{f}"), why));
-            }
-            if let Some(g) = match gains {
-                TrackingGainsSpec::Design(d) => Some(d.gains()),
-                TrackingGainsSpec::Gains(_) => None,
-            } {
-                if let Some((f, why)) = g.validate().into_iter().next() {
-                    return Err(err("gains", format!("the designed {f} {why}")));
-                }
-            }
-            if let Some(bad) = reference.validate().into_iter().next() {
-                return Err(match bad.segment {
-                    Some(i) => item_err("segments", i, bad.field, bad.reason),
-                    None => err(&format!("reference.{}", bad.field), bad.reason),
-                });
-            }
-        }
-    }
-    let mut track = None;
-    if let Task::Racing {
-        track: file,
-        scale,
-        laps,
-        max_time,
-        mpc,
-    } = &spec.task
-    {
-        if !scale.is_finite() || *scale <= 0.0 {
-            return Err(err(
-                "scale",
-                format!("must be finite and positive, got {scale}"),
-            ));
-        }
-        if *laps == 0 || *laps > 1000 {
-            return Err(err(
-                "laps",
-                format!("must be between 1 and 1000, got {laps}"),
-            ));
-        }
-        if !max_time.is_finite() || *max_time <= 0.0 {
-            return Err(err(
-                "max_time",
-                format!("must be finite and positive, got {max_time}"),
-            ));
-        }
-        if mpc.horizon == 0 || mpc.horizon > super::schema::MAX_HORIZON {
-            return Err(err(
-                "horizon",
-                format!(
-                    "must be between 1 and {}, got {}",
-                    super::schema::MAX_HORIZON,
-                    mpc.horizon
-                ),
-            ));
-        }
-        for (f, v) in [
-            ("mpc.rate_hz", mpc.rate_hz),
-            ("q_rho", mpc.q_rho),
-            ("mpc.r", mpc.r),
-            ("trust_region", mpc.trust_region),
-            ("v_max", mpc.v_max),
-        ] {
-            if !v.is_finite() || v <= 0.0 {
-                return Err(err(f, format!("must be finite and positive, got {v}")));
-            }
-        }
-        if mpc.rate_hz > rate {
-            return Err(err(
-                "mpc.rate_hz",
-                format!(
-                    "must not exceed the inner rate {rate} Hz, got {}",
-                    mpc.rate_hz
-                ),
-            ));
-        }
-        let tpath = dir.join(file);
-        let t = crate::track::load_track(&tpath, *scale).map_err(|mut e| {
-            if e.line == 0 {
-                let pos = locate_field(src, "track").unwrap_or((1, 1));
-                e = SceneError::at(path, pos, Some("track".into()), e.to_string());
-            }
-            e
-        })?;
-        for (i, (_, robot)) in robots.iter().enumerate() {
-            if let Err(why) = t.validate_for_robot(robot.chassis_width) {
-                return Err(item_err("robots", i, "file", why));
-            }
-        }
-        track = Some(t);
-    }
-    Ok(Scene {
-        spec,
-        robots,
-        path: path.to_path_buf(),
-        track,
-    })
+    Ok(())
 }

@@ -13,8 +13,10 @@
 //! )
 //! ```
 
+use crate::control::mpc::{Formulation, MpcConfig};
 use crate::control::tracking::{TrackingDesign, TrackingGains};
 use crate::control::{Discretization, PiGains};
+use crate::plant::PlantSettings;
 use crate::reference::Reference;
 use serde::{Deserialize, Serialize};
 
@@ -94,66 +96,6 @@ impl Default for InnerSpec {
         InnerSpec {
             rate_hz: default_inner_rate(),
             discretization: Discretization::Tustin,
-        }
-    }
-}
-
-/// Which plant.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
-pub enum PlantKind {
-    /// The paper's LPV model (eq. 3 re-linearised, eq. 1 kinematics).
-    Lpv,
-    /// The full nonlinear model (RK4).
-    Nonlinear,
-    /// The Rapier rigid-body simulation.
-    Physics,
-}
-
-impl PlantKind {
-    /// All three, in the order reports list them.
-    pub const ALL: [PlantKind; 3] = [PlantKind::Lpv, PlantKind::Nonlinear, PlantKind::Physics];
-
-    /// `lpv`, `nonlinear`, `physics`.
-    pub fn name(&self) -> &'static str {
-        match self {
-            PlantKind::Lpv => "lpv",
-            PlantKind::Nonlinear => "nonlinear",
-            PlantKind::Physics => "physics",
-        }
-    }
-}
-
-/// Plant settings.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct PlantSettings {
-    /// The plant `diffdrive run` uses without `--plant` (default Physics).
-    #[serde(default = "default_plant")]
-    pub default: PlantKind,
-    /// Plant steps per inner-loop sample (default 1).
-    #[serde(default = "default_substeps")]
-    pub substeps: usize,
-    /// The LPV plant's re-linearisation period, s (default 1/15, the paper's outer rate).
-    #[serde(default = "default_relin")]
-    pub lpv_relinearize_period: f64,
-}
-
-fn default_plant() -> PlantKind {
-    PlantKind::Physics
-}
-fn default_substeps() -> usize {
-    1
-}
-fn default_relin() -> f64 {
-    1.0 / 15.0
-}
-
-impl Default for PlantSettings {
-    fn default() -> Self {
-        PlantSettings {
-            default: default_plant(),
-            substeps: default_substeps(),
-            lpv_relinearize_period: default_relin(),
         }
     }
 }
@@ -270,6 +212,27 @@ impl Default for MpcSpec {
             trust_region: default_trust(),
             v_max: default_vmax(),
             formulation: FormulationSpec::Condensed,
+        }
+    }
+}
+
+impl MpcSpec {
+    /// The controller's settings for driving `laps` laps; the settings this file does not name
+    /// keep [`MpcConfig::default`].
+    pub fn to_config(&self, laps: usize) -> MpcConfig {
+        MpcConfig {
+            horizon: self.horizon,
+            rate_hz: self.rate_hz,
+            q_rho: self.q_rho,
+            r: (self.r, self.r),
+            trust_region: self.trust_region,
+            v_max: self.v_max,
+            formulation: match self.formulation {
+                FormulationSpec::Condensed => Formulation::Condensed,
+                FormulationSpec::Sparse => Formulation::Sparse,
+            },
+            laps,
+            ..MpcConfig::default()
         }
     }
 }

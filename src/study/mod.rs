@@ -1,11 +1,17 @@
 //! Studies: running scenes and computing what the reports show.
 
 pub mod claims;
+pub mod evaluate;
+pub mod flags;
 pub mod maps;
+pub mod metrics;
+pub mod observers;
 pub mod racing;
 pub mod run;
 pub mod tracking;
 pub mod validate;
 pub mod verdict;
 
-pub use run::{run_case, RunResult};
+pub use flags::Flags;
+pub use metrics::{CommonMetrics, Metrics, RacingMetrics, TrackingMetrics};
+pub use run::{run_case, run_case_with, RunOptions, RunResult};

@@ -1,10 +1,11 @@
 //! The racing study behind claims C14 and C15: P1 (D-I) and P2 (D-II) on the bundled race
 //! scenes over a range of horizons, in parallel.
 
+use super::metrics::RacingMetrics;
 use super::run::{run_case, RunResult};
 use super::verdict::Verdict;
-use crate::scene::schema::Task;
-use crate::scene::{load_scene, PlantKind, SceneError};
+use crate::plant::PlantKind;
+use crate::scene::{load_scene, SceneError, SceneTask};
 use rayon::prelude::*;
 use std::path::Path;
 
@@ -41,7 +42,7 @@ pub fn run_racing_study(
         }
         for &h in horizons {
             let mut s = scene.clone();
-            if let Task::Racing { mpc, .. } = &mut s.spec.task {
+            if let SceneTask::Racing { mpc, .. } = &mut s.task {
                 mpc.horizon = h;
             }
             for &p in plants {
@@ -78,11 +79,20 @@ pub fn run_racing_study(
         .collect())
 }
 
-fn metric(rows: &[RacingRow], robot: &str, h: usize, name: &str) -> f64 {
+/// Metric `get` of `robot`'s run at horizon `h` (NaN when there is none).
+pub fn metric(rows: &[RacingRow], robot: &str, h: usize, get: fn(&RacingMetrics) -> f64) -> f64 {
     rows.iter()
         .find(|r| r.robot == robot && r.horizon == h)
-        .and_then(|r| r.result.metrics.get(name).copied())
+        .and_then(|r| r.result.metrics.racing().map(get))
         .unwrap_or(f64::NAN)
+}
+
+fn lap(m: &RacingMetrics) -> f64 {
+    m.lap_time_s
+}
+
+fn delta_e(m: &RacingMetrics) -> f64 {
+    m.common.max_abs_delta_voltage
 }
 
 /// Verdicts on C14 (lap time falls with H_p for both; P2 always faster; the two converge) and
@@ -96,7 +106,7 @@ pub fn racing_verdicts(
     for robot in ["P1", "P2"] {
         let laps: Vec<f64> = horizons
             .iter()
-            .map(|&h| metric(rows, robot, h, "lap_time_s"))
+            .map(|&h| metric(rows, robot, h, lap))
             .collect();
         let falls = laps.windows(2).all(|w| w[1] <= w[0]);
         reasons.push(format!(
@@ -106,7 +116,7 @@ pub fn racing_verdicts(
     }
     let faster = horizons
         .iter()
-        .filter(|&&h| metric(rows, "P2", h, "lap_time_s") < metric(rows, "P1", h, "lap_time_s"))
+        .filter(|&&h| metric(rows, "P2", h, lap) < metric(rows, "P1", h, lap))
         .count();
     reasons.push(format!(
         "P2 faster at {faster} of {} horizons",
@@ -114,8 +124,7 @@ pub fn racing_verdicts(
     ));
     parts.push(Verdict::from_counts(faster, horizons.len()));
     if let (Some(&h0), Some(&h1)) = (horizons.first(), horizons.last()) {
-        let gap =
-            |h| (metric(rows, "P2", h, "lap_time_s") - metric(rows, "P1", h, "lap_time_s")).abs();
+        let gap = |h| (metric(rows, "P2", h, lap) - metric(rows, "P1", h, lap)).abs();
         let conv = gap(h1) < gap(h0);
         reasons.push(format!(
             "|lap P2 - lap P1|: {:.2} s at H_p {h0}, {:.2} s at H_p {h1}",
@@ -126,15 +135,15 @@ pub fn racing_verdicts(
     }
     let c14 = if rows
         .iter()
-        .all(|r| r.result.metrics.get("laps_completed").copied() == Some(1.0))
+        .all(|r| r.result.metrics.racing().map(|m| m.laps_completed) == Some(1))
     {
         Verdict::combine(&parts)
     } else {
         reasons.push("some runs did not complete a lap".into());
         Verdict::combine(&parts)
     };
-    let d1 = metric(rows, "P1", 15, "max_abs_delta_voltage");
-    let d2 = metric(rows, "P2", 15, "max_abs_delta_voltage");
+    let d1 = metric(rows, "P1", 15, delta_e);
+    let d2 = metric(rows, "P2", 15, delta_e);
     let c15 = if d1.is_nan() || d2.is_nan() {
         Verdict::NotChecked
     } else if d2 < 0.8 * d1 {

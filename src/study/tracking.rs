@@ -2,9 +2,11 @@
 //! with D-II at corner curvatures pi/5, pi/4, pi/3 rad/m) on each plant, and a verdict per claim
 //! per plant.
 
+use super::metrics::TrackingMetrics;
 use super::run::{run_case, RunResult};
 use super::verdict::Verdict;
-use crate::scene::{load_scene, PlantKind, SceneError};
+use crate::plant::PlantKind;
+use crate::scene::{load_scene, SceneError};
 use rayon::prelude::*;
 use std::path::{Path, PathBuf};
 
@@ -94,10 +96,26 @@ pub fn run_tracking_study(
         .collect())
 }
 
-fn metric(rows: &[TrackingRow], design: &str, kappa: f64, name: &str) -> f64 {
+/// Reads one tracking metric.
+pub type Getter = fn(&TrackingMetrics) -> f64;
+
+/// The tracking study's table: each metric's key and how to read it.
+pub const TABLE: [(&str, Getter); 8] = [
+    ("max_abs_x_error", |m| m.max_abs_x_error),
+    ("max_abs_y_error", |m| m.max_abs_y_error),
+    ("max_abs_heading_error", |m| m.max_abs_heading_error),
+    ("rms_y_error", |m| m.rms_y_error),
+    ("max_abs_delta_voltage", |m| m.common.max_abs_delta_voltage),
+    ("max_abs_voltage", |m| m.common.max_abs_voltage),
+    ("omega_overshoot", |m| m.omega_overshoot),
+    ("max_friction_use", |m| m.common.max_friction_use),
+];
+
+/// Metric `get` of the run of `design` at curvature `kappa` (NaN when there is none).
+pub fn metric(rows: &[TrackingRow], design: &str, kappa: f64, get: Getter) -> f64 {
     rows.iter()
         .find(|r| r.design == design && (r.curvature - kappa).abs() < 1e-12)
-        .and_then(|r| r.result.metrics.get(name).copied())
+        .and_then(|r| r.result.metrics.tracking().map(get))
         .unwrap_or(f64::NAN)
 }
 
@@ -105,25 +123,26 @@ fn metric(rows: &[TrackingRow], design: &str, kappa: f64, name: &str) -> f64 {
 /// x_e unaffected, here: within 25 % between the designs) and C13 (delta_e smaller for D-II
 /// while cornering; omega overshoot larger for D-II) for one plant's rows.
 pub fn verdicts(plant: PlantKind, rows: &[TrackingRow]) -> Vec<ClaimVerdict> {
-    let all_completed = rows
-        .iter()
-        .all(|r| r.result.outcome.starts_with("completed"));
+    let all_completed = rows.iter().all(|r| r.result.outcome.is_completed());
     let ks: Vec<f64> = CURVATURES.iter().map(|c| c.1).collect();
     let mut c12 = Vec::new();
     let mut reasons12 = Vec::new();
-    for name in ["max_abs_y_error", "max_abs_heading_error"] {
+    let errors: [(&str, Getter); 2] = [
+        ("max_abs_y_error", |m| m.max_abs_y_error),
+        ("max_abs_heading_error", |m| m.max_abs_heading_error),
+    ];
+    for (name, get) in errors {
         let smaller = ks
             .iter()
-            .filter(|&&k| metric(rows, "D-II", k, name) < metric(rows, "D-I", k, name))
+            .filter(|&&k| metric(rows, "D-II", k, get) < metric(rows, "D-I", k, get))
             .count();
         reasons12.push(format!(
             "{name} smaller for D-II at {smaller} of {} curvatures",
             ks.len()
         ));
         c12.push(Verdict::from_counts(smaller, ks.len()));
-        let slope = |d: &str| {
-            (metric(rows, d, ks[2], name) - metric(rows, d, ks[0], name)) / (ks[2] - ks[0])
-        };
+        let slope =
+            |d: &str| (metric(rows, d, ks[2], get) - metric(rows, d, ks[0], get)) / (ks[2] - ks[0]);
         let (s1, s2) = (slope("D-I"), slope("D-II"));
         reasons12.push(format!(
             "{name} growth with curvature: D-I {s1:.4}, D-II {s2:.4} per rad/m"
@@ -138,8 +157,8 @@ pub fn verdicts(plant: PlantKind, rows: &[TrackingRow]) -> Vec<ClaimVerdict> {
         .iter()
         .filter(|&&k| {
             let (a, b) = (
-                metric(rows, "D-I", k, "max_abs_x_error"),
-                metric(rows, "D-II", k, "max_abs_x_error"),
+                metric(rows, "D-I", k, |m| m.max_abs_x_error),
+                metric(rows, "D-II", k, |m| m.max_abs_x_error),
             );
             (a - b).abs() <= 0.25 * a.max(b)
         })
@@ -154,8 +173,8 @@ pub fn verdicts(plant: PlantKind, rows: &[TrackingRow]) -> Vec<ClaimVerdict> {
     let de = ks
         .iter()
         .filter(|&&k| {
-            metric(rows, "D-II", k, "max_abs_delta_voltage")
-                < metric(rows, "D-I", k, "max_abs_delta_voltage")
+            metric(rows, "D-II", k, |m| m.common.max_abs_delta_voltage)
+                < metric(rows, "D-I", k, |m| m.common.max_abs_delta_voltage)
         })
         .count();
     reasons13.push(format!(
@@ -166,7 +185,8 @@ pub fn verdicts(plant: PlantKind, rows: &[TrackingRow]) -> Vec<ClaimVerdict> {
     let os = ks
         .iter()
         .filter(|&&k| {
-            metric(rows, "D-II", k, "omega_overshoot") > metric(rows, "D-I", k, "omega_overshoot")
+            metric(rows, "D-II", k, |m| m.omega_overshoot)
+                > metric(rows, "D-I", k, |m| m.omega_overshoot)
         })
         .count();
     reasons13.push(format!(

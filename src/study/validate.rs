@@ -5,11 +5,12 @@
 
 use super::run::{run_case, RunResult};
 use crate::control::PiController;
+use crate::control::{Command, ScriptedCommands};
 use crate::model::{LpvPlant, Pose};
+use crate::plant::PlantKind;
 use crate::plant::{build_plant, LpvModelPlant, Plant};
-use crate::scene::schema::PlantKind;
 use crate::scene::Scene;
-use crate::sim::{simulate, Command, Record, ScriptedCommands, SimConfig};
+use crate::sim::{simulate, Record, SimConfig};
 use rayon::prelude::*;
 
 /// The signals compared.
@@ -164,9 +165,9 @@ pub fn departure_study(scene: &Scene, other: PlantKind, amplitudes: &[f64]) -> V
                     inner_rate_hz: scene.spec.inner.rate_hz,
                     plant_substeps: scene.spec.plant.substeps,
                     t_final: 3.0,
-                    stop_on_collision: false,
+                    ..SimConfig::default()
                 };
-                simulate(plant, &mut inner, &mut outer, &cfg, |_| {})
+                simulate(plant, &mut inner, &mut outer, &cfg, &mut ())
             };
             let mut frozen = LpvModelPlant::new(robot.clone(), Pose::default(), f64::INFINITY);
             let r_lpv = run(&mut frozen);

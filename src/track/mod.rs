@@ -18,13 +18,11 @@
 //!   when it is farther than the track's width from the point. It returns the segment, the
 //!   interpolated arc length, and the signed lateral offset (positive to the left).
 //!
-//! Files are RON (`scenes/tracks/*.ron`), loaded by [`load_track`] with errors that name the
+//! Files are RON (`scenes/tracks/*.ron`), loaded by [`crate::scene::load_track`] with errors that name the
 //! file, line:column and field.
 
-mod file;
 mod laps;
 
-pub use file::{load_track, parse_track, TrackFile};
 pub use laps::{analyse_run, Footprint, LapCounter, LapReport, ProgressTracker, ViolationStats};
 
 use nalgebra::Vector2;
@@ -500,7 +498,15 @@ impl Track {
     pub fn s_start(&self) -> f64 {
         self.s_start
     }
-    /// The scale applied since the file's coordinates.
+    /// This track, recorded as scaled by `k` from its file (the coordinates given to
+    /// [`Track::new`] already were).
+    #[must_use]
+    pub fn with_scale(mut self, k: f64) -> Track {
+        self.scale = k;
+        self
+    }
+
+    /// The factor applied to the file's coordinates.
     pub fn scale(&self) -> f64 {
         self.scale
     }

@@ -32,10 +32,10 @@ pub use model::{
 pub use qp::{Formulation, Plan, QpExport, QpOutcome, QpProblem, QpSolver, QpWeights};
 
 use crate::control::PiGains;
+use crate::control::{Command, OuterLoop};
 use crate::model::LpvKinematics;
 use crate::plant::Measurement;
 use crate::robot::Robot;
-use crate::sim::{Command, OuterLoop};
 use crate::track::{Footprint, LapCounter, Track};
 use clarabel::solver::SolverStatus;
 use nalgebra::Vector2;

@@ -15,8 +15,9 @@
 //! With `borders`, the half-widths at each centre-line point are its distances to the left and to
 //! the right border polylines (closed). The scene's own scale factor multiplies the file's.
 
-use super::{Track, TrackError, TrackWidth};
-use crate::scene::{line_col, locate_field, parse_ron, SceneError};
+use super::error::{line_col, locate_field, SceneError};
+use super::load::parse_ron;
+use crate::track::{Track, TrackError, TrackWidth};
 use nalgebra::Vector2;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
@@ -117,9 +118,7 @@ pub fn parse_track(path: &Path, source: &str, scale: f64) -> Result<Track, Scene
     let dropped_last = pts.len() >= 2 && pts[0] == pts[pts.len() - 1];
     let track = Track::new(&file.name, &pts, width, file.s_start * k)
         .map_err(|e| locate_error(path, source, &e, dropped_last))?;
-    let mut track = track;
-    track.scale = k;
-    Ok(track)
+    Ok(track.with_scale(k))
 }
 
 fn border_widths(
@@ -151,7 +150,7 @@ fn border_widths(
                 format!("point {i} is not finite"),
             ));
         }
-        if let Some((a, bb)) = super::first_self_intersection(&out) {
+        if let Some((a, bb)) = crate::track::first_self_intersection(&out) {
             return Err(item_error(
                 path,
                 source,

@@ -1,0 +1,40 @@
+//! The outer loop's interface: whatever sets (v_c, omega_c) for the inner loop — the Lyapunov
+//! tracker, the racing MPC or a scripted sequence — sees only a [`Measurement`].
+
+use crate::plant::Measurement;
+
+/// The command the outer loop sends the inner loop.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Command {
+    /// Commanded speed v_c, m/s.
+    pub v_c: f64,
+    /// Commanded yaw rate omega_c, rad/s.
+    pub omega_c: f64,
+}
+
+/// An outer-loop controller (tracking, racing MPC, or a scripted command sequence).
+pub trait OuterLoop: Send {
+    /// The command for the next outer period, from the current measurement.
+    fn command(&mut self, m: &Measurement) -> Command;
+    /// Named values to record at each outer tick (held between ticks), e.g. tracking errors.
+    fn telemetry(&self) -> Vec<(&'static str, f64)> {
+        Vec::new()
+    }
+    /// True when the task is over (reference finished, laps done); the run then completes.
+    fn finished(&self, _m: &Measurement) -> bool {
+        false
+    }
+    /// A reason to stop early that is the outer loop's to report (e.g. left the track).
+    fn abort(&self) -> Option<String> {
+        None
+    }
+}
+
+/// A scripted outer loop: a piecewise-defined command as a function of time.
+pub struct ScriptedCommands<F: Fn(f64) -> Command + Send>(pub F);
+
+impl<F: Fn(f64) -> Command + Send> OuterLoop for ScriptedCommands<F> {
+    fn command(&mut self, m: &Measurement) -> Command {
+        (self.0)(m.t)
+    }
+}

@@ -1,0 +1,160 @@
+//! The multi-rate simulation loop: an outer controller at its rate (e.g. 15 Hz) sets
+//! (v_c, omega_c); the inner loop at its rate (e.g. 1 kHz) turns them into armature voltages; the
+//! plant advances in `plant_substeps` steps per inner sample. Everything is recorded at the inner
+//! rate; [`Observer`]s watch every tick. A bad end (divergence) is an [`Outcome`], never a panic.
+
+mod observer;
+mod outcome;
+mod record;
+
+pub use observer::{Observer, OnOuterTick};
+pub use outcome::Outcome;
+pub use record::Record;
+
+use crate::control::{Command, OuterLoop, PiController};
+use crate::plant::{Measurement, Plant, PlantEvent};
+
+/// Rates and duration of a run.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SimConfig {
+    /// Outer-loop rate, Hz.
+    pub outer_rate_hz: f64,
+    /// Inner-loop rate, Hz.
+    pub inner_rate_hz: f64,
+    /// Plant steps per inner-loop sample.
+    pub plant_substeps: usize,
+    /// Longest run, s.
+    pub t_final: f64,
+    /// End the run (as [`Outcome::Aborted`]) when the chassis hits a wall: on a race track a
+    /// real robot's lap ends there.
+    pub stop_on_collision: bool,
+    /// What reaching `t_final` means: `true` when the task is the duration itself (a scripted
+    /// sequence, a reference path: the run is [`Outcome::Completed`]); `false` when the task has
+    /// its own end (laps: the run is [`Outcome::TimedOut`]).
+    pub task_ends_at_t_final: bool,
+}
+
+impl Default for SimConfig {
+    fn default() -> Self {
+        SimConfig {
+            outer_rate_hz: 15.0,
+            inner_rate_hz: 1000.0,
+            plant_substeps: 1,
+            t_final: 10.0,
+            stop_on_collision: false,
+            task_ends_at_t_final: true,
+        }
+    }
+}
+
+/// Limits past which a state is called a runaway: |v| (m/s), |omega| (rad/s), |i| (A).
+pub const RUNAWAY: (f64, f64, f64) = (50.0, 200.0, 1000.0);
+
+fn runaway(m: &Measurement) -> Option<String> {
+    if !m.is_finite() {
+        return Some("non-finite state".into());
+    }
+    if m.v.abs() > RUNAWAY.0 {
+        return Some(format!(
+            "|v| = {:.3e} m/s exceeds {} m/s",
+            m.v.abs(),
+            RUNAWAY.0
+        ));
+    }
+    if m.omega.abs() > RUNAWAY.1 {
+        return Some(format!(
+            "|omega| = {:.3e} rad/s exceeds {} rad/s",
+            m.omega.abs(),
+            RUNAWAY.1
+        ));
+    }
+    let i = m.i_r.abs().max(m.i_l.abs());
+    if i > RUNAWAY.2 {
+        return Some(format!("|i| = {i:.3e} A exceeds {} A", RUNAWAY.2));
+    }
+    None
+}
+
+/// Runs `outer` and `inner` on `plant` until `cfg.t_final`, the outer loop's `finished`, or a bad
+/// end, telling `observer` about every tick.
+pub fn simulate<O, V>(
+    plant: &mut dyn Plant,
+    inner: &mut PiController,
+    outer: &mut O,
+    cfg: &SimConfig,
+    observer: &mut V,
+) -> Record
+where
+    O: OuterLoop + ?Sized,
+    V: Observer<O> + ?Sized,
+{
+    let dt_inner = 1.0 / cfg.inner_rate_hz;
+    let substeps = cfg.plant_substeps.max(1);
+    let dt_plant = dt_inner / substeps as f64;
+    // The outer loop runs every `ratio` inner samples (rounded: rates are given as in the paper).
+    let ratio = ((cfg.inner_rate_hz / cfg.outer_rate_hz).round() as usize).max(1);
+    let n_steps = (cfg.t_final * cfg.inner_rate_hz).round() as usize;
+    let mut rec = Record::default();
+    let mut cmd = Command::default();
+    let mut telemetry: Vec<(&'static str, f64)> = Vec::new();
+    let mut outcome = None;
+    for k in 0..=n_steps {
+        let m = plant.measurement();
+        if let Some(why) = runaway(&m) {
+            outcome = Some(Outcome::Diverged { t: m.t, why });
+            break;
+        }
+        if k % ratio == 0 {
+            if outer.finished(&m) {
+                outcome = Some(Outcome::Completed);
+                break;
+            }
+            if let Some(why) = outer.abort() {
+                outcome = Some(Outcome::Aborted { t: m.t, why });
+                break;
+            }
+            cmd = outer.command(&m);
+            telemetry = outer.telemetry();
+            observer.on_outer_tick(&m, &cmd, outer);
+        }
+        if k == n_steps {
+            break;
+        }
+        let (e_r, e_l) = inner.voltages(m.v, m.omega, cmd.v_c, cmd.omega_c);
+        observer.on_inner_tick(&m, &cmd);
+        let fu = plant
+            .contact_forces()
+            .map_or(f64::NAN, |c| c.friction_use[0].max(c.friction_use[1]));
+        rec.push(&m, cmd, (e_r, e_l), fu, inner.saturated);
+        rec.push_telemetry(&telemetry);
+        for _ in 0..substeps {
+            plant.step(e_r, e_l, dt_plant);
+        }
+        let events = plant.drain_events();
+        // Every plant event is a collision so far: the first one is the hit.
+        let hit = events
+            .iter()
+            .map(|e| match e {
+                PlantEvent::Collision { t, x, y } => (*t, *x, *y),
+            })
+            .next();
+        rec.events.extend(events);
+        if let (true, Some((t, x, y))) = (cfg.stop_on_collision, hit) {
+            outcome = Some(Outcome::Aborted {
+                t,
+                why: format!("the chassis hit a track wall at ({x:.2}, {y:.2}) m"),
+            });
+            break;
+        }
+    }
+    rec.outcome = Some(outcome.unwrap_or_else(|| {
+        if cfg.task_ends_at_t_final {
+            Outcome::Completed
+        } else {
+            Outcome::TimedOut {
+                t: rec.t.last().copied().unwrap_or(0.0),
+            }
+        }
+    }));
+    rec
+}

@@ -1,0 +1,118 @@
+//! Typed metrics of one run. Every field's unit is in its doc; counts are integers. JSON keys are
+//! the field names, flattened into one object (`CommonMetrics` fields beside the task's own).
+
+use serde::Serialize;
+
+/// Metrics every run has.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
+pub struct CommonMetrics {
+    /// Largest |e_r - e_l| over the run, V.
+    pub max_abs_delta_voltage: f64,
+    /// Largest |e_r| or |e_l| over the run, V.
+    pub max_abs_voltage: f64,
+    /// Largest friction use |F| / (mu N) of either wheel (NaN when the plant cannot tell).
+    pub max_friction_use: f64,
+    /// Share of inner samples at which the supply clamped the inner loop's output (0 to 1).
+    pub saturated_fraction: f64,
+    /// Simulated time at the last recorded sample, s.
+    pub duration_s: f64,
+}
+
+/// Metrics of a trajectory-tracking run (the paper's Figures 7-8 and claims C12, C13).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
+pub struct TrackingMetrics {
+    /// Metrics every run has.
+    #[serde(flatten)]
+    pub common: CommonMetrics,
+    /// ||x_e||_inf, m.
+    pub max_abs_x_error: f64,
+    /// ||y_e||_inf, m.
+    pub max_abs_y_error: f64,
+    /// ||theta_e||_inf, rad.
+    pub max_abs_heading_error: f64,
+    /// RMS of y_e over the run, m.
+    pub rms_y_error: f64,
+    /// By how much the peak |omega| exceeds the largest reference yaw rate, % of that rate.
+    pub omega_overshoot: f64,
+}
+
+/// Metrics of a racing run.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
+pub struct RacingMetrics {
+    /// Metrics every run has.
+    #[serde(flatten)]
+    pub common: CommonMetrics,
+    /// Time of the first completed lap, s (NaN, written as null, when no lap was completed).
+    pub lap_time_s: f64,
+    /// Laps completed.
+    pub laps_completed: usize,
+    /// Inner samples at which the chassis footprint was outside a border.
+    pub track_violations: usize,
+    /// Deepest excursion of the footprint beyond a border, m.
+    pub max_violation_m: f64,
+    /// MPC steps whose QP was not solved.
+    pub qp_failures: usize,
+    /// Contacts of the chassis with a track wall (physics plant).
+    pub wall_collisions: usize,
+    /// Median wall time of one MPC step on this machine, ms.
+    pub mpc_step_ms_median: f64,
+    /// 99th percentile of the MPC step wall time, ms.
+    pub mpc_step_ms_p99: f64,
+    /// Longest MPC step, ms.
+    pub mpc_step_ms_max: f64,
+}
+
+/// The metrics of a run, by task.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[serde(untagged)]
+pub enum Metrics {
+    /// A scripted command sequence.
+    Commands(CommonMetrics),
+    /// Trajectory tracking.
+    Tracking(TrackingMetrics),
+    /// Racing.
+    Racing(RacingMetrics),
+}
+
+impl Metrics {
+    /// The metrics every run has.
+    pub fn common(&self) -> &CommonMetrics {
+        match self {
+            Metrics::Commands(c) => c,
+            Metrics::Tracking(t) => &t.common,
+            Metrics::Racing(r) => &r.common,
+        }
+    }
+
+    /// The tracking metrics of a tracking run.
+    pub fn tracking(&self) -> Option<&TrackingMetrics> {
+        match self {
+            Metrics::Tracking(t) => Some(t),
+            _ => None,
+        }
+    }
+
+    /// The racing metrics of a racing run.
+    pub fn racing(&self) -> Option<&RacingMetrics> {
+        match self {
+            Metrics::Racing(r) => Some(r),
+            _ => None,
+        }
+    }
+
+    /// The metrics as a JSON object with sorted keys (non-finite values become null).
+    pub fn to_json(&self) -> serde_json::Map<String, serde_json::Value> {
+        match serde_json::to_value(self) {
+            Ok(serde_json::Value::Object(m)) => m,
+            _ => serde_json::Map::new(),
+        }
+    }
+
+    /// (key, value) pairs in key order, counts as f64, for text tables.
+    pub fn entries(&self) -> Vec<(String, f64)> {
+        self.to_json()
+            .into_iter()
+            .map(|(k, v)| (k, v.as_f64().unwrap_or(f64::NAN)))
+            .collect()
+    }
+}
