@@ -24,7 +24,8 @@ pub struct LpvModelPlant {
     model: LpvPlant,
     /// Heading and speed the kinematics are linearised about.
     kin_point: (f64, f64),
-    since_relinearize: f64,
+    /// Re-linearisations done so far (the next is due at `relinearizations * period`).
+    relinearizations: u64,
     /// Time between re-linearisations, s.
     pub relinearize_period: f64,
     /// Longest RK4 sub-step, s.
@@ -43,7 +44,7 @@ impl LpvModelPlant {
             t: 0.0,
             model,
             kin_point: (pose.theta, 0.0),
-            since_relinearize: 0.0,
+            relinearizations: 0,
             relinearize_period,
             max_substep: 1e-4,
             last_contact: None,
@@ -59,7 +60,6 @@ impl LpvModelPlant {
     fn relinearize(&mut self) {
         self.model = LpvPlant::new(&self.robot, self.x[0], self.x[1]);
         self.kin_point = (self.pose.theta, self.x[0]);
-        self.since_relinearize = 0.0;
     }
 
     /// The linear model in use.
@@ -74,8 +74,16 @@ impl Plant for LpvModelPlant {
     }
 
     fn step(&mut self, e_r: f64, e_l: f64, dt: f64) {
-        if self.t == 0.0 || self.since_relinearize >= self.relinearize_period - 1e-12 {
+        // Re-linearise on the simulated clock: number k at the first step starting at or after
+        // k * period (a 1e-9 s tolerance absorbs the rounding of the summed steps), so the
+        // long-run rate is exactly 1 / period whatever the step.
+        let due = match self.relinearizations {
+            0 => f64::NEG_INFINITY,
+            k => k as f64 * self.relinearize_period - 1e-9,
+        };
+        if self.t >= due {
             self.relinearize();
+            self.relinearizations = (self.t / self.relinearize_period + 1e-9).floor() as u64 + 1;
         }
         let mot = &self.robot.motor;
         let (e_r, e_l) = (mot.clamp_voltage(e_r), mot.clamp_voltage(e_l));
@@ -101,7 +109,6 @@ impl Plant for LpvModelPlant {
             self.x += (k1 + k2 * 2.0 + k3 * 2.0 + k4) * (h / 6.0);
         }
         self.t += dt;
-        self.since_relinearize += dt;
         let rate = f(&self.x);
         let (wr, wl) = wheel_speeds(&self.robot, self.x[0], self.x[1]);
         let torques = (

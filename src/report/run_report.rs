@@ -57,6 +57,13 @@ pub fn write_run(r: &RunView, dir: &Path) -> Result<Vec<PathBuf>, ReportError> {
     table.push_column("i_r", rec.i_r.clone());
     table.push_column("i_l", rec.i_l.clone());
     table.push_column("friction_use", rec.friction_use.clone());
+    table.push_column(
+        "outer_tick",
+        rec.outer_tick
+            .iter()
+            .map(|&b| f64::from(u8::from(b)))
+            .collect(),
+    );
     for (name, col) in &rec.extra {
         // Wall-clock timings are measurements of this machine, not of the simulation: they stay
         // out of the CSV so that the same scene writes the same file bit for bit.

@@ -47,6 +47,49 @@ impl Default for SimConfig {
     }
 }
 
+/// When the outer loop runs: tick `k` is at the first inner sample at or after `k / f_outer`
+/// on the simulated clock (not every `round(f_inner / f_outer)` samples, which made 15 Hz over a
+/// 1 kHz inner loop run at 14.925 Hz). "At or after" because a controller cannot act before its
+/// instant: a real scheduler fires it at the first inner-loop interrupt past its deadline. The
+/// jitter is below one inner period, and the long-run rate is exactly `f_outer`.
+#[derive(Clone, Copy, Debug)]
+pub struct OuterClock {
+    /// Inner samples per outer period (need not be an integer).
+    samples_per_tick: f64,
+    /// The next outer tick's index.
+    next: u64,
+}
+
+impl OuterClock {
+    /// A clock for an outer loop at `outer_hz` over an inner loop at `inner_hz`.
+    pub fn new(outer_hz: f64, inner_hz: f64) -> OuterClock {
+        OuterClock {
+            samples_per_tick: inner_hz / outer_hz,
+            next: 0,
+        }
+    }
+
+    /// The inner sample at which outer tick `k` fires: the least n with n >= k f_i / f_o (a
+    /// 1e-9-sample tolerance absorbs the rounding of k f_i / f_o when it is an integer).
+    pub fn sample_of_tick(&self, k: u64) -> u64 {
+        ((k as f64 * self.samples_per_tick) - 1e-9).ceil().max(0.0) as u64
+    }
+
+    /// True when an outer tick fires at inner sample `n` (call with n = 0, 1, 2, ... in order).
+    pub fn fires_at(&mut self, n: usize) -> bool {
+        if n as u64 >= self.sample_of_tick(self.next) {
+            self.next += 1;
+            // A rate above the inner rate would owe several ticks per sample: fire once.
+            while self.sample_of_tick(self.next) <= n as u64 {
+                self.next += 1;
+            }
+            true
+        } else {
+            false
+        }
+    }
+}
+
 /// Limits past which a state is called a runaway: |v| (m/s), |omega| (rad/s), |i| (A).
 pub const RUNAWAY: (f64, f64, f64) = (50.0, 200.0, 1000.0);
 
@@ -91,20 +134,24 @@ where
     let dt_inner = 1.0 / cfg.inner_rate_hz;
     let substeps = cfg.plant_substeps.max(1);
     let dt_plant = dt_inner / substeps as f64;
-    // The outer loop runs every `ratio` inner samples (rounded: rates are given as in the paper).
-    let ratio = ((cfg.inner_rate_hz / cfg.outer_rate_hz).round() as usize).max(1);
     let n_steps = (cfg.t_final * cfg.inner_rate_hz).round() as usize;
+    let mut clock = OuterClock::new(cfg.outer_rate_hz, cfg.inner_rate_hz);
     let mut rec = Record::default();
     let mut cmd = Command::default();
     let mut telemetry: Vec<(&'static str, f64)> = Vec::new();
     let mut outcome = None;
     for k in 0..=n_steps {
-        let m = plant.measurement();
+        let mut m = plant.measurement();
+        // The simulated clock is the sample count: n / f_inner, not the plant's sum of steps,
+        // whose rounding (5.999999999 s after 6000 steps of 1 ms) would put an event due at
+        // exactly 6 s on either side of a reference's corner, depending on the inner rate.
+        m.t = k as f64 / cfg.inner_rate_hz;
         if let Some(why) = runaway(&m) {
             outcome = Some(Outcome::Diverged { t: m.t, why });
             break;
         }
-        if k % ratio == 0 {
+        let tick = k < n_steps && clock.fires_at(k);
+        if tick {
             if outer.finished(&m) {
                 outcome = Some(Outcome::Completed);
                 break;
@@ -126,6 +173,7 @@ where
             .contact_forces()
             .map_or(f64::NAN, |c| c.friction_use[0].max(c.friction_use[1]));
         rec.push(&m, cmd, (e_r, e_l), fu, inner.saturated);
+        rec.outer_tick.push(tick);
         rec.push_telemetry(&telemetry);
         for _ in 0..substeps {
             plant.step(e_r, e_l, dt_plant);

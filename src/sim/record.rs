@@ -37,6 +37,8 @@ pub struct Record {
     pub saturated: Vec<bool>,
     /// Outer-loop telemetry columns (name, values), held between outer ticks.
     pub extra: Vec<(String, Vec<f64>)>,
+    /// True at the inner samples where the outer loop ran (its tick instants).
+    pub outer_tick: Vec<bool>,
     /// Plant events.
     pub events: Vec<PlantEvent>,
     /// How the run ended.
@@ -50,6 +52,16 @@ impl Record {
             .iter()
             .find(|(n, _)| n == name)
             .map(|(_, v)| v.as_slice())
+    }
+
+    /// The instants at which the outer loop ran, s.
+    pub fn outer_tick_times(&self) -> Vec<f64> {
+        self.t
+            .iter()
+            .zip(&self.outer_tick)
+            .filter(|(_, &tick)| tick)
+            .map(|(&t, _)| t)
+            .collect()
     }
 
     /// The number of samples.
