@@ -14,6 +14,6 @@ pub use error::{field_before, line_col, locate_field, SceneError};
 pub use load::{load_ron, parse_ron, Loaded};
 pub use robot_file::{check_robot, load_robot, parse_robot};
 pub use scene_file::{load_scene, locate_item_field, Scene, SceneTask};
-pub use schema::{CommandPiece, GainsSpec, RobotCase, SceneSpec, Task};
-pub use track_file::{load_track, parse_track, TrackFile};
+pub use schema::{CommandPiece, GainsSpec, RobotCase, SceneSpec, Start, Task};
+pub use track_file::{load_track, load_track_scaled, parse_track, parse_track_scaled, TrackFile};
 pub use weights_file::load_weights;

@@ -4,7 +4,7 @@
 use super::error::{line_col, locate_field, SceneError};
 use super::load::load_ron;
 use super::robot_file::load_robot;
-use super::schema::{CommandPiece, RobotCase, SceneSpec};
+use super::schema::{CommandPiece, RobotCase, SceneSpec, Start};
 use crate::control::mpc::MpcConfig;
 use crate::control::tracking::TrackingGains;
 use crate::reference::Reference;
@@ -23,6 +23,8 @@ pub struct Scene {
     pub path: PathBuf,
     /// The task, validated, with its track loaded and its controller settings converted.
     pub task: SceneTask,
+    /// How the run starts (the file's choice or the task's default).
+    pub start: Start,
 }
 
 /// A scene's task with everything it needs: no lookups or `expect`s left for the runner.
@@ -77,6 +79,16 @@ impl Scene {
             SceneTask::Commands { sequence } => sequence.iter().map(CommandPiece::duration).sum(),
             SceneTask::Tracking { reference, .. } => reference.duration(),
             SceneTask::Racing { max_time, .. } => *max_time,
+        }
+    }
+
+    /// The speed a run starts at, m/s: 0 at rest; at speed, the reference speed (tracking) or
+    /// the MPC's v_max (racing).
+    pub fn start_speed(&self) -> f64 {
+        match (self.start, &self.task) {
+            (Start::Rest, _) | (_, SceneTask::Commands { .. }) => 0.0,
+            (Start::AtSpeed, SceneTask::Tracking { reference, .. }) => reference.speed,
+            (Start::AtSpeed, SceneTask::Racing { mpc, .. }) => mpc.v_max,
         }
     }
 
@@ -188,11 +200,25 @@ pub fn load_scene(path: &Path) -> Result<Scene, SceneError> {
     let robots = load_robots(&spec, &at)?;
     check_inner_and_plant(&spec, &at)?;
     let task = super::task::validate_task(&spec, &robots, &at)?;
+    let start = match (spec.start, &task) {
+        (Some(Start::AtSpeed), SceneTask::Commands { .. }) => {
+            return Err(at.err(
+                "start",
+                "AtSpeed needs a task with a speed (Tracking or Racing); a command sequence \
+                 starts at rest"
+                    .into(),
+            ))
+        }
+        (Some(s), _) => s,
+        (None, SceneTask::Commands { .. }) => Start::Rest,
+        (None, _) => Start::AtSpeed,
+    };
     Ok(Scene {
         spec,
         robots,
         path: path.to_path_buf(),
         task,
+        start,
     })
 }
 

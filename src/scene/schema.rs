@@ -36,6 +36,22 @@ pub struct SceneSpec {
     pub plant: PlantSettings,
     /// What to do.
     pub task: Task,
+    /// How the robot starts (default: `Rest` for a command sequence, `AtSpeed` for tracking and
+    /// racing).
+    #[serde(default)]
+    pub start: Option<Start>,
+}
+
+/// How a run starts.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Start {
+    /// At rest at the task's start pose, the inner loop's integrators empty.
+    Rest,
+    /// At the task's speed (tracking: the reference speed; racing: the MPC's v_max) on a
+    /// straight line at the start pose, in the equilibrium of eq. (3) for that speed, with the
+    /// inner loop's integrators holding the equilibrium voltages (a bumpless start). So a race
+    /// is not dominated by its launch from standstill.
+    AtSpeed,
 }
 
 /// One robot of a scene.
@@ -123,10 +139,11 @@ pub enum Task {
     Racing {
         /// The track file, relative to the scene file.
         track: String,
-        /// Scale factor applied to the track's coordinates (the bundled tracks were made for
-        /// 6 cm cars: 5.0 suits our 28 x 25 cm robot).
-        #[serde(default = "default_scale")]
-        scale: f64,
+        /// Scale factor applied to the track's coordinates (default: the track file's
+        /// `intended_scale`; the bundled tracks were made for 1:43 cars and say 5.0, which suits
+        /// our 28 x 25 cm robot).
+        #[serde(default)]
+        scale: Option<f64>,
         /// Laps to drive (default 1).
         #[serde(default = "default_laps")]
         laps: usize,
@@ -139,9 +156,6 @@ pub enum Task {
     },
 }
 
-fn default_scale() -> f64 {
-    1.0
-}
 fn default_laps() -> usize {
     1
 }

@@ -134,8 +134,13 @@ fn tracking(
     })
 }
 
-fn check_race(scale: f64, laps: usize, max_time: f64, at: &Locator) -> Result<(), SceneError> {
-    if !scale.is_finite() || scale <= 0.0 {
+fn check_race(
+    scale: Option<f64>,
+    laps: usize,
+    max_time: f64,
+    at: &Locator,
+) -> Result<(), SceneError> {
+    if let Some(scale) = scale.filter(|s| !s.is_finite() || *s <= 0.0) {
         return Err(at.err("scale", format!("must be finite and positive, got {scale}")));
     }
     if laps == 0 || laps > 1000 {
@@ -186,21 +191,35 @@ fn check_mpc(mpc: &MpcSpec, inner_rate: f64, at: &Locator) -> Result<(), SceneEr
 
 fn load_race_track(
     file: &str,
-    scale: f64,
+    scale: Option<f64>,
     robots: &[(RobotCase, Robot)],
     at: &Locator,
 ) -> Result<crate::track::Track, SceneError> {
     let dir = at.path.parent().unwrap_or(Path::new("."));
-    let t = super::track_file::load_track(&dir.join(file), scale).map_err(|mut e| {
+    let t = super::track_file::load_track_scaled(&dir.join(file), scale).map_err(|mut e| {
         if e.line == 0 {
             let pos = locate_field(at.src, "track").unwrap_or((1, 1));
             e = SceneError::at(at.path, pos, Some("track".into()), e.to_string());
         }
         e
     })?;
-    for (i, (_, robot)) in robots.iter().enumerate() {
+    for (case, robot) in robots {
         if let Err(why) = t.validate_for_robot(robot.chassis_width) {
-            return Err(at.item_err("robots", i, "file", why));
+            // The fix is the scale (or a narrower robot): point at the scale.
+            let field = if scale.is_some() { "scale" } else { "track" };
+            return Err(at.err(
+                field,
+                format!(
+                    "{why} (robot `{}`, at scale {}{})",
+                    case.name,
+                    t.scale(),
+                    if scale.is_some() {
+                        ""
+                    } else {
+                        ", the track file's intended_scale: set `scale` in the scene"
+                    }
+                ),
+            ));
         }
     }
     Ok(t)

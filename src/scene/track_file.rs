@@ -44,9 +44,14 @@ pub struct TrackFile {
     /// Explicit borders (when `width` is not given).
     #[serde(default)]
     pub borders: Option<Borders>,
-    /// Scale applied to every length in the file.
+    /// Scale applied to every length in the file (a unit conversion; default 1).
     #[serde(default = "one")]
     pub scale: f64,
+    /// The factor a racing scene applies on top of `scale` when it names none: the size the
+    /// track is meant to be driven at (default 1; the bundled 1:43 tracks say 5, which makes
+    /// them 1.85 m wide for the 28 x 25 cm robot of the paper).
+    #[serde(default = "one")]
+    pub intended_scale: f64,
     /// Start line as an arc length along the centre line, in file units.
     #[serde(default)]
     pub s_start: f64,
@@ -60,6 +65,12 @@ fn one() -> f64 {
 
 /// Loads a track file and scales it by `scale` (the scene's factor) on top of the file's own.
 pub fn load_track(path: &Path, scale: f64) -> Result<Track, SceneError> {
+    load_track_scaled(path, Some(scale))
+}
+
+/// Loads a track file scaled by the scene's factor, or by the file's `intended_scale` when the
+/// scene names none.
+pub fn load_track_scaled(path: &Path, scale: Option<f64>) -> Result<Track, SceneError> {
     let source = std::fs::read_to_string(path).map_err(|e| SceneError {
         file: path.to_path_buf(),
         line: 0,
@@ -67,12 +78,31 @@ pub fn load_track(path: &Path, scale: f64) -> Result<Track, SceneError> {
         field: None,
         message: format!("cannot read the file: {e}"),
     })?;
-    parse_track(path, &source, scale)
+    parse_track_scaled(path, &source, scale)
 }
 
-/// Parses and validates track text (`path` is only used in messages).
+/// Parses and validates track text (`path` is only used in messages), scaled by `scale`.
 pub fn parse_track(path: &Path, source: &str, scale: f64) -> Result<Track, SceneError> {
+    parse_track_scaled(path, source, Some(scale))
+}
+
+/// [`parse_track`] with the file's `intended_scale` when `scale` is `None`.
+pub fn parse_track_scaled(
+    path: &Path,
+    source: &str,
+    scale: Option<f64>,
+) -> Result<Track, SceneError> {
     let file: TrackFile = parse_ron(path, source)?;
+    let intended = file.intended_scale;
+    if !intended.is_finite() || intended <= 0.0 {
+        return Err(SceneError::field(
+            path,
+            source,
+            "intended_scale",
+            format!("must be finite and positive, got {intended}"),
+        ));
+    }
+    let scale = scale.unwrap_or(intended);
     if !scale.is_finite() || scale <= 0.0 {
         return Err(SceneError::at(
             path,

@@ -9,19 +9,37 @@ use crate::track::{analyse_run, Footprint, Track};
 /// Friction use above which a real robot would slip.
 pub const SLIP_THRESHOLD: f64 = 1.0;
 
-fn max_abs(x: &[f64]) -> f64 {
-    x.iter()
-        .fold(0.0, |m: f64, v| if v.is_nan() { m } else { m.max(v.abs()) })
+/// The largest |x_i| (NaN samples skipped; 0 for none) and the time t_i it happened (NaN for none).
+fn peak(x: &[f64], t: &[f64]) -> (f64, f64) {
+    x.iter().zip(t).fold((0.0, f64::NAN), |(m, tm), (v, &ti)| {
+        if !v.is_nan() && v.abs() > m {
+            (v.abs(), ti)
+        } else {
+            (m, tm)
+        }
+    })
 }
 
 /// The metrics every run has.
 pub fn common_metrics(r: &Record) -> CommonMetrics {
     let delta: Vec<f64> = r.e_r.iter().zip(&r.e_l).map(|(a, b)| a - b).collect();
     let sat = r.saturated.iter().filter(|&&s| s).count();
+    let (max_delta, t_delta) = peak(&delta, &r.t);
+    let (max_r, t_r) = peak(&r.e_r, &r.t);
+    let (max_l, t_l) = peak(&r.e_l, &r.t);
+    let (max_v, t_v) = if max_l > max_r {
+        (max_l, t_l)
+    } else {
+        (max_r, t_r)
+    };
+    let (max_fu, t_fu) = peak(&r.friction_use, &r.t);
     CommonMetrics {
-        max_abs_delta_voltage: max_abs(&delta),
-        max_abs_voltage: max_abs(&r.e_r).max(max_abs(&r.e_l)),
-        max_friction_use: max_abs(&r.friction_use),
+        max_abs_delta_voltage: max_delta,
+        t_max_abs_delta_voltage: t_delta,
+        max_abs_voltage: max_v,
+        t_max_abs_voltage: t_v,
+        max_friction_use: max_fu,
+        t_max_friction_use: t_fu,
         saturated_fraction: if r.is_empty() {
             0.0
         } else {
@@ -40,18 +58,26 @@ pub fn tracking_metrics(r: &Record, omega_r_max: f64) -> TrackingMetrics {
     } else {
         (ye.iter().map(|v| v * v).sum::<f64>() / ye.len() as f64).sqrt()
     };
+    let (max_omega, t_omega) = peak(&r.omega, &r.t);
     let omega_overshoot = if omega_r_max > 0.0 {
-        ((max_abs(&r.omega) - omega_r_max) / omega_r_max * 100.0).max(0.0)
+        ((max_omega - omega_r_max) / omega_r_max * 100.0).max(0.0)
     } else {
         0.0
     };
+    let (max_x, t_x) = peak(col("x_e"), &r.t);
+    let (max_y, t_y) = peak(ye, &r.t);
+    let (max_h, t_h) = peak(col("theta_e"), &r.t);
     TrackingMetrics {
         common: common_metrics(r),
-        max_abs_x_error: max_abs(col("x_e")),
-        max_abs_y_error: max_abs(ye),
-        max_abs_heading_error: max_abs(col("theta_e")),
+        max_abs_x_error: max_x,
+        t_max_abs_x_error: t_x,
+        max_abs_y_error: max_y,
+        t_max_abs_y_error: t_y,
+        max_abs_heading_error: max_h,
+        t_max_abs_heading_error: t_h,
         rms_y_error: rms,
         omega_overshoot,
+        t_max_abs_omega: t_omega,
     }
 }
 

@@ -8,10 +8,16 @@ use serde::Serialize;
 pub struct CommonMetrics {
     /// Largest |e_r - e_l| over the run, V.
     pub max_abs_delta_voltage: f64,
+    /// When it happened, s.
+    pub t_max_abs_delta_voltage: f64,
     /// Largest |e_r| or |e_l| over the run, V.
     pub max_abs_voltage: f64,
-    /// Largest friction use |F| / (mu N) of either wheel (NaN when the plant cannot tell).
+    /// When it happened, s.
+    pub t_max_abs_voltage: f64,
+    /// Largest friction use |F| / (mu N) of either wheel (0 when the plant cannot tell).
     pub max_friction_use: f64,
+    /// When it happened, s (NaN, written as null, when the plant cannot tell).
+    pub t_max_friction_use: f64,
     /// Share of inner samples at which the supply clamped the inner loop's output (0 to 1).
     pub saturated_fraction: f64,
     /// Simulated time at the last recorded sample, s.
@@ -26,14 +32,22 @@ pub struct TrackingMetrics {
     pub common: CommonMetrics,
     /// ||x_e||_inf, m.
     pub max_abs_x_error: f64,
+    /// When it happened, s.
+    pub t_max_abs_x_error: f64,
     /// ||y_e||_inf, m.
     pub max_abs_y_error: f64,
+    /// When it happened, s.
+    pub t_max_abs_y_error: f64,
     /// ||theta_e||_inf, rad.
     pub max_abs_heading_error: f64,
+    /// When it happened, s.
+    pub t_max_abs_heading_error: f64,
     /// RMS of y_e over the run, m.
     pub rms_y_error: f64,
     /// By how much the peak |omega| exceeds the largest reference yaw rate, % of that rate.
     pub omega_overshoot: f64,
+    /// When the peak |omega| happened, s.
+    pub t_max_abs_omega: f64,
 }
 
 /// Metrics of a racing run.

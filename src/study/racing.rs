@@ -79,10 +79,11 @@ pub fn run_racing_study(
         .collect())
 }
 
-/// Metric `get` of `robot`'s run at horizon `h` (NaN when there is none).
+/// Metric `get` of `robot`'s run at horizon `h`, from completed runs only (NaN when the run is
+/// missing or did not complete its laps: a timed-out or aborted race has no lap time to compare).
 pub fn metric(rows: &[RacingRow], robot: &str, h: usize, get: fn(&RacingMetrics) -> f64) -> f64 {
     rows.iter()
-        .find(|r| r.robot == robot && r.horizon == h)
+        .find(|r| r.robot == robot && r.horizon == h && r.result.outcome.is_completed())
         .and_then(|r| r.result.metrics.racing().map(get))
         .unwrap_or(f64::NAN)
 }
@@ -95,57 +96,86 @@ fn delta_e(m: &RacingMetrics) -> f64 {
     m.common.max_abs_delta_voltage
 }
 
+/// The runs that did not complete, as reasons ("P2 at H_p 20: timed_out").
+fn incomplete(rows: &[RacingRow]) -> Vec<String> {
+    let mut v: Vec<&RacingRow> = rows
+        .iter()
+        .filter(|r| !r.result.outcome.is_completed())
+        .collect();
+    v.sort_by_key(|r| (r.robot, r.horizon));
+    v.iter()
+        .map(|r| {
+            format!(
+                "{} at H_p {} did not complete: {} (not measured)",
+                r.robot,
+                r.horizon,
+                r.result.label()
+            )
+        })
+        .collect()
+}
+
 /// Verdicts on C14 (lap time falls with H_p for both; P2 always faster; the two converge) and
-/// C15 (max |delta_e| of P2 below 0.8 x P1's at H_p = 15, "far below" read as 20 % lower).
+/// C15 (max |delta_e| of P2 below 0.8 x P1's at H_p = 15, "far below" read as 20 % lower). Only
+/// completed runs count; a comparison that needs a run that did not complete is "not measured".
 pub fn racing_verdicts(
     rows: &[RacingRow],
     horizons: &[usize],
 ) -> Vec<(&'static str, Verdict, Vec<String>)> {
     let mut parts = Vec::new();
-    let mut reasons = Vec::new();
+    let mut reasons = incomplete(rows);
     for robot in ["P1", "P2"] {
         let laps: Vec<f64> = horizons
             .iter()
             .map(|&h| metric(rows, robot, h, lap))
             .collect();
-        let falls = laps.windows(2).all(|w| w[1] <= w[0]);
         reasons.push(format!(
             "{robot} lap times over H_p {horizons:?}: {laps:.2?}"
         ));
-        parts.push(Verdict::from_counts(falls as usize, 1));
+        let steps: Vec<Verdict> = laps
+            .windows(2)
+            .map(|w| Verdict::compare(w[0], w[1], |a, b| b <= a))
+            .collect();
+        parts.push(if steps.contains(&Verdict::NotMeasured) {
+            Verdict::NotMeasured
+        } else {
+            Verdict::from_counts(steps.iter().all(|v| *v == Verdict::Holds) as usize, 1)
+        });
     }
-    let faster = horizons
+    let faster: Vec<Verdict> = horizons
         .iter()
-        .filter(|&&h| metric(rows, "P2", h, lap) < metric(rows, "P1", h, lap))
-        .count();
+        .map(|&h| {
+            Verdict::compare(
+                metric(rows, "P2", h, lap),
+                metric(rows, "P1", h, lap),
+                |a, b| a < b,
+            )
+        })
+        .collect();
+    let n_faster = faster.iter().filter(|v| **v == Verdict::Holds).count();
     reasons.push(format!(
-        "P2 faster at {faster} of {} horizons",
+        "P2 faster at {n_faster} of {} horizons",
         horizons.len()
     ));
-    parts.push(Verdict::from_counts(faster, horizons.len()));
+    parts.push(if faster.contains(&Verdict::NotMeasured) {
+        Verdict::NotMeasured
+    } else {
+        Verdict::from_counts(n_faster, horizons.len())
+    });
     if let (Some(&h0), Some(&h1)) = (horizons.first(), horizons.last()) {
         let gap = |h| (metric(rows, "P2", h, lap) - metric(rows, "P1", h, lap)).abs();
-        let conv = gap(h1) < gap(h0);
         reasons.push(format!(
             "|lap P2 - lap P1|: {:.2} s at H_p {h0}, {:.2} s at H_p {h1}",
             gap(h0),
             gap(h1)
         ));
-        parts.push(Verdict::from_counts(conv as usize, 1));
+        parts.push(Verdict::compare(gap(h1), gap(h0), |a, b| a < b));
     }
-    let c14 = if rows
-        .iter()
-        .all(|r| r.result.metrics.racing().map(|m| m.laps_completed) == Some(1))
-    {
-        Verdict::combine(&parts)
-    } else {
-        reasons.push("some runs did not complete a lap".into());
-        Verdict::combine(&parts)
-    };
+    let c14 = Verdict::combine(&parts);
     let d1 = metric(rows, "P1", 15, delta_e);
     let d2 = metric(rows, "P2", 15, delta_e);
     let c15 = if d1.is_nan() || d2.is_nan() {
-        Verdict::NotChecked
+        Verdict::NotMeasured
     } else if d2 < 0.8 * d1 {
         Verdict::Holds
     } else if d2 < d1 {
@@ -159,7 +189,7 @@ pub fn racing_verdicts(
             "C15",
             c15,
             vec![format!(
-                "max |delta_e| at H_p = 15: P1 {d1:.2} V, P2 {d2:.2} V"
+                "max |delta_e| at H_p = 15 (completed runs only): P1 {d1:.2} V, P2 {d2:.2} V"
             )],
         ),
     ]

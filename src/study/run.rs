@@ -81,25 +81,23 @@ pub struct Setup {
     pub notes: Vec<String>,
 }
 
-/// Where and how fast a task starts: the pose, and the speed of a start in motion (0: at rest).
-fn start_of(task: &SceneTask) -> (Pose, f64) {
+/// Where a task starts: the reference's start, the track's start line heading along the
+/// centre line, or the origin.
+fn start_pose(task: &SceneTask) -> Pose {
     match task {
-        SceneTask::Commands { .. } => (Pose::default(), 0.0),
+        SceneTask::Commands { .. } => Pose::default(),
         SceneTask::Tracking { reference, .. } => {
             let (x, y, theta) = reference.start;
-            (Pose { x, y, theta }, reference.speed)
+            Pose { x, y, theta }
         }
         SceneTask::Racing { track, .. } => {
             let (p0, f0, _) = track.at(track.s_start());
             let theta = f0.y.atan2(f0.x);
-            (
-                Pose {
-                    x: p0.x,
-                    y: p0.y,
-                    theta,
-                },
-                0.0,
-            )
+            Pose {
+                x: p0.x,
+                y: p0.y,
+                theta,
+            }
         }
     }
 }
@@ -132,7 +130,7 @@ pub fn build(scene: &Scene, case: usize, plant: PlantKind) -> Setup {
         1.0 / spec.inner.rate_hz,
         spec.inner.discretization,
     );
-    let (start, v0) = start_of(&scene.task);
+    let (start, v0) = (start_pose(&scene.task), scene.start_speed());
     let walls = walls_of(&scene.task);
     let mut p = build_plant(plant, robot, start, &spec.plant, &walls);
     if v0 != 0.0 {

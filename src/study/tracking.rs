@@ -194,11 +194,25 @@ pub fn verdicts(plant: PlantKind, rows: &[TrackingRow]) -> Vec<ClaimVerdict> {
         ks.len()
     ));
     c13.push(Verdict::from_counts(os, ks.len()));
+    let failed: Vec<String> = rows
+        .iter()
+        .filter(|r| !r.result.outcome.is_completed())
+        .map(|r| {
+            format!(
+                "{} at curvature {:.4} did not complete: {} (not measured)",
+                r.design,
+                r.curvature,
+                r.result.label()
+            )
+        })
+        .collect();
+    reasons12.extend(failed.iter().cloned());
+    reasons13.extend(failed.iter().cloned());
     let finish = |v: Verdict| {
         if all_completed {
             v
         } else {
-            Verdict::NotChecked
+            Verdict::NotMeasured
         }
     };
     vec![

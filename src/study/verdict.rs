@@ -12,11 +12,25 @@ pub enum Verdict {
     Partly,
     /// No part holds.
     DoesNotHold,
-    /// Could not be checked (e.g. runs diverged).
+    /// Not a question for this plant (a property of the linear model, say).
     NotChecked,
+    /// A question for this plant, but the data to answer it is missing: a run it needs did not
+    /// complete, or a value is not finite. The reasons say which.
+    NotMeasured,
 }
 
 impl Verdict {
+    /// A comparison `holds` of two measured values, or not measured when either is NaN.
+    pub fn compare(a: f64, b: f64, holds: impl Fn(f64, f64) -> bool) -> Verdict {
+        if a.is_nan() || b.is_nan() {
+            Verdict::NotMeasured
+        } else if holds(a, b) {
+            Verdict::Holds
+        } else {
+            Verdict::DoesNotHold
+        }
+    }
+
     /// From the number of sub-checks that passed out of `total`.
     pub fn from_counts(passed: usize, total: usize) -> Verdict {
         if total == 0 {
@@ -30,8 +44,13 @@ impl Verdict {
         }
     }
 
-    /// Combines several verdicts: all hold → holds, none hold → does not hold, else partly.
+    /// Combines several verdicts: any part not measured → not measured (a claim is not judged
+    /// on part of its evidence); of the checked parts, all hold → holds, none hold → does not
+    /// hold, else partly.
     pub fn combine(vs: &[Verdict]) -> Verdict {
+        if vs.contains(&Verdict::NotMeasured) {
+            return Verdict::NotMeasured;
+        }
         let checked: Vec<_> = vs.iter().filter(|v| **v != Verdict::NotChecked).collect();
         if checked.is_empty() {
             return Verdict::NotChecked;
@@ -45,13 +64,14 @@ impl Verdict {
         }
     }
 
-    /// `holds`, `partly`, `does not hold`, `not checked`.
+    /// `holds`, `partly`, `does not hold`, `not checked`, `not measured`.
     pub fn label(&self) -> &'static str {
         match self {
             Verdict::Holds => "holds",
             Verdict::Partly => "partly",
             Verdict::DoesNotHold => "does not hold",
             Verdict::NotChecked => "not checked",
+            Verdict::NotMeasured => "not measured",
         }
     }
 }
