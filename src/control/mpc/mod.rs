@@ -21,133 +21,46 @@
 //! The inner closed loop's discretisation (eq. 5) at each predicted (v, omega) is re-used from
 //! the previous tick's step when (v, omega) moved less than `reuse_tolerance` (the hit rate is
 //! reported by [`RacingMpc::stats`]).
+//!
+//! A prediction that blows up (a non-finite measurement or model, or a predicted speed or
+//! distance beyond [`RUNAWAY_FACTOR`] times what v_max allows over the horizon) stops the
+//! controller: [`RacingMpc::diverged`] and `abort()` then give a reason starting "diverged:",
+//! and later ticks command zero without solving. Every loop in a tick has a fixed bound (the
+//! horizon, the solve count, Clarabel's `max_iter`).
+//!
+//! Layout: [`config`] (validated settings), [`cache`] (what is kept between ticks), `step`
+//! (one tick: linearise, build, solve), [`stats`], [`qp`] (the QP forms), [`model`] and
+//! [`sensitivity`] (the prediction).
 
+pub mod cache;
+pub mod config;
 pub mod model;
 pub mod qp;
+pub mod sensitivity;
+pub mod stats;
+mod step;
 
+pub use cache::MpcCache;
+pub use config::{ControllerStateEstimate, MpcConfig, MpcConfigError, SolverSettings, MAX_HORIZON};
 pub use model::{
-    discretize_inner, expm_taylor, simulate, Condensed, DiscreteInner, InnerDiscretizer,
-    InnerMethod, LpvInner, State, StepModel, NU, NX,
+    discretize_inner, simulate, zoh_by_expm, zoh_structured, Condensed, DiscreteInner,
+    InnerDiscretizer, InnerMethod, LpvInner, State, StepModel, NU, NX,
 };
-pub use qp::{Formulation, Plan, QpExport, QpOutcome, QpProblem, QpSolver, QpWeights};
+pub use qp::{Formulation, Plan, QpExport, QpOutcome, QpProblem, QpSolver, QpWeights, RowLayout};
+pub use sensitivity::PositionSensitivity;
+pub use stats::MpcStats;
 
 use crate::control::PiGains;
-use crate::model::LpvKinematics;
 use crate::plant::Measurement;
 use crate::robot::Robot;
 use crate::sim::{Command, OuterLoop};
 use crate::track::{Footprint, LapCounter, Track};
 use clarabel::solver::SolverStatus;
 use nalgebra::Vector2;
-use std::time::Instant;
 
-/// How the unmeasured PI states (x1_v, x2_v, x1_omega, x2_omega) enter x(0).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub enum ControllerStateEstimate {
-    /// Reconstruct them from the measurement (the default): x2 is the voltage demand, which
-    /// the quasi-static armature equation gives from the measured currents and wheel speeds
-    /// (e = r_a i + k_b k_g omega_wheel; the armature time constant, 0.57 ms, is far below the
-    /// 67 ms period), and x1 follows from the PI law at rest of the roll-off,
-    /// x2 = g (e + z x1), with e the error between the last command and the measurement.
-    /// Drift-free, whatever the plant.
-    #[default]
-    Reconstruct,
-    /// Propagate them with the prediction model: take the controller states of the previous
-    /// plan's first predicted state (zero at the start). Drifts when the plant differs from the
-    /// model.
-    Propagate,
-}
-
-/// The MPC's parameters (defaults: the paper's, where it gives them).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct MpcConfig {
-    /// H_p (paper: 15).
-    pub horizon: usize,
-    /// Outer rate f_c, Hz (paper: 15).
-    pub rate_hz: f64,
-    /// q_rho (paper: 1e6).
-    pub q_rho: f64,
-    /// Linear slack weight (ours, see [`qp`]; 1e3).
-    pub q_rho_linear: f64,
-    /// Diagonal of R (paper: 1.5 I).
-    pub r: (f64, f64),
-    /// Trust region L, m (paper: 1.5).
-    pub trust_region: f64,
-    /// v_max, m/s (paper: 2).
-    pub v_max: f64,
-    /// epsilon of (26c), m/s.
-    pub v_eps: f64,
-    /// Distance the borders are pulled in for the axle-centre constraints, m. `None`: half the
-    /// diagonal of the robot's footprint (then no corner can leave a straight track).
-    pub border_margin: Option<f64>,
-    /// QP form.
-    pub formulation: Formulation,
-    /// Discretisation of the inner loop.
-    pub inner_method: InnerMethod,
-    /// PI-state estimate.
-    pub state_estimate: ControllerStateEstimate,
-    /// Laps to drive before `finished`.
-    pub laps: usize,
-    /// Re-use a step's inner discretisation when |dv| and |domega| are within these.
-    pub reuse_tolerance: (f64, f64),
-    /// Extra solves on the first tick (successive linearisation from the rollout).
-    pub warmup_iterations: usize,
-}
-
-impl Default for MpcConfig {
-    fn default() -> Self {
-        MpcConfig {
-            horizon: 15,
-            rate_hz: 15.0,
-            q_rho: 1e6,
-            q_rho_linear: 1e3,
-            r: (1.5, 1.5),
-            trust_region: 1.5,
-            v_max: 2.0,
-            v_eps: 1e-3,
-            border_margin: None,
-            formulation: Formulation::Condensed,
-            inner_method: InnerMethod::Zoh,
-            state_estimate: ControllerStateEstimate::Reconstruct,
-            laps: 1,
-            reuse_tolerance: (0.02, 0.02),
-            warmup_iterations: 3,
-        }
-    }
-}
-
-/// Counters and timings.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct MpcStats {
-    /// Ticks.
-    pub ticks: usize,
-    /// QPs solved (including warm-up solves).
-    pub solves: usize,
-    /// Solves whose status was not `Solved` (the shifted previous plan was used).
-    pub qp_failures: usize,
-    /// Inner discretisations computed.
-    pub discretizations: usize,
-    /// Inner discretisations re-used.
-    pub discretization_reuses: usize,
-    /// Wall time of the last tick (linearise, build, solve), s.
-    pub last_tick_s: f64,
-    /// Largest tick wall time, s.
-    pub max_tick_s: f64,
-    /// Sum of tick wall times, s.
-    pub total_tick_s: f64,
-    /// Total wall time spent linearising and picking track data, s.
-    pub total_linearize_s: f64,
-    /// Total wall time spent building and solving QPs, s.
-    pub total_solve_s: f64,
-    /// Clarabel iterations of the last solve.
-    pub last_iterations: u32,
-    /// Total Clarabel iterations.
-    pub total_iterations: u64,
-    /// Times the Clarabel solver was created (1 when in-place data updates work).
-    pub solver_builds: usize,
-    /// Slack of the last accepted plan, m.
-    pub last_rho: f64,
-}
+/// A predicted speed above this many times v_max, or a predicted position farther from x(0)
+/// than this many times v_max H_p dt, counts as a blown-up prediction.
+pub const RUNAWAY_FACTOR: f64 = 10.0;
 
 /// The racing MPC (an [`OuterLoop`]).
 pub struct RacingMpc {
@@ -161,25 +74,33 @@ pub struct RacingMpc {
     omega_bounds: (f64, f64),
     solver: QpSolver,
     problem: QpProblem,
-    plan: Option<Plan>,
-    /// Per step: the (v, omega) its discretisation was computed at, and the result.
-    disc_cache: Vec<Option<(f64, f64, DiscreteInner)>>,
-    disc_next: Vec<Option<(f64, f64, DiscreteInner)>>,
-    hints: Vec<Option<usize>>,
-    last_command: Vector2<f64>,
+    cache: MpcCache,
     laps: LapCounter,
     stats: MpcStats,
     last_status: SolverStatus,
     footprint: Footprint,
     last_outside: f64,
     failure_log: Vec<(f64, SolverStatus)>,
-    reinit: bool,
+    diverged: Option<String>,
 }
 
 impl RacingMpc {
     /// An MPC for `robot` with inner-loop `gains` on `track` (already scaled); the prediction
     /// model uses the robot's LPV plant under the gains (eq. 5) with `cfg.inner_method`.
+    ///
+    /// # Panics
+    /// If `cfg.validate()` fails (validate the configuration first, or use [`RacingMpc::try_new`]).
     pub fn new(track: Track, robot: Robot, gains: PiGains, cfg: MpcConfig) -> RacingMpc {
+        RacingMpc::try_new(track, robot, gains, cfg).unwrap_or_else(|e| panic!("{e}"))
+    }
+
+    /// [`RacingMpc::new`], returning the configuration error instead of panicking.
+    pub fn try_new(
+        track: Track,
+        robot: Robot,
+        gains: PiGains,
+        cfg: MpcConfig,
+    ) -> Result<RacingMpc, MpcConfigError> {
         let disc = Box::new(LpvInner {
             robot: robot.clone(),
             gains,
@@ -195,9 +116,9 @@ impl RacingMpc {
         gains: PiGains,
         disc: Box<dyn InnerDiscretizer>,
         cfg: MpcConfig,
-    ) -> RacingMpc {
-        let h = cfg.horizon.max(2);
-        let cfg = MpcConfig { horizon: h, ..cfg };
+    ) -> Result<RacingMpc, MpcConfigError> {
+        cfg.validate()?;
+        let h = cfg.horizon;
         let footprint = Footprint {
             length: robot.chassis_length,
             width: robot.chassis_width,
@@ -227,7 +148,7 @@ impl RacingMpc {
             progress_dir: Vector2::zeros(),
             weights,
         };
-        RacingMpc {
+        Ok(RacingMpc {
             track,
             robot,
             gains,
@@ -235,22 +156,18 @@ impl RacingMpc {
             dt: 1.0 / cfg.rate_hz,
             margin,
             omega_bounds,
-            solver: QpSolver::new(cfg.formulation, h),
+            solver: QpSolver::with_settings(cfg.formulation, h, cfg.solver.clarabel()),
             problem,
-            plan: None,
-            disc_cache: vec![None; h],
-            disc_next: vec![None; h],
-            hints: vec![None; h],
-            last_command: Vector2::zeros(),
+            cache: MpcCache::new(h),
             laps: LapCounter::new(),
             stats: MpcStats::default(),
             last_status: SolverStatus::Unsolved,
             footprint,
             last_outside: 0.0,
             failure_log: Vec::new(),
-            reinit: false,
+            diverged: None,
             cfg,
-        }
+        })
     }
 
     /// The configuration.
@@ -294,11 +211,12 @@ impl RacingMpc {
     }
     /// The last accepted plan.
     pub fn plan(&self) -> Option<&Plan> {
-        self.plan.as_ref()
+        self.cache.plan.as_ref()
     }
     /// The last predicted x-y path (for plotting).
     pub fn predicted_path(&self) -> Vec<(f64, f64)> {
-        self.plan
+        self.cache
+            .plan
             .as_ref()
             .map(|p| p.x.iter().map(|x| (x[0], x[1])).collect())
             .unwrap_or_default()
@@ -311,6 +229,10 @@ impl RacingMpc {
     pub fn export_qp(&self) -> Option<QpExport> {
         self.solver.export()
     }
+    /// Writes the last QP in Clarabel's own file format (see [`QpSolver::save_clarabel`]).
+    pub fn save_qp_clarabel(&self, path: &std::path::Path) -> std::io::Result<()> {
+        self.solver.save_clarabel(path)
+    }
     /// (time, status) of every failed solve.
     pub fn failures(&self) -> &[(f64, SolverStatus)] {
         &self.failure_log
@@ -319,216 +241,10 @@ impl RacingMpc {
     pub fn last_status(&self) -> SolverStatus {
         self.last_status
     }
-
-    /// The 11-state x(0) from a measurement.
-    pub fn estimate_state(&self, m: &Measurement) -> State {
-        let mut x = State::zeros();
-        x[0] = m.pose.x;
-        x[1] = m.pose.y;
-        x[2] = m.pose.theta;
-        x[3] = m.v;
-        x[4] = m.omega;
-        x[5] = m.i_r;
-        x[6] = m.i_l;
-        match self.cfg.state_estimate {
-            ControllerStateEstimate::Reconstruct => {
-                let mot = &self.robot.motor;
-                let kb = mot.back_emf_constant * mot.gear_ratio;
-                let e_r = mot.resistance * m.i_r + kb * m.wheel_speed_r;
-                let e_l = mot.resistance * m.i_l + kb * m.wheel_speed_l;
-                let (x2v, x2w) = (0.5 * (e_r + e_l), e_r - e_l);
-                let err = [self.last_command.x - m.v, self.last_command.y - m.omega];
-                let g = &self.gains;
-                x[7] = (x2v / g.g1 - err[0]) / g.z1;
-                x[8] = x2v;
-                x[9] = (x2w / g.g2 - err[1]) / g.z2;
-                x[10] = x2w;
-            }
-            ControllerStateEstimate::Propagate => {
-                if let Some(p) = &self.plan {
-                    for i in 7..NX {
-                        x[i] = p.x[0][i];
-                    }
-                }
-            }
-        }
-        x
+    /// Why the prediction blew up ("diverged: ..."), once it has.
+    pub fn diverged(&self) -> Option<&str> {
+        self.diverged.as_deref()
     }
-
-    fn discretization(&mut self, k: usize, source: Option<usize>, v: f64, w: f64) -> DiscreteInner {
-        let (tv, tw) = self.cfg.reuse_tolerance;
-        if let Some(Some((cv, cw, d))) = source.map(|s| self.disc_cache[s]) {
-            if (cv - v).abs() <= tv && (cw - w).abs() <= tw {
-                self.stats.discretization_reuses += 1;
-                self.disc_next[k] = Some((cv, cw, d));
-                return d;
-            }
-        }
-        let d = self.disc.discrete(v, w, self.dt);
-        self.stats.discretizations += 1;
-        self.disc_next[k] = Some((v, w, d));
-        d
-    }
-
-    /// Fills `self.problem` for x(0) = `x0`, linearised along `reference` (states at t, t+1,
-    /// ..., t+H: index 0 is x0; the model depends on the states only); `shifted` says the cache entries
-    /// belong to one step later.
-    fn build_problem(&mut self, x0: &State, reference: &[State], shifted: bool) {
-        let h = self.cfg.horizon;
-        self.problem.x0 = *x0;
-        self.problem.u0 = self.last_command;
-        self.problem.steps.clear();
-        self.problem.p_ref.clear();
-        self.problem.normals.clear();
-        self.problem.left_bound.clear();
-        self.problem.right_bound.clear();
-        for k in 0..h {
-            let op = reference[k];
-            let (theta, v, w) = (op[2], op[3], op[4]);
-            let source = if shifted {
-                (k + 1 < h).then_some(k + 1)
-            } else {
-                Some(k)
-            };
-            let inner = self.discretization(k, source, v, w);
-            let kin = LpvKinematics::new(theta, v, self.dt);
-            self.problem.steps.push(StepModel::assemble(&kin, &inner));
-            let p = Vector2::new(reference[k + 1][0], reference[k + 1][1]);
-            self.problem.p_ref.push(p);
-            let hint = self.hints[k];
-            let j = self.track.nearest_index(&p, hint);
-            self.hints[k] = Some(j);
-            let n = self.track.normals()[j];
-            let mut bl = n.dot(&self.track.left_border()[j]) - self.margin;
-            let mut br = n.dot(&self.track.right_border()[j]) + self.margin;
-            if bl < br {
-                let mid = 0.5 * (bl + br);
-                bl = mid;
-                br = mid;
-            }
-            self.problem.normals.push(n);
-            self.problem.left_bound.push(bl);
-            self.problem.right_bound.push(br);
-            if k + 1 == h {
-                self.problem.progress_dir = self.track.tangents()[j];
-            }
-        }
-        std::mem::swap(&mut self.disc_cache, &mut self.disc_next);
-    }
-
-    /// A first reference: roll the model forward following the centre line's curvature.
-    fn rollout(&mut self, x0: &State) -> (Vec<State>, Vec<Vector2<f64>>) {
-        let h = self.cfg.horizon;
-        let mut xs = Vec::with_capacity(h + 1);
-        let mut us = Vec::with_capacity(h);
-        let mut x = *x0;
-        xs.push(x);
-        let mut hint = None;
-        for _ in 0..h {
-            let p = Vector2::new(x[0], x[1]);
-            let pr = self.track.project(&p, hint);
-            hint = Some(pr.segment);
-            let (_, f, kappa) = self.track.at(pr.s);
-            let heading_err = wrap_angle(f.y.atan2(f.x) - x[2]);
-            let wc = (self.cfg.v_max * kappa + 2.0 * heading_err - 1.0 * pr.lateral)
-                .clamp(self.omega_bounds.0, self.omega_bounds.1);
-            let u = Vector2::new(self.cfg.v_max, wc);
-            let m = StepModel::linearize(self.disc.as_ref(), x[2], x[3], x[4], self.dt);
-            x = m.step(&x, &u);
-            xs.push(x);
-            us.push(u);
-        }
-        (xs, us)
-    }
-
-    /// One MPC step from a measurement: returns the command (and keeps the plan).
-    pub fn step(&mut self, m: &Measurement) -> Command {
-        let start = Instant::now();
-        let p = Vector2::new(m.pose.x, m.pose.y);
-        self.laps.update(&self.track, m.t, &p);
-        self.last_outside = self
-            .footprint
-            .violation(&self.track, &m.pose, None)
-            .max(0.0);
-        let x0 = self.estimate_state(m);
-        let h = self.cfg.horizon;
-        let reinit = std::mem::take(&mut self.reinit);
-        let (mut reference, mut ref_u, mut shifted, iterations) = match &self.plan {
-            Some(plan) if !reinit => {
-                let mut r = Vec::with_capacity(h + 1);
-                r.push(x0);
-                r.extend_from_slice(&plan.x[1..]);
-                r.push(plan.x[h - 1] * 2.0 - plan.x[h - 2]);
-                let mut u: Vec<Vector2<f64>> = plan.u[1..].to_vec();
-                u.push(plan.u[h - 1]);
-                (r, u, true, 1)
-            }
-            _ => {
-                let (r, u) = self.rollout(&x0);
-                (r, u, false, 1 + self.cfg.warmup_iterations)
-            }
-        };
-        let mut accepted = false;
-        for _ in 0..iterations {
-            let t0 = Instant::now();
-            self.build_problem(&x0, &reference, shifted);
-            let t1 = Instant::now();
-            let out = self.solver.solve(&self.problem);
-            self.stats.total_linearize_s += (t1 - t0).as_secs_f64();
-            self.stats.total_solve_s += t1.elapsed().as_secs_f64();
-            if out.status != SolverStatus::Solved {
-                self.failure_log.push((m.t, out.status));
-            }
-            self.stats.solves += 1;
-            self.stats.last_iterations = out.iterations;
-            self.stats.total_iterations += u64::from(out.iterations);
-            self.last_status = out.status;
-            if out.status == SolverStatus::Solved {
-                reference.clear();
-                reference.push(x0);
-                reference.extend_from_slice(&out.plan.x);
-                ref_u.clone_from(&out.plan.u);
-                self.stats.last_rho = out.plan.rho;
-                self.plan = Some(out.plan);
-                accepted = true;
-                shifted = false;
-            } else {
-                self.stats.qp_failures += 1;
-                break;
-            }
-        }
-        if !accepted {
-            // Fall back to the shifted previous plan (or the rollout on the first tick).
-            let fallback = match &self.plan {
-                Some(p) => p.shifted(),
-                None => Plan {
-                    x: reference[1..].to_vec(),
-                    u: ref_u.clone(),
-                    rho: 0.0,
-                },
-            };
-            self.plan = Some(fallback);
-            // Next tick: linearise along a fresh rollout instead of the shifted fallback, which
-            // would otherwise keep the trust region where the robot can no longer go.
-            self.reinit = true;
-        }
-        let u = self.plan.as_ref().map_or(Vector2::zeros(), |p| p.u[0]);
-        self.last_command = u;
-        let el = start.elapsed().as_secs_f64();
-        self.stats.ticks += 1;
-        self.stats.last_tick_s = el;
-        self.stats.max_tick_s = self.stats.max_tick_s.max(el);
-        self.stats.total_tick_s += el;
-        Command {
-            v_c: u.x,
-            omega_c: u.y,
-        }
-    }
-}
-
-fn wrap_angle(a: f64) -> f64 {
-    let t = std::f64::consts::TAU;
-    (a + 0.5 * t).rem_euclid(t) - 0.5 * t
 }
 
 impl OuterLoop for RacingMpc {
@@ -552,7 +268,12 @@ impl OuterLoop for RacingMpc {
         self.laps.laps() >= self.cfg.laps
     }
 
+    /// A blown-up prediction ("diverged: ..."), or the robot beyond the border by more than
+    /// the track's narrowest width.
     fn abort(&self) -> Option<String> {
+        if let Some(why) = &self.diverged {
+            return Some(why.clone());
+        }
         let limit = self.track.min_width();
         (self.last_outside > limit).then(|| {
             format!(

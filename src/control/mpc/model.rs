@@ -55,43 +55,79 @@ pub enum InnerMethod {
     Euler,
 }
 
-/// Exponential of a square matrix by scaling and squaring with a degree-16 Taylor series
-/// (the scaled norm is at most 1/4, so the truncation error is below 1e-20 relative).
-/// A stop-gap until `crate::linear::expm` is available.
-pub fn expm_taylor<const N: usize>(m: &SMatrix<f64, N, N>) -> SMatrix<f64, N, N> {
-    let norm = m.abs().row_sum().max();
-    let mut squarings = 0u32;
-    if norm > 0.25 {
-        squarings = (norm / 0.25).log2().ceil() as u32;
+/// ZOH of the inner loop through the full augmented exponential e^{[A B E; 0 0 0] dt}
+/// ([`crate::linear::expm`], Higham's scaling and squaring on the 11x11 matrix). The
+/// reference for [`zoh_structured`]; non-finite data give a NaN result.
+pub fn zoh_by_expm(cl: &InnerClosedLoop, dt: f64) -> DiscreteInner {
+    let mut m = DMatrix::<f64>::zeros(11, 11);
+    m.view_mut((0, 0), (8, 8)).copy_from(&(cl.a * dt));
+    m.view_mut((0, 8), (8, 2)).copy_from(&(cl.b * dt));
+    m.view_mut((0, 10), (8, 1)).copy_from(&(cl.e * dt));
+    match crate::linear::expm(&m) {
+        Ok(phi) => DiscreteInner {
+            a: phi.fixed_view::<8, 8>(0, 0).into(),
+            b: phi.fixed_view::<8, 2>(0, 8).into(),
+            e: phi.fixed_view::<8, 1>(0, 10).into(),
+        },
+        Err(_) => DiscreteInner {
+            a: SMatrix::repeat(f64::NAN),
+            b: SMatrix::repeat(f64::NAN),
+            e: SVector::repeat(f64::NAN),
+        },
     }
-    let scaled = m / 2f64.powi(squarings as i32);
-    let id = SMatrix::<f64, N, N>::identity();
-    // Horner: I + X (I + X/2 (I + X/3 (...))).
-    let mut acc = id;
-    for k in (1..=16).rev() {
-        acc = id + scaled * acc / k as f64;
+}
+
+/// ZOH of the inner loop exploiting the augmented matrix's three zero rows: with
+/// M = [X W; 0 0] (X = A dt, W = [B E] dt), e^M = [e^X, S W; 0, I] where
+/// S = sum_{k>=0} X^k / (k+1)!. Scaling and squaring on the pair (Phi, Psi) = (e^X, S W):
+/// X is scaled by 2^-s so that its infinity norm is at most 1/4, the pair is evaluated by a
+/// degree-16 Taylor series in Horner form (truncation below 0.25^17 / 17! ~ 2e-25 relative), and
+/// squared s times with (Phi, Psi) -> (Phi^2, Phi Psi + Psi). Only 8x8 and 8x3 products.
+pub fn zoh_structured(cl: &InnerClosedLoop, dt: f64) -> DiscreteInner {
+    let x = cl.a * dt;
+    let mut w = SMatrix::<f64, 8, 3>::zeros();
+    w.fixed_view_mut::<8, 2>(0, 0).copy_from(&(cl.b * dt));
+    w.fixed_view_mut::<8, 1>(0, 2).copy_from(&(cl.e * dt));
+    let norm = x.abs().row_sum().max();
+    // Bounded: a non-finite or huge norm gives at most 1100 squarings (then the result is NaN
+    // or infinite, which the MPC reports as a divergence).
+    let squarings = if norm.is_finite() && norm > 0.25 {
+        ((norm / 0.25).log2().ceil() as u32).min(1100)
+    } else if norm.is_finite() {
+        0
+    } else {
+        return DiscreteInner {
+            a: SMatrix::repeat(f64::NAN),
+            b: SMatrix::repeat(f64::NAN),
+            e: SVector::repeat(f64::NAN),
+        };
+    };
+    let scale = 0.5f64.powi(squarings as i32);
+    let xs = x * scale;
+    let ws = w * scale;
+    let id = SMatrix::<f64, 8, 8>::identity();
+    // S = I + X/2! + X^2/3! + ... = I + X/2 (I + X/3 (I + ...)).
+    let mut s = id;
+    for k in (2..=17).rev() {
+        s = id + xs * s / k as f64;
     }
+    let mut phi = id + xs * s;
+    let mut psi = s * ws;
     for _ in 0..squarings {
-        acc = acc * acc;
+        psi = phi * psi + psi;
+        phi = phi * phi;
     }
-    acc
+    DiscreteInner {
+        a: phi,
+        b: psi.fixed_view::<8, 2>(0, 0).into(),
+        e: psi.fixed_view::<8, 1>(0, 2).into(),
+    }
 }
 
 /// Discretises the continuous inner closed loop over `dt`.
 pub fn discretize_inner(cl: &InnerClosedLoop, dt: f64, method: InnerMethod) -> DiscreteInner {
     match method {
-        InnerMethod::Zoh => {
-            let mut m = SMatrix::<f64, 11, 11>::zeros();
-            m.fixed_view_mut::<8, 8>(0, 0).copy_from(&(cl.a * dt));
-            m.fixed_view_mut::<8, 2>(0, 8).copy_from(&(cl.b * dt));
-            m.fixed_view_mut::<8, 1>(0, 10).copy_from(&(cl.e * dt));
-            let phi = expm_taylor(&m);
-            DiscreteInner {
-                a: phi.fixed_view::<8, 8>(0, 0).into(),
-                b: phi.fixed_view::<8, 2>(0, 8).into(),
-                e: phi.fixed_view::<8, 1>(0, 10).into(),
-            }
-        }
+        InnerMethod::Zoh => zoh_by_expm(cl, dt),
         InnerMethod::Tustin => {
             let id = SMatrix::<f64, 8, 8>::identity();
             let lhs = id - cl.a * (0.5 * dt);

@@ -1,0 +1,215 @@
+//! The racing MPC's configuration, validated once ([`MpcConfig::validate`]).
+
+use super::model::InnerMethod;
+use super::qp::Formulation;
+use clarabel::solver::{DefaultSettings, DefaultSettingsBuilder};
+use thiserror::Error;
+
+/// Largest accepted horizon (a QP of ~13 x 200 variables; beyond this a step takes seconds).
+pub const MAX_HORIZON: usize = 200;
+
+/// How the unmeasured PI states (x1_v, x2_v, x1_omega, x2_omega) enter x(0).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum ControllerStateEstimate {
+    /// Reconstruct them from the measurement (the default): x2 is the voltage demand, which
+    /// the quasi-static armature equation gives from the measured currents and wheel speeds
+    /// (e = r_a i + k_b k_g omega_wheel; the armature time constant, 0.57 ms, is far below the
+    /// 67 ms period), and x1 follows from the PI law at rest of the roll-off,
+    /// x2 = g (e + z x1), with e the error between the last command and the measurement.
+    /// Drift-free, whatever the plant.
+    #[default]
+    Reconstruct,
+    /// Propagate them with the prediction model: take the controller states of the previous
+    /// plan's first predicted state (zero at the start). Drifts when the plant differs from the
+    /// model.
+    Propagate,
+}
+
+/// The Clarabel settings the MPC changes, by name (everything else is Clarabel's default;
+/// presolve is always off, so that the solver can be updated in place, and output is quiet).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SolverSettings {
+    /// Clarabel's `iterative_refinement_enable`.
+    pub iterative_refinement: bool,
+    /// Clarabel's `static_regularization_enable`.
+    pub static_regularization: bool,
+    /// Clarabel's `equilibrate_max_iter` (its default: 10).
+    pub equilibrate_max_iter: u32,
+    /// Clarabel's `tol_gap_abs`, `tol_gap_rel` and `tol_feas` (its default: 1e-8 each).
+    pub tolerance: f64,
+    /// Clarabel's `max_iter`.
+    pub max_iter: u32,
+}
+
+impl SolverSettings {
+    /// Clarabel's own defaults for these settings, with max_iter 100.
+    pub const CLARABEL: SolverSettings = SolverSettings {
+        iterative_refinement: true,
+        static_regularization: true,
+        equilibrate_max_iter: 10,
+        tolerance: 1e-8,
+        max_iter: 100,
+    };
+
+    /// The Clarabel settings object.
+    pub fn clarabel(&self) -> DefaultSettings<f64> {
+        DefaultSettingsBuilder::default()
+            .verbose(false)
+            .presolve_enable(false)
+            .max_iter(self.max_iter)
+            .iterative_refinement_enable(self.iterative_refinement)
+            .static_regularization_enable(self.static_regularization)
+            .equilibrate_max_iter(self.equilibrate_max_iter)
+            .tol_gap_abs(self.tolerance)
+            .tol_gap_rel(self.tolerance)
+            .tol_feas(self.tolerance)
+            .build()
+            .expect("every field is set to a valid value")
+    }
+}
+
+impl Default for SolverSettings {
+    fn default() -> Self {
+        SolverSettings::CLARABEL
+    }
+}
+
+/// The MPC's parameters (defaults: the paper's, where it gives them).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MpcConfig {
+    /// H_p (paper: 15).
+    pub horizon: usize,
+    /// Outer rate f_c, Hz (paper: 15).
+    pub rate_hz: f64,
+    /// q_rho (paper: 1e6).
+    pub q_rho: f64,
+    /// Linear slack weight (ours, see [`super::qp`]; 1e3).
+    pub q_rho_linear: f64,
+    /// Diagonal of R (paper: 1.5 I).
+    pub r: (f64, f64),
+    /// Trust region L, m (paper: 1.5).
+    pub trust_region: f64,
+    /// v_max, m/s (paper: 2).
+    pub v_max: f64,
+    /// epsilon of (26c), m/s.
+    pub v_eps: f64,
+    /// Distance the borders are pulled in for the axle-centre constraints, m. `None`: half the
+    /// diagonal of the robot's footprint (then no corner can leave a straight track).
+    pub border_margin: Option<f64>,
+    /// QP form.
+    pub formulation: Formulation,
+    /// Clarabel settings.
+    pub solver: SolverSettings,
+    /// Discretisation of the inner loop.
+    pub inner_method: InnerMethod,
+    /// PI-state estimate.
+    pub state_estimate: ControllerStateEstimate,
+    /// Laps to drive before `finished`.
+    pub laps: usize,
+    /// Re-use a step's inner discretisation when |dv| and |domega| are within these.
+    pub reuse_tolerance: (f64, f64),
+    /// Extra solves on the first tick (successive linearisation from the rollout).
+    pub warmup_iterations: usize,
+    /// Most solves on a tick that restarts from a rollout after a failed QP (the rollout's
+    /// solve, then re-linearised ones); at least 1.
+    pub reinit_solves: usize,
+}
+
+impl Default for MpcConfig {
+    fn default() -> Self {
+        MpcConfig {
+            horizon: 15,
+            rate_hz: 15.0,
+            q_rho: 1e6,
+            q_rho_linear: 1e3,
+            r: (1.5, 1.5),
+            trust_region: 1.5,
+            v_max: 2.0,
+            v_eps: 1e-3,
+            border_margin: None,
+            formulation: Formulation::Condensed,
+            solver: SolverSettings::CLARABEL,
+            inner_method: InnerMethod::Zoh,
+            state_estimate: ControllerStateEstimate::Reconstruct,
+            laps: 1,
+            reuse_tolerance: (0.02, 0.02),
+            warmup_iterations: 3,
+            reinit_solves: 4,
+        }
+    }
+}
+
+/// A setting of [`MpcConfig`] out of its range.
+#[derive(Clone, Debug, PartialEq, Error)]
+#[error("MPC setting `{field}` {why}")]
+pub struct MpcConfigError {
+    /// The field's name.
+    pub field: &'static str,
+    /// What is wrong with it.
+    pub why: String,
+}
+
+fn check(ok: bool, field: &'static str, why: impl Into<String>) -> Result<(), MpcConfigError> {
+    if ok {
+        Ok(())
+    } else {
+        Err(MpcConfigError {
+            field,
+            why: why.into(),
+        })
+    }
+}
+
+fn positive(x: f64, field: &'static str) -> Result<(), MpcConfigError> {
+    check(
+        x.is_finite() && x > 0.0,
+        field,
+        format!("must be finite and > 0, is {x}"),
+    )
+}
+
+fn non_negative(x: f64, field: &'static str) -> Result<(), MpcConfigError> {
+    check(
+        x.is_finite() && x >= 0.0,
+        field,
+        format!("must be finite and >= 0, is {x}"),
+    )
+}
+
+impl MpcConfig {
+    /// Checks every setting's range (the first bad one is reported).
+    pub fn validate(&self) -> Result<(), MpcConfigError> {
+        let h = self.horizon;
+        check(
+            (1..=MAX_HORIZON).contains(&h),
+            "horizon",
+            format!("must be in 1..={MAX_HORIZON}, is {h}"),
+        )?;
+        positive(self.rate_hz, "rate_hz")?;
+        non_negative(self.q_rho, "q_rho")?;
+        non_negative(self.q_rho_linear, "q_rho_linear")?;
+        positive(self.r.0, "r")?;
+        positive(self.r.1, "r")?;
+        positive(self.trust_region, "trust_region")?;
+        positive(self.v_max, "v_max")?;
+        non_negative(self.v_eps, "v_eps")?;
+        if let Some(m) = self.border_margin {
+            non_negative(m, "border_margin")?;
+        }
+        positive(self.solver.tolerance, "solver.tolerance")?;
+        check(self.solver.max_iter >= 1, "solver.max_iter", "must be >= 1")?;
+        check(self.laps >= 1, "laps", "must be >= 1")?;
+        non_negative(self.reuse_tolerance.0, "reuse_tolerance")?;
+        non_negative(self.reuse_tolerance.1, "reuse_tolerance")?;
+        check(
+            self.warmup_iterations <= 20,
+            "warmup_iterations",
+            format!("must be <= 20, is {}", self.warmup_iterations),
+        )?;
+        check(
+            (1..=21).contains(&self.reinit_solves),
+            "reinit_solves",
+            format!("must be in 1..=21, is {}", self.reinit_solves),
+        )
+    }
+}

@@ -1,0 +1,342 @@
+//! One tick of the racing MPC (OpEn's solve step): state estimate, reference trajectory,
+//! linearisation and track data, the solves, the fallback, and the blow-up checks.
+
+use super::config::ControllerStateEstimate;
+use super::model::{State, StepModel, NX};
+use super::qp::Plan;
+use super::{RacingMpc, RUNAWAY_FACTOR};
+use crate::model::LpvKinematics;
+use crate::plant::Measurement;
+use crate::sim::Command;
+use clarabel::solver::SolverStatus;
+use nalgebra::Vector2;
+use std::time::Instant;
+
+/// A predicted axle centre this far (m) beyond its inset line counts as an inset crossing.
+const INSET_TOLERANCE: f64 = 1e-3;
+
+fn wrap_angle(a: f64) -> f64 {
+    let t = std::f64::consts::TAU;
+    (a + 0.5 * t).rem_euclid(t) - 0.5 * t
+}
+
+impl RacingMpc {
+    /// The 11-state x(0) from a measurement.
+    pub fn estimate_state(&self, m: &Measurement) -> State {
+        let mut x = State::zeros();
+        x[0] = m.pose.x;
+        x[1] = m.pose.y;
+        x[2] = m.pose.theta;
+        x[3] = m.v;
+        x[4] = m.omega;
+        x[5] = m.i_r;
+        x[6] = m.i_l;
+        match self.cfg.state_estimate {
+            ControllerStateEstimate::Reconstruct => {
+                let mot = &self.robot.motor;
+                let kb = mot.back_emf_constant * mot.gear_ratio;
+                let e_r = mot.resistance * m.i_r + kb * m.wheel_speed_r;
+                let e_l = mot.resistance * m.i_l + kb * m.wheel_speed_l;
+                let (x2v, x2w) = (0.5 * (e_r + e_l), e_r - e_l);
+                let last = self.cache.last_command;
+                let err = [last.x - m.v, last.y - m.omega];
+                let g = &self.gains;
+                x[7] = (x2v / g.g1 - err[0]) / g.z1;
+                x[8] = x2v;
+                x[9] = (x2w / g.g2 - err[1]) / g.z2;
+                x[10] = x2w;
+            }
+            ControllerStateEstimate::Propagate => {
+                if let Some(p) = &self.cache.plan {
+                    for i in 7..NX {
+                        x[i] = p.x[0][i];
+                    }
+                }
+            }
+        }
+        x
+    }
+
+    /// Fills `self.problem` for x(0) = `x0`, linearised along `reference` (states at t, t+1,
+    /// ..., t+H: index 0 is x0; the model depends on the states only); `shifted` says the cache
+    /// entries belong to one step later. Returns false (problem not filled) when a reference
+    /// position is not finite.
+    fn build_problem(&mut self, x0: &State, reference: &[State], shifted: bool) -> bool {
+        let h = self.cfg.horizon;
+        if reference.iter().any(|x| !x.iter().all(|v| v.is_finite())) {
+            return false;
+        }
+        let pr = &mut self.problem;
+        pr.x0 = *x0;
+        pr.u0 = self.cache.last_command;
+        pr.steps.clear();
+        pr.p_ref.clear();
+        pr.normals.clear();
+        pr.left_bound.clear();
+        pr.right_bound.clear();
+        for k in 0..h {
+            let op = reference[k];
+            let (theta, v, w) = (op[2], op[3], op[4]);
+            let source = if shifted {
+                (k + 1 < h).then_some(k + 1)
+            } else {
+                Some(k)
+            };
+            let (dt, tol) = (self.dt, self.cfg.reuse_tolerance);
+            let inner = self.cache.discretization(
+                self.disc.as_ref(),
+                dt,
+                tol,
+                k,
+                source,
+                v,
+                w,
+                &mut self.stats,
+            );
+            let kin = LpvKinematics::new(theta, v, dt);
+            let pr = &mut self.problem;
+            pr.steps.push(StepModel::assemble(&kin, &inner));
+            let p = Vector2::new(reference[k + 1][0], reference[k + 1][1]);
+            pr.p_ref.push(p);
+            let j = self.track.nearest_index(&p, self.cache.hints[k]);
+            self.cache.hints[k] = Some(j);
+            let n = self.track.normals()[j];
+            let mut bl = n.dot(&self.track.left_border()[j]) - self.margin;
+            let mut br = n.dot(&self.track.right_border()[j]) + self.margin;
+            if bl < br {
+                let mid = 0.5 * (bl + br);
+                bl = mid;
+                br = mid;
+            }
+            pr.normals.push(n);
+            pr.left_bound.push(bl);
+            pr.right_bound.push(br);
+            if k + 1 == h {
+                pr.progress_dir = self.track.tangents()[j];
+            }
+        }
+        self.cache.commit_inner();
+        true
+    }
+
+    /// A first reference: roll the model forward following the centre line's curvature.
+    fn rollout(&mut self, x0: &State) -> (Vec<State>, Vec<Vector2<f64>>) {
+        let h = self.cfg.horizon;
+        let mut xs = Vec::with_capacity(h + 1);
+        let mut us = Vec::with_capacity(h);
+        let mut x = *x0;
+        xs.push(x);
+        let mut hint = None;
+        for _ in 0..h {
+            let p = Vector2::new(x[0], x[1]);
+            let wc = if p.x.is_finite() && p.y.is_finite() {
+                let pr = self.track.project(&p, hint);
+                hint = Some(pr.segment);
+                let (_, f, kappa) = self.track.at(pr.s);
+                let heading_err = wrap_angle(f.y.atan2(f.x) - x[2]);
+                (self.cfg.v_max * kappa + 2.0 * heading_err - 1.0 * pr.lateral)
+                    .clamp(self.omega_bounds.0, self.omega_bounds.1)
+            } else {
+                0.0
+            };
+            let u = Vector2::new(self.cfg.v_max, wc);
+            let m = StepModel::linearize(self.disc.as_ref(), x[2], x[3], x[4], self.dt);
+            x = m.step(&x, &u);
+            xs.push(x);
+            us.push(u);
+        }
+        (xs, us)
+    }
+
+    /// Why `plan` counts as blown up (see [`RUNAWAY_FACTOR`]), if it does.
+    fn runaway(&self, x0: &State, plan: &Plan) -> Option<String> {
+        let h = self.cfg.horizon as f64;
+        let v_lim = RUNAWAY_FACTOR * self.cfg.v_max;
+        let d_lim = RUNAWAY_FACTOR * self.cfg.v_max * h * self.dt;
+        let p0 = Vector2::new(x0[0], x0[1]);
+        for (k, x) in plan.x.iter().enumerate() {
+            if !x.iter().all(|v| v.is_finite()) {
+                return Some(format!("predicted state {} is not finite", k + 1));
+            }
+            if x[3].abs() > v_lim {
+                return Some(format!(
+                    "predicted speed {:.3e} m/s at step {} exceeds {v_lim} m/s",
+                    x[3],
+                    k + 1
+                ));
+            }
+            let d = (Vector2::new(x[0], x[1]) - p0).norm();
+            if d > d_lim {
+                return Some(format!(
+                    "predicted position {:.3e} m away at step {} exceeds {d_lim:.1} m",
+                    d,
+                    k + 1
+                ));
+            }
+        }
+        None
+    }
+
+    /// Whether a predicted axle centre of `plan` lies beyond its inset line in the last problem.
+    fn crosses_inset(&self, plan: &Plan) -> bool {
+        let pr = &self.problem;
+        plan.x.iter().enumerate().any(|(k, x)| {
+            let s = pr.normals[k].dot(&Vector2::new(x[0], x[1]));
+            s > pr.left_bound[k] + INSET_TOLERANCE || s < pr.right_bound[k] - INSET_TOLERANCE
+        })
+    }
+
+    fn mark_diverged(&mut self, t: f64, why: String) {
+        if self.diverged.is_none() {
+            self.diverged = Some(format!("diverged: {why} (t = {t:.3} s)"));
+        }
+    }
+
+    /// Up to `solves` successive-linearisation solves from `reference`; true when one was
+    /// accepted (its plan is then in the cache).
+    fn solve_iterations(
+        &mut self,
+        t: f64,
+        x0: &State,
+        mut reference: Vec<State>,
+        mut shifted: bool,
+        solves: usize,
+    ) -> bool {
+        let mut accepted = false;
+        for _ in 0..solves {
+            let t0 = Instant::now();
+            if !self.build_problem(x0, &reference, shifted) {
+                self.mark_diverged(t, "the reference trajectory is not finite".into());
+                return false;
+            }
+            let finite = self.problem.steps.iter().all(|m| {
+                m.a.iter()
+                    .chain(m.b.iter())
+                    .chain(m.e.iter())
+                    .all(|v| v.is_finite())
+            });
+            if !finite {
+                self.mark_diverged(t, "the linearised prediction model is not finite".into());
+                return false;
+            }
+            let t1 = Instant::now();
+            let out = self.solver.solve(&self.problem);
+            self.stats.total_linearize_s += (t1 - t0).as_secs_f64();
+            self.stats.total_solve_s += t1.elapsed().as_secs_f64();
+            self.stats.solves += 1;
+            self.stats.last_iterations = out.iterations;
+            self.stats.total_iterations += u64::from(out.iterations);
+            self.last_status = out.status;
+            if out.status != SolverStatus::Solved {
+                self.failure_log.push((t, out.status));
+                self.stats.qp_failures += 1;
+                break;
+            }
+            if let Some(why) = self.runaway(x0, &out.plan) {
+                self.mark_diverged(t, why);
+                return false;
+            }
+            reference.clear();
+            reference.push(*x0);
+            reference.extend_from_slice(&out.plan.x);
+            self.stats.last_rho = out.plan.rho;
+            self.cache.plan = Some(out.plan);
+            accepted = true;
+            shifted = false;
+        }
+        accepted
+    }
+
+    /// One MPC step from a measurement: returns the command (and keeps the plan).
+    pub fn step(&mut self, m: &Measurement) -> Command {
+        let start = Instant::now();
+        if self.diverged.is_some() {
+            return Command {
+                v_c: 0.0,
+                omega_c: 0.0,
+            };
+        }
+        let x0 = self.estimate_state(m);
+        if !x0.iter().all(|v| v.is_finite()) {
+            self.mark_diverged(m.t, "the measured state is not finite".into());
+            return Command {
+                v_c: 0.0,
+                omega_c: 0.0,
+            };
+        }
+        let p = Vector2::new(m.pose.x, m.pose.y);
+        self.laps.update(&self.track, m.t, &p);
+        self.last_outside = self
+            .footprint
+            .violation(&self.track, &m.pose, None)
+            .max(0.0);
+        let reinit = std::mem::take(&mut self.cache.reinit);
+        let (reference, rollout_u, shifted, solves) = match &self.cache.plan {
+            Some(plan) if !reinit => {
+                let mut r = Vec::with_capacity(self.cfg.horizon + 1);
+                r.push(x0);
+                r.extend_from_slice(&plan.shifted().x);
+                (r, None, true, 1)
+            }
+            _ => {
+                let (r, u) = self.rollout(&x0);
+                let solves = if reinit {
+                    self.stats.reinitializations += 1;
+                    self.cfg.reinit_solves
+                } else {
+                    1 + self.cfg.warmup_iterations
+                };
+                (r, Some(u), false, solves)
+            }
+        };
+        let before = self.stats.solves;
+        let fallback_x = reference[1..].to_vec();
+        let accepted = self.solve_iterations(m.t, &x0, reference, shifted, solves);
+        if reinit {
+            self.stats.reinit_solves += self.stats.solves - before;
+        }
+        if self.diverged.is_some() {
+            return Command {
+                v_c: 0.0,
+                omega_c: 0.0,
+            };
+        }
+        if accepted {
+            let crossed = self
+                .cache
+                .plan
+                .as_ref()
+                .is_some_and(|p| self.crosses_inset(p));
+            self.stats.inset_crossings += usize::from(crossed);
+        } else {
+            // Fall back to the shifted previous plan (or the rollout on the first tick).
+            let fallback = match (&self.cache.plan, rollout_u) {
+                (Some(p), _) => p.shifted(),
+                (None, u) => Plan {
+                    x: fallback_x,
+                    u: u.unwrap_or_default(),
+                    rho: 0.0,
+                },
+            };
+            self.cache.plan = Some(fallback);
+            // Next tick: linearise along a fresh rollout instead of the shifted fallback, which
+            // would otherwise keep the trust region where the robot can no longer go.
+            self.cache.reinit = true;
+        }
+        let u = self
+            .cache
+            .plan
+            .as_ref()
+            .map_or(Vector2::zeros(), |p| p.u[0]);
+        self.cache.last_command = u;
+        let el = start.elapsed().as_secs_f64();
+        self.stats.ticks += 1;
+        self.stats.last_tick_s = el;
+        self.stats.max_tick_s = self.stats.max_tick_s.max(el);
+        self.stats.total_tick_s += el;
+        Command {
+            v_c: u.x,
+            omega_c: u.y,
+        }
+    }
+}
