@@ -1,5 +1,6 @@
 //! One racing-MPC step (linearise along the shifted plan, build the QP, solve it with Clarabel)
-//! at H_p = 10, 15, 20, 25, on ORCA x5 with P2 / D-II, in the sparse and condensed forms. Each
+//! at H_p = 10, 15, 20, 25, on ORCA x5 with P2 / D-II, in the lifted, condensed and sparse forms
+//! (each with the MPC's default Clarabel settings). Each
 //! sample advances the LPV plant by one outer period first (not timed), so the steps are the
 //! real sequence of a lap.
 
@@ -63,7 +64,11 @@ fn bench_step(c: &mut Criterion) {
     let mut g = c.benchmark_group("mpc_step");
     g.sample_size(50);
     g.measurement_time(Duration::from_secs(4));
-    for form in [Formulation::Sparse, Formulation::Condensed] {
+    for form in [
+        Formulation::Lifted,
+        Formulation::Condensed,
+        Formulation::Sparse,
+    ] {
         for h in [10usize, 15, 20, 25] {
             let mut rig = Rig::new(h, form);
             g.bench_with_input(BenchmarkId::new(format!("{form:?}"), h), &h, |b, _| {
@@ -81,12 +86,15 @@ fn bench_step(c: &mut Criterion) {
             });
             let st = rig.mpc.stats();
             eprintln!(
-                "{form:?} H_p={h}: {} ticks, {:.1} Clarabel iterations per solve, {} QP failures, \
+                "{form:?} H_p={h}: {} ticks, {:.1} Clarabel iterations per solve, {} QP failures \
+                 ({} re-initialisations, {} solves), \
                  discretisations {} computed / {} reused, solver built {} times, \
                  linearise {:.3} ms + solve {:.3} ms per tick",
                 st.ticks,
                 st.total_iterations as f64 / st.solves.max(1) as f64,
                 st.qp_failures,
+                st.reinitializations,
+                st.reinit_solves,
                 st.discretizations,
                 st.discretization_reuses,
                 st.solver_builds,

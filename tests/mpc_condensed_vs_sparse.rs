@@ -1,8 +1,12 @@
-//! The condensed (eqs. 17-26) and sparse QP forms give the same optimum, on real track states
-//! taken from an MPC run on ORCA x5; the QP export is well-formed JSON.
+//! The lifted, condensed (eqs. 17-26) and sparse QP forms give the same optimum, on real track
+//! states taken from an MPC run on ORCA x5 (the sparse form, solved to 1e-11, is the reference);
+//! the QP export is well-formed JSON and Clarabel's own file of it reloads to the same solution.
 
 use clarabel::solver::{DefaultSettingsBuilder, SolverStatus};
-use diffdrive::control::mpc::{Formulation, MpcConfig, QpProblem, QpSolver, RacingMpc};
+use clarabel::solver::{DefaultSolver, IPSolver, SolverJSONReadWrite};
+use diffdrive::control::mpc::{
+    Formulation, MpcConfig, QpOutcome, QpProblem, QpSolver, RacingMpc, SolverSettings,
+};
 use diffdrive::control::{Discretization, PiController, PiGains};
 use diffdrive::model::Pose;
 use diffdrive::plant::{LpvModelPlant, Plant};
@@ -44,78 +48,143 @@ fn problems(horizon: usize) -> (Vec<QpProblem>, RacingMpc) {
     (out, mpc)
 }
 
+fn tight() -> clarabel::solver::DefaultSettings<f64> {
+    DefaultSettingsBuilder::default()
+        .verbose(false)
+        .presolve_enable(false)
+        .tol_gap_abs(1e-11)
+        .tol_gap_rel(1e-11)
+        .tol_feas(1e-11)
+        .max_iter(200)
+        .build()
+        .unwrap()
+}
+
+/// Largest differences (omega_c, v_c, positions, relative objective, rho) between two plans.
+fn differences(a: &QpOutcome, b: &QpOutcome) -> [f64; 5] {
+    let dv = a
+        .plan
+        .u
+        .iter()
+        .zip(&b.plan.u)
+        .map(|(x, y)| (x.y - y.y).abs())
+        .fold(0.0, f64::max);
+    let du = a
+        .plan
+        .u
+        .iter()
+        .zip(&b.plan.u)
+        .map(|(x, y)| (x - y).amax())
+        .fold(0.0, f64::max);
+    let dx = a
+        .plan
+        .x
+        .iter()
+        .zip(&b.plan.x)
+        .map(|(x, y)| (x.fixed_rows::<2>(0) - y.fixed_rows::<2>(0)).amax())
+        .fold(0.0, f64::max);
+    let dj = (a.objective - b.objective).abs() / (1.0 + a.objective.abs());
+    [dv, du, dx, dj, (a.plan.rho - b.plan.rho).abs()]
+}
+
 #[test]
-fn condensed_and_sparse_agree_to_1e_6() {
+fn all_forms_agree_to_1e_6() {
     let (probs, mpc) = problems(15);
     assert!(probs.len() >= 4);
-    let tight = || {
-        DefaultSettingsBuilder::default()
-            .verbose(false)
-            .presolve_enable(false)
-            .tol_gap_abs(1e-11)
-            .tol_gap_rel(1e-11)
-            .tol_feas(1e-11)
-            .max_iter(200)
-            .build()
-            .unwrap()
-    };
     let mut sparse = QpSolver::with_settings(Formulation::Sparse, 15, tight());
     let mut condensed = QpSolver::with_settings(Formulation::Condensed, 15, tight());
+    let mut lifted = QpSolver::with_settings(Formulation::Lifted, 15, tight());
     for (i, p) in probs.iter().enumerate() {
         let a = sparse.solve(p);
-        let b = condensed.solve(p);
         assert_eq!(a.status, SolverStatus::Solved, "problem {i} sparse");
-        assert_eq!(b.status, SolverStatus::Solved, "problem {i} condensed");
-        let dv = a
-            .plan
-            .u
-            .iter()
-            .zip(&b.plan.u)
-            .map(|(x, y)| (x.y - y.y).abs())
-            .fold(0.0, f64::max);
-        eprintln!("problem {i}: omega_c differ by {dv:.2e}");
-        let du = a
-            .plan
-            .u
-            .iter()
-            .zip(&b.plan.u)
-            .map(|(x, y)| (x - y).amax())
-            .fold(0.0, f64::max);
-        let dx = a
-            .plan
-            .x
-            .iter()
-            .zip(&b.plan.x)
-            .map(|(x, y)| (x.fixed_rows::<2>(0) - y.fixed_rows::<2>(0)).amax())
-            .fold(0.0, f64::max);
-        let dj = (a.objective - b.objective).abs() / (1.0 + a.objective.abs());
-        eprintln!(
-            "problem {i}: |du| {du:.2e}, |dp| {dx:.2e}, rel dJ {dj:.2e}, rho {:.2e}/{:.2e}, \
-             iterations {}/{}",
-            a.plan.rho, b.plan.rho, a.iterations, b.iterations
-        );
-        // omega_c agrees to 1e-6. v_c sits on its epsilon box (26c) and, in the last steps of
-        // the horizon, moves no predicted position: it is fixed only by R and the box, where the
-        // interior-point solution stops about 1e-6 from the bound; allow 1e-5 there.
-        assert!(dv < 1e-6, "problem {i}: omega_c differs by {dv:e}");
-        assert!(du < 1e-5, "problem {i}: v_c differs by {du:e}");
-        assert!(dx < 1e-6, "problem {i}: positions differ by {dx:e}");
-        assert!(dj < 1e-6, "problem {i}: objectives differ by {dj:e}");
-        assert!((a.plan.rho - b.plan.rho).abs() < 1e-6);
+        for (name, solver) in [("condensed", &mut condensed), ("lifted", &mut lifted)] {
+            let b = solver.solve(p);
+            assert_eq!(b.status, SolverStatus::Solved, "problem {i} {name}");
+            let [dv, du, dx, dj, drho] = differences(&a, &b);
+            eprintln!(
+                "problem {i} {name}: |domega| {dv:.2e} |du| {du:.2e}, |dp| {dx:.2e}, rel dJ \
+                 {dj:.2e}, rho {:.2e}/{:.2e}, iterations {}/{}",
+                a.plan.rho, b.plan.rho, a.iterations, b.iterations
+            );
+            // omega_c agrees to 1e-6. v_c sits on its epsilon box (26c) and, in the last steps
+            // of the horizon, moves no predicted position: it is fixed only by R and the box,
+            // where the interior-point solution stops about 1e-6 from the bound; allow 1e-5.
+            assert!(dv < 1e-6, "problem {i} {name}: omega_c differs by {dv:e}");
+            assert!(du < 1e-5, "problem {i} {name}: v_c differs by {du:e}");
+            assert!(dx < 1e-6, "problem {i} {name}: positions differ by {dx:e}");
+            assert!(dj < 1e-6, "problem {i} {name}: objectives differ by {dj:e}");
+            assert!(drho < 1e-6, "problem {i} {name}: rho differs by {drho:e}");
+        }
     }
     // The solver is created once and updated in place afterwards.
     assert_eq!(sparse.solver_builds, 1);
     assert_eq!(condensed.solver_builds, 1);
+    assert_eq!(lifted.solver_builds, 1);
     assert!(mpc.predicted_path().len() == 15);
+}
+
+/// The MPC's default (fast) Clarabel settings reach the tight optimum of the lifted form to the
+/// accuracy of their 1e-8 tolerances.
+#[test]
+fn default_settings_reach_the_optimum() {
+    let (probs, _) = problems(15);
+    let mut reference = QpSolver::with_settings(Formulation::Lifted, 15, tight());
+    let mut fast = QpSolver::with_settings(
+        Formulation::Lifted,
+        15,
+        SolverSettings::default().clarabel(),
+    );
+    for (i, p) in probs.iter().enumerate() {
+        let a = reference.solve(p);
+        let b = fast.solve(p);
+        assert_eq!(b.status, SolverStatus::Solved, "problem {i}");
+        let [dv, du, dx, dj, _] = differences(&a, &b);
+        eprintln!("problem {i}: |domega| {dv:.2e} |du| {du:.2e} |dp| {dx:.2e} dJ {dj:.2e}");
+        assert!(dx < 1e-5 && du < 1e-4 && dj < 1e-6, "problem {i}");
+    }
+}
+
+#[test]
+fn clarabel_file_round_trip_gives_the_same_solution() {
+    let (probs, _) = problems(10);
+    let dir = std::env::temp_dir().join(format!("diffdrive-clarabel-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    for form in [
+        Formulation::Lifted,
+        Formulation::Condensed,
+        Formulation::Sparse,
+    ] {
+        let mut s = QpSolver::new(form, 10);
+        let out = s.solve(&probs[1]);
+        assert_eq!(out.status, SolverStatus::Solved);
+        let path = dir.join(format!("{}.clarabel.json", form.name()));
+        s.save_clarabel(&path).unwrap();
+        let mut f = std::fs::File::open(&path).unwrap();
+        let mut again = DefaultSolver::<f64>::load_from_file(&mut f, None).unwrap();
+        again.solve();
+        assert_eq!(again.solution.status, SolverStatus::Solved);
+        let x = s.export().unwrap().x;
+        let err = x
+            .iter()
+            .zip(&again.solution.x)
+            .map(|(a, b)| (a - b).abs() / (1.0 + a.abs()))
+            .fold(0.0, f64::max);
+        eprintln!("{form:?}: reloaded solution differs by {err:.2e}");
+        // Same data and settings: the same iterations up to the rounding of the file's numbers
+        // (serde_json writes f64 exactly) and of the equilibration.
+        assert!(err < 1e-7, "{form:?}: {err:e}");
+    }
+    std::fs::remove_dir_all(&dir).ok();
 }
 
 #[test]
 fn qp_export_is_documented_json() {
     let (probs, mpc) = problems(10);
     let ex = mpc.export_qp().expect("a QP was solved");
-    assert_eq!(ex.form, "condensed");
-    assert_eq!(ex.n, 2 * 10 + 1);
-    assert_eq!(ex.m, 10 * 10 + 1);
+    assert_eq!(ex.form, "lifted");
+    // Lifted: u (2H), p (2H), rho; 2H position equalities, then 10H + 1 inequalities.
+    assert_eq!(ex.n, 4 * 10 + 1);
+    assert_eq!(ex.m, 2 * 10 + 10 * 10 + 1);
     assert_eq!(ex.p.colptr.len(), ex.n + 1);
     assert_eq!(ex.a.colptr.len(), ex.n + 1);
     assert_eq!(ex.cones.iter().map(|c| c.dim).sum::<usize>(), ex.m);
@@ -128,7 +197,8 @@ fn qp_export_is_documented_json() {
     assert_eq!(v["format"], "diffdrive-mpc-qp/1");
     assert_eq!(v["x"].as_array().unwrap().len(), ex.n);
     assert_eq!(v["A"]["nzval"].as_array().unwrap().len(), ex.a.nzval.len());
-    assert_eq!(v["cones"][0]["type"], "nonnegative");
+    assert_eq!(v["cones"][0]["type"], "zero");
+    assert_eq!(v["cones"][1]["type"], "nonnegative");
     std::fs::remove_dir_all(&dir).ok();
     // The sparse export has the dynamics as a zero cone first.
     let mut c = QpSolver::new(Formulation::Sparse, 10);

@@ -3,6 +3,7 @@
 
 mod error;
 mod load;
+pub mod mpc_spec;
 mod robot_file;
 mod scene_file;
 pub mod schema;

@@ -304,6 +304,9 @@ pub fn load_scene(path: &Path) -> Result<Scene, SceneError> {
                 return Err(err(f, format!("must be finite and positive, got {v}")));
             }
         }
+        if let Err(e) = mpc.config(*laps) {
+            return Err(err(e.field, e.why));
+        }
         if mpc.rate_hz > rate {
             return Err(err(
                 "mpc.rate_hz",

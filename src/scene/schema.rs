@@ -207,75 +207,10 @@ fn default_max_time() -> f64 {
     120.0
 }
 
-/// The racing MPC's settings; every default is the paper's.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, rename = "Mpc")]
-pub struct MpcSpec {
-    /// Prediction horizon H_p (default 15).
-    #[serde(default = "default_horizon")]
-    pub horizon: usize,
-    /// Rate f_c, Hz (default 15).
-    #[serde(default = "default_outer_rate")]
-    pub rate_hz: f64,
-    /// Slack weight q_rho (default 1e6).
-    #[serde(default = "default_q_rho")]
-    pub q_rho: f64,
-    /// Weight R on dU, both inputs (default 1.5).
-    #[serde(default = "default_r")]
-    pub r: f64,
-    /// Trust region L, m (default 1.5).
-    #[serde(default = "default_trust")]
-    pub trust_region: f64,
-    /// Speed v held by (26c), m/s (default 2).
-    #[serde(default = "default_vmax")]
-    pub v_max: f64,
-    /// QP form: `Condensed` (default, measured faster) or `Sparse`.
-    #[serde(default)]
-    pub formulation: FormulationSpec,
-}
+pub use super::mpc_spec::MpcSpec;
 
-/// The QP form of the MPC.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
-pub enum FormulationSpec {
-    /// dU as the only variables (eqs. 17-26).
-    #[default]
-    Condensed,
-    /// States and inputs as variables, dynamics as equalities.
-    Sparse,
-}
-
-fn default_horizon() -> usize {
-    15
-}
-fn default_q_rho() -> f64 {
-    1e6
-}
-fn default_r() -> f64 {
-    1.5
-}
-fn default_trust() -> f64 {
-    1.5
-}
-fn default_vmax() -> f64 {
-    2.0
-}
-
-impl Default for MpcSpec {
-    fn default() -> Self {
-        MpcSpec {
-            horizon: default_horizon(),
-            rate_hz: default_outer_rate(),
-            q_rho: default_q_rho(),
-            r: default_r(),
-            trust_region: default_trust(),
-            v_max: default_vmax(),
-            formulation: FormulationSpec::Condensed,
-        }
-    }
-}
-
-/// Largest accepted horizon (a QP of ~13 x 200 variables; beyond this a step takes seconds).
-pub const MAX_HORIZON: usize = 200;
+/// Largest accepted horizon (the MPC's own limit).
+pub const MAX_HORIZON: usize = crate::control::mpc::MAX_HORIZON;
 
 fn default_outer_rate() -> f64 {
     15.0

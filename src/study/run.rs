@@ -1,12 +1,11 @@
 //! Running one robot of a scene on one plant: build the plant, the inner loop and the task's
 //! outer loop, simulate, and compute the metrics a report needs.
 
-use crate::control::mpc::{Formulation, MpcConfig, RacingMpc};
+use crate::control::mpc::RacingMpc;
 use crate::control::{PiController, TrackingController};
 use crate::model::{LpvPlant, Pose};
 use crate::plant::build_plant;
 use crate::plant::Measurement;
-use crate::scene::schema::FormulationSpec;
 use crate::scene::schema::{sequence_at, PlantKind, Task};
 use crate::scene::Scene;
 use crate::sim::{simulate, Command, OuterLoop, Record, ScriptedCommands, SimConfig};
@@ -89,6 +88,11 @@ impl OuterLoop for DumpingMpc<'_> {
         if let (Some(dir), Some(qp)) = (&self.dir, self.mpc.export_qp()) {
             let path = dir.join(format!("qp-{:05}.json", self.step));
             if qp.write_json(&path).is_err() {
+                self.errors += 1;
+            }
+            // Beside it, the same QP in Clarabel's own file format (load_from_file reads it).
+            let native = dir.join(format!("qp-{:05}.clarabel.json", self.step));
+            if self.mpc.save_qp_clarabel(&native).is_err() {
                 self.errors += 1;
             }
         }
@@ -182,20 +186,9 @@ pub fn run_case_dumping(
         }
         Task::Racing { laps, mpc, .. } => {
             let track = scene.track.clone().expect("a racing scene has a track");
-            let cfg = MpcConfig {
-                horizon: mpc.horizon,
-                rate_hz: mpc.rate_hz,
-                q_rho: mpc.q_rho,
-                r: (mpc.r, mpc.r),
-                trust_region: mpc.trust_region,
-                v_max: mpc.v_max,
-                formulation: match mpc.formulation {
-                    FormulationSpec::Condensed => Formulation::Condensed,
-                    FormulationSpec::Sparse => Formulation::Sparse,
-                },
-                laps: *laps,
-                ..MpcConfig::default()
-            };
+            let cfg = mpc
+                .config(*laps)
+                .expect("the scene loader validated the MPC settings");
             mpc_ctl = Some(RacingMpc::new(track, robot.clone(), gains, cfg));
             Box::new(NoOuter)
         }
@@ -257,6 +250,15 @@ pub fn run_case_dumping(
         metrics.insert("track_violations".into(), rep.violations.violating as f64);
         metrics.insert("max_violation_m".into(), rep.violations.max_depth);
         metrics.insert("qp_failures".into(), m.stats().qp_failures as f64);
+        metrics.insert(
+            "mpc_reinitializations".into(),
+            m.stats().reinitializations as f64,
+        );
+        metrics.insert("mpc_reinit_solves".into(), m.stats().reinit_solves as f64);
+        metrics.insert(
+            "mpc_inset_crossings".into(),
+            m.stats().inset_crossings as f64,
+        );
         let collisions = record
             .events
             .iter()

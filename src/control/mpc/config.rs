@@ -2,14 +2,40 @@
 
 use super::model::InnerMethod;
 use super::qp::Formulation;
+use crate::track::Footprint;
 use clarabel::solver::{DefaultSettings, DefaultSettingsBuilder};
+use serde::{Deserialize, Serialize};
 use thiserror::Error;
+
+/// How far the track borders are pulled in for the constraints on the axle centre (20-21).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub enum BorderInset {
+    /// Half the chassis width: the axle centre keeps the chassis sides inside when the robot
+    /// runs parallel to the border.
+    HalfWidth,
+    /// Half the chassis footprint's diagonal: no corner can cross a straight border at any
+    /// heading.
+    HalfDiagonal,
+    /// An explicit distance, m.
+    Metres(f64),
+}
+
+impl BorderInset {
+    /// The inset in metres for a chassis `footprint`.
+    pub fn metres(&self, footprint: &Footprint) -> f64 {
+        match *self {
+            BorderInset::HalfWidth => 0.5 * footprint.width,
+            BorderInset::HalfDiagonal => 0.5 * footprint.length.hypot(footprint.width),
+            BorderInset::Metres(m) => m,
+        }
+    }
+}
 
 /// Largest accepted horizon (a QP of ~13 x 200 variables; beyond this a step takes seconds).
 pub const MAX_HORIZON: usize = 200;
 
 /// How the unmeasured PI states (x1_v, x2_v, x1_omega, x2_omega) enter x(0).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 pub enum ControllerStateEstimate {
     /// Reconstruct them from the measurement (the default): x2 is the voltage demand, which
     /// the quasi-static armature equation gives from the measured currents and wheel speeds
@@ -27,7 +53,8 @@ pub enum ControllerStateEstimate {
 
 /// The Clarabel settings the MPC changes, by name (everything else is Clarabel's default;
 /// presolve is always off, so that the solver can be updated in place, and output is quiet).
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, rename = "Clarabel", default)]
 pub struct SolverSettings {
     /// Clarabel's `iterative_refinement_enable`.
     pub iterative_refinement: bool,
@@ -42,6 +69,17 @@ pub struct SolverSettings {
 }
 
 impl SolverSettings {
+    /// The settings measured fastest for the lifted form with the same laps (issue 14):
+    /// iterative refinement off, static regularisation off (with it on, QP failures rose),
+    /// Clarabel's equilibration and 1e-8 tolerances (1e-6 changed the laps).
+    pub const FAST: SolverSettings = SolverSettings {
+        iterative_refinement: false,
+        static_regularization: false,
+        equilibrate_max_iter: 10,
+        tolerance: 1e-8,
+        max_iter: 100,
+    };
+
     /// Clarabel's own defaults for these settings, with max_iter 100.
     pub const CLARABEL: SolverSettings = SolverSettings {
         iterative_refinement: true,
@@ -70,7 +108,7 @@ impl SolverSettings {
 
 impl Default for SolverSettings {
     fn default() -> Self {
-        SolverSettings::CLARABEL
+        SolverSettings::FAST
     }
 }
 
@@ -91,11 +129,11 @@ pub struct MpcConfig {
     pub trust_region: f64,
     /// v_max, m/s (paper: 2).
     pub v_max: f64,
-    /// epsilon of (26c), m/s.
-    pub v_eps: f64,
-    /// Distance the borders are pulled in for the axle-centre constraints, m. `None`: half the
-    /// diagonal of the robot's footprint (then no corner can leave a straight track).
-    pub border_margin: Option<f64>,
+    /// epsilon of the speed band (26c), |v_c - v_max| <= epsilon, m/s; `None`: no band,
+    /// 0 <= v_c <= v_max.
+    pub speed_band: Option<f64>,
+    /// How far the borders are pulled in for the axle-centre constraints.
+    pub border_inset: BorderInset,
     /// QP form.
     pub formulation: Formulation,
     /// Clarabel settings.
@@ -111,7 +149,7 @@ pub struct MpcConfig {
     /// Extra solves on the first tick (successive linearisation from the rollout).
     pub warmup_iterations: usize,
     /// Most solves on a tick that restarts from a rollout after a failed QP (the rollout's
-    /// solve, then re-linearised ones); at least 1.
+    /// solve, then re-linearised ones); 1 or 2 (the default: 2).
     pub reinit_solves: usize,
 }
 
@@ -125,16 +163,16 @@ impl Default for MpcConfig {
             r: (1.5, 1.5),
             trust_region: 1.5,
             v_max: 2.0,
-            v_eps: 1e-3,
-            border_margin: None,
-            formulation: Formulation::Condensed,
-            solver: SolverSettings::CLARABEL,
+            speed_band: Some(1e-3),
+            border_inset: BorderInset::HalfDiagonal,
+            formulation: Formulation::Lifted,
+            solver: SolverSettings::FAST,
             inner_method: InnerMethod::Zoh,
             state_estimate: ControllerStateEstimate::Reconstruct,
             laps: 1,
             reuse_tolerance: (0.02, 0.02),
             warmup_iterations: 3,
-            reinit_solves: 4,
+            reinit_solves: 2,
         }
     }
 }
@@ -192,9 +230,16 @@ impl MpcConfig {
         positive(self.r.1, "r")?;
         positive(self.trust_region, "trust_region")?;
         positive(self.v_max, "v_max")?;
-        non_negative(self.v_eps, "v_eps")?;
-        if let Some(m) = self.border_margin {
-            non_negative(m, "border_margin")?;
+        if let Some(e) = self.speed_band {
+            non_negative(e, "speed_band")?;
+            check(
+                e < self.v_max,
+                "speed_band",
+                format!("must be below v_max = {}, is {e}", self.v_max),
+            )?;
+        }
+        if let BorderInset::Metres(m) = self.border_inset {
+            non_negative(m, "border_inset")?;
         }
         positive(self.solver.tolerance, "solver.tolerance")?;
         check(self.solver.max_iter >= 1, "solver.max_iter", "must be >= 1")?;
@@ -207,9 +252,9 @@ impl MpcConfig {
             format!("must be <= 20, is {}", self.warmup_iterations),
         )?;
         check(
-            (1..=21).contains(&self.reinit_solves),
+            (1..=2).contains(&self.reinit_solves),
             "reinit_solves",
-            format!("must be in 1..=21, is {}", self.reinit_solves),
+            format!("must be 1 or 2, is {}", self.reinit_solves),
         )
     }
 }

@@ -11,12 +11,14 @@
 //!    windowed search around last tick's index) and its border half-spaces (20-21), shrunk by a
 //!    border margin so that the footprint, not only the axle centre, stays inside;
 //! 4. solves the QP (26) with Clarabel ([`qp`]): progress f_j(p~_H)' p_H maximised, R on dU,
-//!    v_c = v_max +- eps, omega_min <= omega_c <= omega_max with omega = v_max kappa, trust region
+//!    v_c within the speed band v_max +- eps of (26c) when one is set (else 0 <= v_c <= v_max),
+//!    omega_min <= omega_c <= omega_max with omega = v_max kappa, trust region
 //!    |p - p~| <= L, one slack rho >= 0 on the borders;
 //! 5. sends the first input; on any status but `Solved` it sends the shifted previous plan's
 //!    first input instead and counts a QP failure, and the next tick starts again from a
-//!    rollout (as on the first tick): the hard trust region around a stale plan can be
-//!    infeasible (v_c is pinned to v_max, so along-track errors cannot be corrected).
+//!    rollout (as on the first tick, but with at most `reinit_solves` solves): the hard trust
+//!    region around a stale plan can be infeasible (with a narrow speed band, along-track errors
+//!    cannot be corrected).
 //!
 //! The inner closed loop's discretisation (eq. 5) at each predicted (v, omega) is re-used from
 //! the previous tick's step when (v, omega) moved less than `reuse_tolerance` (the hit rate is
@@ -41,7 +43,9 @@ pub mod stats;
 mod step;
 
 pub use cache::MpcCache;
-pub use config::{ControllerStateEstimate, MpcConfig, MpcConfigError, SolverSettings, MAX_HORIZON};
+pub use config::{
+    BorderInset, ControllerStateEstimate, MpcConfig, MpcConfigError, SolverSettings, MAX_HORIZON,
+};
 pub use model::{
     discretize_inner, simulate, zoh_by_expm, zoh_structured, Condensed, DiscreteInner,
     InnerDiscretizer, InnerMethod, LpvInner, State, StepModel, NU, NX,
@@ -123,17 +127,15 @@ impl RacingMpc {
             length: robot.chassis_length,
             width: robot.chassis_width,
         };
-        let margin = cfg
-            .border_margin
-            .unwrap_or(0.5 * footprint.length.hypot(footprint.width));
+        let margin = cfg.border_inset.metres(&footprint);
         let omega_bounds = (cfg.v_max * track.kappa_min(), cfg.v_max * track.kappa_max());
         let weights = QpWeights {
             r: Vector2::new(cfg.r.0, cfg.r.1),
             q_rho: cfg.q_rho,
             q_rho_linear: cfg.q_rho_linear,
             trust_region: cfg.trust_region,
-            v_max: cfg.v_max,
-            v_eps: cfg.v_eps,
+            v_min: cfg.speed_band.map_or(0.0, |e| cfg.v_max - e),
+            v_max: cfg.v_max + cfg.speed_band.unwrap_or(0.0),
             omega_min: omega_bounds.0,
             omega_max: omega_bounds.1,
         };

@@ -40,10 +40,10 @@ pub struct DiscreteInner {
 }
 
 /// How the continuous inner closed loop is discretised.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub enum InnerMethod {
     /// Zero-order hold, exact for commands held over the period (the default):
-    /// [A_d B_d E_d] from e^{[A B E; 0 0 0] dt}.
+    /// [A_d B_d E_d] from e^{[A B E; 0 0 0] dt}, computed by [`zoh_structured`].
     #[default]
     Zoh,
     /// Trapezoidal (Tustin) integration of the held-command system:
@@ -127,7 +127,7 @@ pub fn zoh_structured(cl: &InnerClosedLoop, dt: f64) -> DiscreteInner {
 /// Discretises the continuous inner closed loop over `dt`.
 pub fn discretize_inner(cl: &InnerClosedLoop, dt: f64, method: InnerMethod) -> DiscreteInner {
     match method {
-        InnerMethod::Zoh => zoh_by_expm(cl, dt),
+        InnerMethod::Zoh => zoh_structured(cl, dt),
         InnerMethod::Tustin => {
             let id = SMatrix::<f64, 8, 8>::identity();
             let lhs = id - cl.a * (0.5 * dt);

@@ -148,13 +148,14 @@ impl RacingMpc {
         (xs, us)
     }
 
-    /// Why `plan` counts as blown up (see [`RUNAWAY_FACTOR`]), if it does.
-    fn runaway(&self, x0: &State, plan: &Plan) -> Option<String> {
+    /// Why the predicted states `xs` (x_1..) count as blown up (see [`RUNAWAY_FACTOR`]), if
+    /// they do.
+    fn runaway(&self, x0: &State, xs: &[State]) -> Option<String> {
         let h = self.cfg.horizon as f64;
         let v_lim = RUNAWAY_FACTOR * self.cfg.v_max;
         let d_lim = RUNAWAY_FACTOR * self.cfg.v_max * h * self.dt;
         let p0 = Vector2::new(x0[0], x0[1]);
-        for (k, x) in plan.x.iter().enumerate() {
+        for (k, x) in xs.iter().enumerate() {
             if !x.iter().all(|v| v.is_finite()) {
                 return Some(format!("predicted state {} is not finite", k + 1));
             }
@@ -205,6 +206,10 @@ impl RacingMpc {
         let mut accepted = false;
         for _ in 0..solves {
             let t0 = Instant::now();
+            if let Some(why) = self.runaway(x0, &reference[1..]) {
+                self.mark_diverged(t, format!("reference trajectory: {why}"));
+                return false;
+            }
             if !self.build_problem(x0, &reference, shifted) {
                 self.mark_diverged(t, "the reference trajectory is not finite".into());
                 return false;
@@ -232,7 +237,7 @@ impl RacingMpc {
                 self.stats.qp_failures += 1;
                 break;
             }
-            if let Some(why) = self.runaway(x0, &out.plan) {
+            if let Some(why) = self.runaway(x0, &out.plan.x) {
                 self.mark_diverged(t, why);
                 return false;
             }

@@ -55,10 +55,7 @@ fn absolute_input_rows(
     asm.q[rho] = w.q_rho_linear;
     let l = asm.rows;
     for k in 0..h {
-        let limits = [
-            (w.v_max + w.v_eps, -(w.v_max - w.v_eps)),
-            (w.omega_max, -w.omega_min),
-        ];
+        let limits = [(w.v_max, -w.v_min), (w.omega_max, -w.omega_min)];
         for (c, (hi, neg_lo)) in limits.into_iter().enumerate() {
             asm.a.push(l.input(k, c, false), ui(k, c), 1.0);
             asm.b[l.input(k, c, false)] = hi;
@@ -219,10 +216,7 @@ pub(crate) fn build_condensed(
                 asm.b[row] = w.trust_region + sign * (p - bconst[r]);
             }
         }
-        let limits = [
-            (w.v_max + w.v_eps, -(w.v_max - w.v_eps)),
-            (w.omega_max, -w.omega_min),
-        ];
+        let limits = [(w.v_max, -w.v_min), (w.omega_max, -w.omega_min)];
         for (c, (hi, neg_lo)) in limits.into_iter().enumerate() {
             for (lower, sign, bound) in [
                 (false, 1.0, hi - prob.u0[c]),

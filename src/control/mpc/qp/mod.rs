@@ -42,15 +42,15 @@ use nalgebra::{DVector, Vector2};
 use pattern::Patterned;
 
 /// Which QP form to build.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub enum Formulation {
     /// States and inputs as variables, dynamics as equalities.
     Sparse,
     /// dU as the only variables (eqs. 17-26 as printed).
-    #[default]
     Condensed,
     /// Inputs and predicted positions as variables, positions tied to the inputs by 2H
-    /// equality rows.
+    /// equality rows. The default: the fastest form in `benches/mpc.rs` (see the README).
+    #[default]
     Lifted,
 }
 

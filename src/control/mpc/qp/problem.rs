@@ -14,10 +14,10 @@ pub struct QpWeights {
     pub q_rho_linear: f64,
     /// Trust region L, m (box on x and y around the previous prediction).
     pub trust_region: f64,
-    /// v_max, m/s (26c).
+    /// Lower bound on v_c, m/s (26c: v_max - epsilon; 0 without the speed band).
+    pub v_min: f64,
+    /// Upper bound on v_c, m/s (26c: v_max + epsilon; v_max without the speed band).
     pub v_max: f64,
-    /// epsilon of (26c), m/s.
-    pub v_eps: f64,
     /// omega_min, rad/s (26d).
     pub omega_min: f64,
     /// omega_max, rad/s (26d).

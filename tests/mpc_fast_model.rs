@@ -1,0 +1,100 @@
+//! The fast model code of the lifted MPC against the code it replaces, to 1e-10:
+//! - the structured ZOH (`zoh_structured`, 8x8 and 8x3 products) against the exponential of the
+//!   full 11x11 augmented matrix by `linear::expm` (`zoh_by_expm`, Higham's Padé method);
+//! - the x/y-row sensitivity recursion (`PositionSensitivity`) against the condensed matrices
+//!   of eq. (17) (`Condensed`, the previous implementation): with u_k = u0 + du_1 + .. + du_k,
+//!   G_kj = Z_kj - Z_k,j+1 and g_k = C_xy (T_k x0 + W_k).
+
+use diffdrive::control::mpc::{
+    zoh_by_expm, zoh_structured, Condensed, InnerMethod, LpvInner, PositionSensitivity, State,
+    StepModel,
+};
+use diffdrive::control::PiGains;
+use diffdrive::robot::Robot;
+
+fn inner(d: f64, gains: PiGains) -> LpvInner {
+    LpvInner {
+        robot: Robot::table1().with_cg_offset(d),
+        gains,
+        method: InnerMethod::Zoh,
+    }
+}
+
+#[test]
+fn structured_zoh_matches_the_full_exponential() {
+    let mut worst: f64 = 0.0;
+    for (d, gains) in [
+        (0.04, PiGains::D1),
+        (-0.04, PiGains::D2),
+        (0.0, PiGains::D1),
+    ] {
+        let lpv = inner(d, gains);
+        for (v, w) in [(0.0, 0.0), (2.0, 0.0), (1.7, 1.3), (0.5, -2.4), (2.1, 3.0)] {
+            let cl = lpv.continuous(v, w);
+            for dt in [1.0 / 15.0, 1e-3, 0.25] {
+                let a = zoh_structured(&cl, dt);
+                let b = zoh_by_expm(&cl, dt);
+                let scale = 1.0 + b.a.amax().max(b.b.amax()).max(b.e.amax());
+                let err = (a.a - b.a)
+                    .amax()
+                    .max((a.b - b.b).amax())
+                    .max((a.e - b.e).amax())
+                    / scale;
+                worst = worst.max(err);
+                assert!(err < 1e-10, "d {d}, (v, w) ({v}, {w}), dt {dt}: {err:e}");
+            }
+        }
+    }
+    eprintln!("worst relative difference {worst:e}");
+}
+
+#[test]
+fn structured_zoh_of_non_finite_data_is_nan_not_a_hang() {
+    let mut cl = inner(0.04, PiGains::D1).continuous(1.0, 0.0);
+    cl.a[(0, 0)] = f64::NAN;
+    assert!(zoh_structured(&cl, 1.0 / 15.0).a[(0, 0)].is_nan());
+    cl.a[(0, 0)] = 1e300;
+    let d = zoh_structured(&cl, 1.0 / 15.0);
+    assert!(!d.a.iter().all(|v| v.is_finite()));
+}
+
+#[test]
+fn sensitivity_recursion_matches_the_condensed_matrices() {
+    let dt = 1.0 / 15.0;
+    let lpv = inner(-0.04, PiGains::D2);
+    for h in [1usize, 2, 10, 25] {
+        let steps: Vec<StepModel> = (0..h)
+            .map(|k| {
+                let s = k as f64;
+                StepModel::linearize(&lpv, 0.3 + 0.2 * s, 1.5 + 0.03 * s, 1.2 - 0.1 * s, dt)
+            })
+            .collect();
+        let mut x0 = State::zeros();
+        for i in 0..11 {
+            x0[i] = 0.1 * (i as f64 + 1.0) * if i % 2 == 0 { 1.0 } else { -1.0 };
+        }
+        let c = Condensed::build(&steps);
+        let s = PositionSensitivity::build(&steps, &x0);
+        let g = &c.t * x0 + &c.w;
+        for k in 0..h {
+            for r in 0..2 {
+                let want = g[11 * k + r];
+                let err = (s.constant(k)[r] - want).abs() / (1.0 + want.abs());
+                assert!(err < 1e-10, "H {h}, g_{k}[{r}]: {err:e}");
+                for j in 0..=k {
+                    for col in 0..2 {
+                        let zj = c.z[(11 * k + r, 2 * j + col)];
+                        let zn = if j + 1 <= k {
+                            c.z[(11 * k + r, 2 * (j + 1) + col)]
+                        } else {
+                            0.0
+                        };
+                        let want = zj - zn;
+                        let err = (s.block(k, j)[(r, col)] - want).abs() / (1.0 + want.abs());
+                        assert!(err < 1e-10, "H {h}, G_{k}{j}[{r},{col}]: {err:e}");
+                    }
+                }
+            }
+        }
+    }
+}
