@@ -1,7 +1,8 @@
 //! One lap of ORCA x5 driven by the racing MPC on the LPV plant under the PI inner loop:
-//! P1 (d = +0.04 m) with D-I, P2 (d = -0.04 m) with D-II, H_p = 15 (the paper's defaults).
+//! P1 (d = +0.04 m) with D-I, P2 (d = -0.04 m) with D-II, H_p = 15, with the bundled racing
+//! scenes' MPC settings (the defaults, with the border inset of half the footprint diagonal).
 
-use diffdrive::control::mpc::{MpcConfig, RacingMpc};
+use diffdrive::control::mpc::{BorderInset, MpcConfig, RacingMpc};
 use diffdrive::control::{Discretization, PiController, PiGains};
 use diffdrive::model::Pose;
 use diffdrive::plant::{LpvModelPlant, Plant};
@@ -35,6 +36,7 @@ fn run_lap(robot_file: &str, gains: PiGains, horizon: usize) -> LapResult {
     };
     let cfg = MpcConfig {
         horizon,
+        border_inset: BorderInset::HalfDiagonal,
         ..MpcConfig::default()
     };
     let mut mpc = RacingMpc::new(track.clone(), robot.clone(), gains, cfg);
@@ -100,8 +102,8 @@ fn p1_and_p2_complete_a_lap_of_orca_x5() {
         let lap = r.lap_time.expect("a lap was completed");
         // 89 m at 2 m/s is 44.6 s along the centre line; a racing line is shorter.
         assert!(lap > 30.0 && lap < 60.0, "lap time {lap}");
-        // Measured (LPV plant, H_p = 15): P1 none; P2 about 4 % of the samples, by up to
-        // 0.22 m (footprint corners, with the axle centre kept 0.19 m inside the borders).
+        // The footprint may leave the track in under a tenth of the samples, by under 0.5 m
+        // (footprint corners, with the axle centre kept 0.19 m inside the borders).
         assert!(r.violating * 10 < r.samples, "too many violations");
         assert!(r.max_depth < 0.5, "deepest violation {} m", r.max_depth);
     }

@@ -112,7 +112,10 @@ impl Default for SolverSettings {
     }
 }
 
-/// The MPC's parameters (defaults: the paper's, where it gives them).
+/// The MPC's parameters. Defaults: the paper's where it states them (f_c, q_rho, R, L, v_max,
+/// H_p = 15 of its Figure 9), the plainest reading where it does not (border inset half the
+/// chassis width, no linear slack weight, no speed band: the paper prints the band of (26c)
+/// but no epsilon), and the solver choices measured in issue 14.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct MpcConfig {
     /// H_p (paper: 15).
@@ -121,7 +124,8 @@ pub struct MpcConfig {
     pub rate_hz: f64,
     /// q_rho (paper: 1e6).
     pub q_rho: f64,
-    /// Linear slack weight (ours, see [`super::qp`]; 1e3).
+    /// Linear slack weight (ours, see [`super::qp`]; default 0, the paper's purely quadratic
+    /// penalty).
     pub q_rho_linear: f64,
     /// Diagonal of R (paper: 1.5 I).
     pub r: (f64, f64),
@@ -159,12 +163,12 @@ impl Default for MpcConfig {
             horizon: 15,
             rate_hz: 15.0,
             q_rho: 1e6,
-            q_rho_linear: 1e3,
+            q_rho_linear: 0.0,
             r: (1.5, 1.5),
             trust_region: 1.5,
             v_max: 2.0,
-            speed_band: Some(1e-3),
-            border_inset: BorderInset::HalfDiagonal,
+            speed_band: None,
+            border_inset: BorderInset::HalfWidth,
             formulation: Formulation::Lifted,
             solver: SolverSettings::FAST,
             inner_method: InnerMethod::Zoh,

@@ -49,7 +49,8 @@ pub enum Formulation {
     /// dU as the only variables (eqs. 17-26 as printed).
     Condensed,
     /// Inputs and predicted positions as variables, positions tied to the inputs by 2H
-    /// equality rows. The default: the fastest form in `benches/mpc.rs` (see the README).
+    /// equality rows. The default: the fastest form in `benches/mpc.rs` at every H_p from 10
+    /// to 25.
     #[default]
     Lifted,
 }
