@@ -9,7 +9,8 @@ use diffdrive::control::{Discretization, PiController, PiGains};
 use diffdrive::model::Pose;
 use diffdrive::plant::{LpvModelPlant, Plant};
 use diffdrive::robot::Robot;
-use diffdrive::track::{load_track, Track};
+use diffdrive::scene::load_track;
+use diffdrive::track::Track;
 use nalgebra::{SMatrix, SVector};
 use std::path::Path;
 
@@ -143,7 +144,7 @@ fn a_blown_up_prediction_is_reported_as_diverged() {
             .unwrap();
     let plant = LpvModelPlant::new(robot, pose, 1.0 / 15.0);
     let m = plant.measurement();
-    use diffdrive::sim::OuterLoop;
+    use diffdrive::control::OuterLoop;
     let c = mpc.command(&m);
     let why = mpc.abort().expect("the controller reports the blow-up");
     assert!(why.starts_with("diverged:"), "{why}");

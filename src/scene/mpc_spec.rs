@@ -78,7 +78,14 @@ impl Default for MpcSpec {
 impl MpcSpec {
     /// The validated MPC configuration for `laps` laps.
     pub fn config(&self, laps: usize) -> Result<MpcConfig, MpcConfigError> {
-        let cfg = MpcConfig {
+        let cfg = self.to_config(laps);
+        cfg.validate()?;
+        Ok(cfg)
+    }
+
+    /// The MPC configuration for `laps` laps, not validated (see [`MpcSpec::config`]).
+    pub fn to_config(&self, laps: usize) -> MpcConfig {
+        MpcConfig {
             horizon: self.horizon,
             rate_hz: self.rate_hz,
             q_rho: self.q_rho,
@@ -96,8 +103,6 @@ impl MpcSpec {
             reuse_tolerance: self.reuse_tolerance,
             warmup_iterations: self.warmup_iterations,
             reinit_solves: self.reinit_solves,
-        };
-        cfg.validate()?;
-        Ok(cfg)
+        }
     }
 }

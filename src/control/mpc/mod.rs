@@ -55,9 +55,9 @@ pub use sensitivity::PositionSensitivity;
 pub use stats::MpcStats;
 
 use crate::control::PiGains;
+use crate::control::{Command, OuterLoop};
 use crate::plant::Measurement;
 use crate::robot::Robot;
-use crate::sim::{Command, OuterLoop};
 use crate::track::{Footprint, LapCounter, Track};
 use clarabel::solver::SolverStatus;
 use nalgebra::Vector2;
@@ -259,7 +259,6 @@ impl OuterLoop for RacingMpc {
             ("mpc_progress", self.laps.progress()),
             ("mpc_laps", self.laps.laps() as f64),
             ("mpc_qp_failures", self.stats.qp_failures as f64),
-            ("mpc_tick_ms", 1e3 * self.stats.last_tick_s),
             ("mpc_iterations", self.stats.last_iterations as f64),
             ("mpc_rho", self.stats.last_rho),
             ("mpc_outside", self.last_outside),
