@@ -84,7 +84,7 @@ fn sensitivity_recursion_matches_the_condensed_matrices() {
                 for j in 0..=k {
                     for col in 0..2 {
                         let zj = c.z[(11 * k + r, 2 * j + col)];
-                        let zn = if j + 1 <= k {
+                        let zn = if j < k {
                             c.z[(11 * k + r, 2 * (j + 1) + col)]
                         } else {
                             0.0

@@ -8,8 +8,10 @@ use crate::control::mpc::{
 use serde::{Deserialize, Serialize};
 
 /// The racing MPC's settings. The defaults are the paper's where it states them (f_c, q_rho,
-/// R, L, v_max = 2 m/s of 26c, H_p = 15 of its Figure 9), the plainest reading where it does
-/// not, and ours where named so.
+/// R, L, v_max = 2 m/s of 26c) and H_p = 15 (the paper runs 10..25 and shows 15 in its
+/// Figures 9 and 10); the plainest reading where it does not (border inset half the chassis
+/// width, no linear slack weight, no speed band: the paper prints the band of 26c but no
+/// epsilon); our extra choices are named options, off by default.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, rename = "Mpc", default)]
 pub struct MpcSpec {
