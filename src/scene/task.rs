@@ -177,6 +177,9 @@ fn check_mpc(mpc: &MpcSpec, inner_rate: f64, at: &Locator) -> Result<(), SceneEr
             return Err(at.err(f, format!("must be finite and positive, got {v}")));
         }
     }
+    if let Err(e) = mpc.config(1) {
+        return Err(at.err(e.field, e.why));
+    }
     if mpc.rate_hz > inner_rate {
         return Err(at.err(
             "mpc.rate_hz",
