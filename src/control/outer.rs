@@ -28,6 +28,11 @@ pub trait OuterLoop: Send {
     fn abort(&self) -> Option<String> {
         None
     }
+    /// What blew up inside the controller (a non-finite or runaway prediction), when something
+    /// did: the run then ends as diverged, not aborted.
+    fn diverged(&self) -> Option<String> {
+        None
+    }
 }
 
 /// A scripted outer loop: a piecewise-defined command as a function of time.

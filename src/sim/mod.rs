@@ -156,6 +156,10 @@ where
                 outcome = Some(Outcome::Completed);
                 break;
             }
+            if let Some(why) = outer.diverged() {
+                outcome = Some(Outcome::Diverged { t: m.t, why });
+                break;
+            }
             if let Some(why) = outer.abort() {
                 outcome = Some(Outcome::Aborted { t: m.t, why });
                 break;

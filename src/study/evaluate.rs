@@ -1,6 +1,7 @@
 //! Evaluating a run: the typed metrics of its record, and its outcome flags.
 
 use super::metrics::{CommonMetrics, RacingMetrics, TrackingMetrics};
+use crate::control::mpc::MpcStats;
 use crate::plant::PlantEvent;
 use crate::robot::Robot;
 use crate::sim::Record;
@@ -82,12 +83,12 @@ pub fn tracking_metrics(r: &Record, omega_r_max: f64) -> TrackingMetrics {
 }
 
 /// Racing metrics: laps and violations from the record on `track`, the QP failures the MPC
-/// counted, and the step wall times `step_ms` (ms) an observer collected.
+/// counted (`stats`), and the step wall times `step_ms` (ms) an observer collected.
 pub fn racing_metrics(
     r: &Record,
     track: &Track,
     robot: &Robot,
-    qp_failures: usize,
+    stats: &MpcStats,
     step_ms: &[f64],
 ) -> RacingMetrics {
     let fp = Footprint {
@@ -115,7 +116,10 @@ pub fn racing_metrics(
         laps_completed: rep.lap_times.len(),
         track_violations: rep.violations.violating,
         max_violation_m: rep.violations.max_depth,
-        qp_failures,
+        qp_failures: stats.qp_failures,
+        mpc_reinitializations: stats.reinitializations,
+        mpc_reinit_solves: stats.reinit_solves,
+        mpc_inset_crossings: stats.inset_crossings,
         wall_collisions,
         mpc_step_ms_median: q(0.5),
         mpc_step_ms_p99: q(0.99),

@@ -66,6 +66,12 @@ pub struct RacingMetrics {
     pub max_violation_m: f64,
     /// MPC steps whose QP was not solved.
     pub qp_failures: usize,
+    /// Re-initialisations from a rollout after a failed QP.
+    pub mpc_reinitializations: usize,
+    /// QP solves spent on those re-initialisations.
+    pub mpc_reinit_solves: usize,
+    /// MPC steps whose predicted axle centre crossed its own inset border line.
+    pub mpc_inset_crossings: usize,
     /// Contacts of the chassis with a track wall (physics plant).
     pub wall_collisions: usize,
     /// Median wall time of one MPC step on this machine, ms.

@@ -243,14 +243,8 @@ pub fn run_case_with(
             }
             let (_, robot) = &scene.robots[case];
             let track = mpc.track();
-            let qp_failures = mpc.stats().qp_failures;
-            let m = Metrics::Racing(racing_metrics(
-                &rec,
-                track,
-                robot,
-                qp_failures,
-                &capture.step_ms,
-            ));
+            let stats = mpc.stats();
+            let m = Metrics::Racing(racing_metrics(&rec, track, robot, &stats, &capture.step_ms));
             (rec, m, capture.horizons)
         }
     };

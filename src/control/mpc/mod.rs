@@ -269,6 +269,10 @@ impl OuterLoop for RacingMpc {
         self.laps.laps() >= self.cfg.laps
     }
 
+    fn diverged(&self) -> Option<String> {
+        RacingMpc::diverged(self).map(str::to_string)
+    }
+
     /// A blown-up prediction ("diverged: ..."), or the robot beyond the border by more than
     /// the track's narrowest width.
     fn abort(&self) -> Option<String> {
