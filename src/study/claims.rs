@@ -8,6 +8,10 @@ use crate::model::{LinearDynamics, LpvPlant};
 use crate::robot::Robot;
 use serde_json::{json, Value};
 
+/// C11's tolerance on the tracker gains: half a unit in the last digit the paper prints (1.8,
+/// 2.6, 2.7).
+pub const C11_TOLERANCE: f64 = 0.05;
+
 /// One claim with the paper's statement and our findings per plant.
 #[derive(Clone, Debug)]
 pub struct Claim {
@@ -262,12 +266,27 @@ pub fn model_claims(robot: &Robot, bandwidths: Option<[(f64, f64); 2]>) -> Vec<C
     };
     let g = design(2.0);
     let g0 = design(0.0);
+    // The paper prints two significant digits: a gain agrees when it rounds to the printed
+    // value, |ours - paper| <= 0.05. The paper states no omega_r for the design, so k_y is
+    // judged at omega_r = 0 (the parameters it does state); k_y at omega_r = 2 is reported.
+    let (paper_kx, paper_ky, paper_kt) = (1.8, 2.6, 2.7);
+    let agrees = |ours: f64, paper: f64| (ours - paper).abs() <= C11_TOLERANCE;
+    let parts = [
+        agrees(g0.k_x, paper_kx),
+        agrees(g0.k_y, paper_ky),
+        agrees(g0.k_theta, paper_kt),
+    ];
     out.push(Claim::model(
         "C11",
         "k_x = 1.8, k_y = 2.6, k_theta = 2.7 from zeta = 1/sqrt 2, omega_n1 = 1.27, omega_n2 = 3.8",
-        json!({"k_x": g.k_x, "k_theta": g.k_theta, "k_y_at_omega_r_2": g.k_y, "k_y_at_omega_r_0": g0.k_y}),
-        Verdict::Partly,
-        "k_x and k_theta follow; k_y = 2.6 needs omega_r = 2.0 rad/s, which the paper does not state (3.61 at omega_r = 0)".into(),
+        json!({"k_x": g0.k_x, "k_theta": g0.k_theta, "k_y_at_omega_r_0": g0.k_y,
+               "k_y_at_omega_r_2": g.k_y, "tolerance": C11_TOLERANCE}),
+        Verdict::from_counts(parts.iter().filter(|&&p| p).count(), parts.len()),
+        format!(
+            "each gain within {C11_TOLERANCE} of the printed value (k_x, k_y, k_theta: {:?}); \
+             k_y at omega_r = 0 is {:.3}, at omega_r = 2.0 rad/s (not stated in the paper) {:.3}",
+            parts, g0.k_y, g.k_y
+        ),
     ));
     // C16
     let f = 15.0 * 2.0 * std::f64::consts::PI;

@@ -157,9 +157,16 @@ pub fn build(scene: &Scene, case: usize, plant: PlantKind) -> Setup {
             ..
         } => {
             let w_r = reference.max_curvature() * reference.speed;
-            let (b_v, b_w) = paper_bandwidths(gains);
-            for w in g.guideline_warnings(reference.speed, w_r, b_v, b_w) {
-                notes.push(format!("warning: {w} (B_v, B_omega of Table II)"));
+            if let Some((b_v, b_w)) = paper_bandwidths(gains) {
+                for w in g.guideline_warnings(reference.speed, w_r, b_v, b_w) {
+                    notes.push(format!("warning: {w} (B_v, B_omega of Table II)"));
+                }
+            } else {
+                notes.push(
+                    "note: guideline check of eqs. (14-15) skipped: the inner-loop gains are \
+                     neither D-I nor D-II, and Table II gives bandwidths only for those"
+                        .into(),
+                );
             }
             Outer::Tracking(TrackingController::new(reference.clone(), *g))
         }
@@ -277,11 +284,17 @@ fn run<O: OuterLoop + ?Sized, V: Observer<O> + ?Sized>(
 }
 
 /// The inner-loop bandwidths (B_v, B_omega) the paper's Table II gives for its designs, used for
-/// the tracker's guideline check when the gains are D-I or D-II; otherwise those of D-I.
-pub fn paper_bandwidths(gains: crate::control::PiGains) -> (f64, f64) {
-    if gains == crate::control::PiGains::D2 {
-        (9.05, 19.05)
+/// the tracker's guideline check: D-I's for [`PiGains::D1`](crate::control::PiGains::D1), D-II's
+/// for [`PiGains::D2`](crate::control::PiGains::D2), and `None` for any other gains (Table II
+/// has no bandwidths for them).
+pub fn paper_bandwidths(gains: crate::control::PiGains) -> Option<(f64, f64)> {
+    use crate::control::loop_analysis::PaperTable2;
+    use crate::control::PiGains;
+    if gains == PiGains::D1 {
+        Some((PaperTable2::D1.b_v, PaperTable2::D1.b_omega))
+    } else if gains == PiGains::D2 {
+        Some((PaperTable2::D2.b_v, PaperTable2::D2.b_omega))
     } else {
-        (9.02, 18.26)
+        None
     }
 }
