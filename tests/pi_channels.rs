@@ -103,9 +103,12 @@ fn hand_tustin_has_the_continuous_dc_behaviour() {
     let u = tustin_by_hand(g, z, p, dt, &vec![1.0; 2001]);
     let slope = (u[2000] - u[1000]) / 1.0;
     assert!((slope - g * z).abs() < 1e-6 * g * z, "slope {slope}");
-    // u(t) = g + g z t - g z/p (the roll-off's lag on the ramp) for t >> 1/p.
-    let want = g + g * z * 2.0 - g * z / p;
-    assert!((u[2000] - want).abs() < 1e-4, "{} vs {want}", u[2000]);
+    // u(t) = g + g z t - g z/p (the roll-off's lag on the ramp) for t >> 1/p. The trapezoidal
+    // rule integrates a step applied at k = 0 as if from t = -T/2 (it averages e_0 with the zero
+    // before it only once), so at sample k the ramp is g z (k T + T/2). Tustin keeps the first
+    // two derivatives of K at s = 0 (2/T tanh(sT/2) = s + O(s^3)), so the lag -g z/p is exact.
+    let want = g + g * z * (2.0 + dt / 2.0) - g * z / p;
+    assert!((u[2000] - want).abs() < 1e-9, "{} vs {want}", u[2000]);
 }
 
 #[test]
@@ -121,4 +124,17 @@ fn designs_are_the_papers_printed_gains() {
     // A scene that names no roll-off gets the paper's.
     let parsed: PiGains = ron::from_str("(g1: 1.0, z1: 2.0, g2: 3.0, z2: 4.0)").unwrap();
     assert_eq!(parsed.rolloff, 100.0);
+}
+
+#[test]
+fn guideline_bandwidths_only_for_the_papers_designs() {
+    use diffdrive::study::run::paper_bandwidths;
+    // Table II: B_v, B_omega = 9.02, 18.26 (D-I) and 9.05, 19.05 (D-II) rad/s.
+    assert_eq!(paper_bandwidths(PiGains::D1), Some((9.02, 18.26)));
+    assert_eq!(paper_bandwidths(PiGains::D2), Some((9.05, 19.05)));
+    let other = PiGains {
+        g2: 9.0,
+        ..PiGains::D1
+    };
+    assert_eq!(paper_bandwidths(other), None);
 }

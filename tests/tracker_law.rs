@@ -58,9 +58,16 @@ fn a_pose_computed_on_paper() {
     assert!((e.0 - 1.0).abs() < 1e-15 && (e.1 - 2.0).abs() < 1e-15 && (e.2 - 0.5).abs() < 1e-15);
     let c = tracking_command(&G, e, 2.0, 0.3);
     assert!((c.v_c - 3.555_165).abs() < 1e-6, "v_c = {}", c.v_c);
-    assert!((c.omega_c - 13.288_897_7).abs() < 1e-6, "omega_c = {}", c.omega_c);
+    assert!(
+        (c.omega_c - 13.288_897_7).abs() < 1e-6,
+        "omega_c = {}",
+        c.omega_c
+    );
     // Robot heading +90 degrees at (1, 1), leader at (1, 3): the leader is 2 m ahead, x_e = 2, y_e = 0.
-    let e = tracking_errors(&pose(1.0, 3.0, std::f64::consts::FRAC_PI_2), &pose(1.0, 1.0, std::f64::consts::FRAC_PI_2));
+    let e = tracking_errors(
+        &pose(1.0, 3.0, std::f64::consts::FRAC_PI_2),
+        &pose(1.0, 1.0, std::f64::consts::FRAC_PI_2),
+    );
     assert!((e.0 - 2.0).abs() < 1e-12 && e.1.abs() < 1e-12 && e.2.abs() < 1e-15);
     // Leader to the robot's left (robot heading +x, leader at (0, -1) behind-right): y_e = -1,
     // and the lateral term must steer right: omega_c = 0 + 2.6*2*(-1) = -5.2.
@@ -74,9 +81,17 @@ fn errors_and_commands_match_eqs_6_8_9_over_many_poses() {
     let mut n = 0;
     for i in 0..7 {
         for j in 0..7 {
-            let robot = pose(0.3 * i as f64 - 1.0, -0.2 * j as f64 + 0.5, 0.9 * i as f64 - 2.0);
+            let robot = pose(
+                0.3 * i as f64 - 1.0,
+                -0.2 * j as f64 + 0.5,
+                0.9 * i as f64 - 2.0,
+            );
             // Heading errors across the wrap: theta_r - theta from about -3.5 to +3.8 rad.
-            let leader = pose(0.5 * j as f64 - 1.2, 0.1 * i as f64, robot.theta + 1.2 * j as f64 - 3.5);
+            let leader = pose(
+                0.5 * j as f64 - 1.2,
+                0.1 * i as f64,
+                robot.theta + 1.2 * j as f64 - 3.5,
+            );
             let (v_r, w_r) = (0.5 + 0.25 * i as f64, 0.4 * j as f64 - 1.0);
             let e = tracking_errors(&leader, &robot);
             let h = errors_by_hand(&leader, &robot);
@@ -103,13 +118,25 @@ fn controller_uses_the_leader_at_the_measurement_time() {
     };
     let robot = Robot::table1();
     let mut c = TrackingController::new(reference, G);
-    for &(t, x, y, th) in &[(0.5, 0.7, 0.2, 0.1), (1.0, 2.3, -0.4, -0.3), (2.0, 3.0, 0.1, 0.6)] {
+    for &(t, x, y, th) in &[
+        (0.5, 0.7, 0.2, 0.1),
+        (1.0, 2.3, -0.4, -0.3),
+        (2.0, 3.0, 0.1, 0.6),
+    ] {
         let m = Measurement::from_motion(&robot, t, pose(x, y, th), (1.0, 0.0), (0.0, 0.0));
         let cmd = c.command(&m);
         let h = errors_by_hand(&pose(2.0 * t, 0.0, 0.0), &pose(x, y, th));
         let (v, w) = command_by_hand(h, 2.0, 0.0);
-        assert!((cmd.v_c - v).abs() < 1e-12, "t = {t}: v_c {} vs {v}", cmd.v_c);
-        assert!((cmd.omega_c - w).abs() < 1e-12, "t = {t}: omega_c {} vs {w}", cmd.omega_c);
+        assert!(
+            (cmd.v_c - v).abs() < 1e-12,
+            "t = {t}: v_c {} vs {v}",
+            cmd.v_c
+        );
+        assert!(
+            (cmd.omega_c - w).abs() < 1e-12,
+            "t = {t}: omega_c {} vs {w}",
+            cmd.omega_c
+        );
     }
 }
 
@@ -131,7 +158,8 @@ fn controller_uses_the_leader_at_the_measurement_time() {
 fn closed_loop_errors_stay_within_the_lag_bound() {
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
     let scene = load_scene(&root.join("scenes/tracking/p1-d1-pi3.ron")).unwrap();
-    let (v_r, kappa, b_omega, t_outer, wn2) = (2.0, std::f64::consts::PI / 3.0, 18.26, 1.0 / 15.0, 3.8);
+    let (v_r, kappa, b_omega, t_outer, wn2) =
+        (2.0, std::f64::consts::PI / 3.0, 18.26, 1.0 / 15.0, 3.8);
     let dth = kappa * v_r * (1.0 / b_omega + t_outer / 2.0);
     let y_bound = v_r * dth / wn2;
     for plant in [PlantKind::Nonlinear, PlantKind::Physics] {
@@ -142,7 +170,15 @@ fn closed_loop_errors_stay_within_the_lag_bound() {
             "{plant:?}: max|y_e| {} (bound {y_bound}), max|theta_e| {} (bound {dth}), max|x_e| {}",
             m.max_abs_y_error, m.max_abs_heading_error, m.max_abs_x_error
         );
-        assert!(m.max_abs_y_error < y_bound, "{plant:?}: max|y_e| = {}", m.max_abs_y_error);
-        assert!(m.max_abs_heading_error < dth, "{plant:?}: max|theta_e| = {}", m.max_abs_heading_error);
+        assert!(
+            m.max_abs_y_error < y_bound,
+            "{plant:?}: max|y_e| = {}",
+            m.max_abs_y_error
+        );
+        assert!(
+            m.max_abs_heading_error < dth,
+            "{plant:?}: max|theta_e| = {}",
+            m.max_abs_heading_error
+        );
     }
 }

@@ -98,6 +98,12 @@ fn labels_are_distinct_words() {
     let labels: Vec<_> = all.iter().map(|v| v.label()).collect();
     assert_eq!(
         labels,
-        ["holds", "partly", "does not hold", "not checked", "not measured"]
+        [
+            "holds",
+            "partly",
+            "does not hold",
+            "not checked",
+            "not measured"
+        ]
     );
 }
