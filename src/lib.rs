@@ -6,12 +6,25 @@
 //! drives three plants with the same controllers: the paper's LPV model, the full nonlinear model,
 //! and a Rapier rigid-body simulation.
 //!
-//! Layers (one folder each):
-//! - [`linear`]: our own linear-systems toolkit on nalgebra (state space, interconnection, c2d,
-//!   responses, norms).
-//! - [`model`]: the paper's equations (kinematics, offset-c.g. dynamics, DC motors, LPV plant).
-//! - [`report`]: figures, CSV and JSON output.
-//! - [`scene`]: RON input files and their error reporting.
+//! Layers, lowest first; a module imports only from the layers below it (doc links aside):
+//! 1. [`linear`]: our own linear-systems toolkit on nalgebra (state space, interconnection, c2d,
+//!    responses, norms, bandwidth).
+//! 2. [`robot`]: the robot's parameters (Table I), derived constants and validation.
+//! 3. [`model`]: the paper's equations (kinematics, offset-c.g. dynamics, DC motors, LPV plant,
+//!    nonlinear model, contact forces).
+//! 4. [`plant`]: the [`plant::Plant`] trait, the [`plant::Measurement`] every controller sees, and
+//!    the LPV, nonlinear and Rapier physics plants.
+//! 5. [`reference`] and [`track`]: reference paths, race tracks (geometry, projection, laps).
+//! 6. [`control`]: the inner PI loop, its analysis and H-infinity tuning, the outer-loop interface
+//!    ([`control::OuterLoop`]), the Lyapunov tracker and the racing MPC. Controllers see only a
+//!    `Measurement` and never know which plant they drive.
+//! 7. [`sim`]: the multi-rate loop on an exact clock, its observers, record and outcomes.
+//! 8. [`scene`]: RON input files (robots, scenes, tracks, weights) with located errors.
+//! 9. [`study`]: building, running and evaluating runs; maps, validation, studies, claims.
+//! 10. [`report`]: figures, CSV and JSON (from records, not from study results).
+//! 11. [`cli`]: the command line.
+
+#![deny(missing_docs)]
 
 pub mod cli;
 pub mod control;

@@ -80,39 +80,44 @@ pub fn run(a: RunArgs) -> Result<(), CliError> {
         .collect();
     for r in &results {
         let files = write_run(&view(r), &out)?;
-        if a.json {
-            let obj = serde_json::json!({
-                "scene": r.scene,
-                "robot": r.robot,
-                "plant": r.plant.name(),
-                "completed": r.outcome.is_completed(),
-                "outcome": r.label(),
-                "end": r.outcome,
-                "flags": r.flags,
-                "outer_ticks": r.record.outer_tick.iter().filter(|&&b| b).count(),
-                "notes": r.notes,
-                "metrics": r.metrics.to_json(),
-                "files": files.iter().map(|f| f.display().to_string()).collect::<Vec<_>>(),
-            });
-            println!("{obj}");
-        } else {
-            println!(
-                "{} / {} on {}: {}",
-                r.scene,
-                r.robot,
-                r.plant.name(),
-                r.label()
-            );
-            for n in &r.notes {
-                println!("  {n}");
-            }
-            for (k, v) in r.metrics.entries() {
-                println!("  {k:<24} {v:.6}");
-            }
-        }
+        print_result(r, &files, a.json);
     }
     if !a.json {
         println!("wrote {}", out.display());
     }
     Ok(())
+}
+
+/// Prints one run: a JSON object on one line, or a text summary.
+fn print_result(r: &RunResult, files: &[PathBuf], json: bool) {
+    if json {
+        let obj = serde_json::json!({
+            "scene": r.scene,
+            "robot": r.robot,
+            "plant": r.plant.name(),
+            "completed": r.outcome.is_completed(),
+            "outcome": r.label(),
+            "end": r.outcome,
+            "flags": r.flags,
+            "outer_ticks": r.record.outer_tick.iter().filter(|&&b| b).count(),
+            "notes": r.notes,
+            "metrics": r.metrics.to_json(),
+            "files": files.iter().map(|f| f.display().to_string()).collect::<Vec<_>>(),
+        });
+        println!("{obj}");
+    } else {
+        println!(
+            "{} / {} on {}: {}",
+            r.scene,
+            r.robot,
+            r.plant.name(),
+            r.label()
+        );
+        for n in &r.notes {
+            println!("  {n}");
+        }
+        for (k, v) in r.metrics.entries() {
+            println!("  {k:<24} {v:.6}");
+        }
+    }
 }

@@ -118,6 +118,38 @@ fn runaway(m: &Measurement) -> Option<String> {
     None
 }
 
+/// The end the outer loop asks for at an outer tick: done, blown up, or stopped.
+fn outer_end<O: OuterLoop + ?Sized>(outer: &O, m: &Measurement) -> Option<Outcome> {
+    if outer.finished(m) {
+        return Some(Outcome::Completed);
+    }
+    if let Some(why) = outer.diverged() {
+        return Some(Outcome::Diverged { t: m.t, why });
+    }
+    outer.abort().map(|why| Outcome::Aborted { t: m.t, why })
+}
+
+/// Moves the plant's events into the record; the end of the run when the chassis hit a wall and
+/// the run stops on collisions.
+fn wall_hit(plant: &mut dyn Plant, rec: &mut Record, cfg: &SimConfig) -> Option<Outcome> {
+    let events = plant.drain_events();
+    // Every plant event is a collision so far: the first one is the hit.
+    let hit = events
+        .iter()
+        .map(|e| match e {
+            PlantEvent::Collision { t, x, y } => (*t, *x, *y),
+        })
+        .next();
+    rec.events.extend(events);
+    match (cfg.stop_on_collision, hit) {
+        (true, Some((t, x, y))) => Some(Outcome::Aborted {
+            t,
+            why: format!("the chassis hit a track wall at ({x:.2}, {y:.2}) m"),
+        }),
+        _ => None,
+    }
+}
+
 /// Runs `outer` and `inner` on `plant` until `cfg.t_final`, the outer loop's `finished`, or a bad
 /// end, telling `observer` about every tick.
 pub fn simulate<O, V>(
@@ -152,16 +184,8 @@ where
         }
         let tick = k < n_steps && clock.fires_at(k);
         if tick {
-            if outer.finished(&m) {
-                outcome = Some(Outcome::Completed);
-                break;
-            }
-            if let Some(why) = outer.diverged() {
-                outcome = Some(Outcome::Diverged { t: m.t, why });
-                break;
-            }
-            if let Some(why) = outer.abort() {
-                outcome = Some(Outcome::Aborted { t: m.t, why });
+            if let Some(end) = outer_end(outer, &m) {
+                outcome = Some(end);
                 break;
             }
             cmd = outer.command(&m);
@@ -182,20 +206,8 @@ where
         for _ in 0..substeps {
             plant.step(e_r, e_l, dt_plant);
         }
-        let events = plant.drain_events();
-        // Every plant event is a collision so far: the first one is the hit.
-        let hit = events
-            .iter()
-            .map(|e| match e {
-                PlantEvent::Collision { t, x, y } => (*t, *x, *y),
-            })
-            .next();
-        rec.events.extend(events);
-        if let (true, Some((t, x, y))) = (cfg.stop_on_collision, hit) {
-            outcome = Some(Outcome::Aborted {
-                t,
-                why: format!("the chassis hit a track wall at ({x:.2}, {y:.2}) m"),
-            });
+        if let Some(end) = wall_hit(plant, &mut rec, cfg) {
+            outcome = Some(end);
             break;
         }
     }

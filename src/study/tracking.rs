@@ -119,12 +119,9 @@ pub fn metric(rows: &[TrackingRow], design: &str, kappa: f64, get: Getter) -> f6
         .unwrap_or(f64::NAN)
 }
 
-/// Verdicts on C12 (lateral errors smaller for D-II at every curvature and growing more slowly;
-/// x_e unaffected, here: within 25 % between the designs) and C13 (delta_e smaller for D-II
-/// while cornering; omega overshoot larger for D-II) for one plant's rows.
-pub fn verdicts(plant: PlantKind, rows: &[TrackingRow]) -> Vec<ClaimVerdict> {
-    let all_completed = rows.iter().all(|r| r.result.outcome.is_completed());
-    let ks: Vec<f64> = CURVATURES.iter().map(|c| c.1).collect();
+/// The parts of C12 (lateral and heading errors smaller for D-II and growing more slowly; x_e
+/// unaffected) with their reasons.
+fn c12_parts(rows: &[TrackingRow], ks: &[f64]) -> (Vec<Verdict>, Vec<String>) {
     let mut c12 = Vec::new();
     let mut reasons12 = Vec::new();
     let errors: [(&str, Getter); 2] = [
@@ -168,6 +165,11 @@ pub fn verdicts(plant: PlantKind, rows: &[TrackingRow]) -> Vec<ClaimVerdict> {
         ks.len()
     ));
     c12.push(Verdict::from_counts(x_same, ks.len()));
+    (c12, reasons12)
+}
+
+/// The parts of C13 (delta_e smaller for D-II; omega overshoot larger) with their reasons.
+fn c13_parts(rows: &[TrackingRow], ks: &[f64]) -> (Vec<Verdict>, Vec<String>) {
     let mut c13 = Vec::new();
     let mut reasons13 = Vec::new();
     let de = ks
@@ -194,6 +196,17 @@ pub fn verdicts(plant: PlantKind, rows: &[TrackingRow]) -> Vec<ClaimVerdict> {
         ks.len()
     ));
     c13.push(Verdict::from_counts(os, ks.len()));
+    (c13, reasons13)
+}
+
+/// Verdicts on C12 (lateral errors smaller for D-II at every curvature and growing more slowly;
+/// x_e unaffected, here: within 25 % between the designs) and C13 (delta_e smaller for D-II
+/// while cornering; omega overshoot larger for D-II) for one plant's rows.
+pub fn verdicts(plant: PlantKind, rows: &[TrackingRow]) -> Vec<ClaimVerdict> {
+    let all_completed = rows.iter().all(|r| r.result.outcome.is_completed());
+    let ks: Vec<f64> = CURVATURES.iter().map(|c| c.1).collect();
+    let (c12, mut reasons12) = c12_parts(rows, &ks);
+    let (c13, mut reasons13) = c13_parts(rows, &ks);
     let failed: Vec<String> = rows
         .iter()
         .filter(|r| !r.result.outcome.is_completed())
