@@ -5,7 +5,7 @@
 //! Track(
 //!     name: "orca",
 //!     width: Some(0.37),      // constant width, m (or give `borders` instead)
-//!     scale: 1.0,             // optional, default 1: multiplies every length in the file
+//!     scale: 5.0,             // optional, default 1: the scale the track is meant to be raced at
 //!     s_start: 0.0,           // optional, default 0: start line, as arc length in file units
 //!     centre: [ (x, y), ... ],// closed centre line, m (closure implied, see the track module)
 //!     // borders: Some(Borders(left: [ (x, y), ... ], right: [ ... ])),
@@ -13,11 +13,19 @@
 //! ```
 //!
 //! With `borders`, the half-widths at each centre-line point are its distances to the left and to
-//! the right border polylines (closed). The scene's own scale factor multiplies the file's.
+//! the right border polylines (closed, as parry polylines).
+//!
+//! Every length in the file (points, width, borders, `s_start`) is in file units and is
+//! multiplied by one factor at load: the scene's `scale` when it gives one, else the file's own
+//! `scale` (the track's intended scale; the bundled tracks, made for 6 cm cars, say 5.0 for our
+//! 28 x 25 cm robot). The scene's factor replaces the file's, it does not multiply it.
 
+use super::geometry::{closed_polyline, to_parry};
 use super::{Track, TrackError, TrackWidth};
 use crate::scene::{line_col, locate_field, parse_ron, SceneError};
 use nalgebra::Vector2;
+use parry2d_f64::query::PointQuery;
+use parry2d_f64::shape::Polyline;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
@@ -43,7 +51,8 @@ pub struct TrackFile {
     /// Explicit borders (when `width` is not given).
     #[serde(default)]
     pub borders: Option<Borders>,
-    /// Scale applied to every length in the file.
+    /// The scale the track is meant to be raced at: the factor applied to every length in the
+    /// file when the scene gives none.
     #[serde(default = "one")]
     pub scale: f64,
     /// Start line as an arc length along the centre line, in file units.
@@ -57,8 +66,9 @@ fn one() -> f64 {
     1.0
 }
 
-/// Loads a track file and scales it by `scale` (the scene's factor) on top of the file's own.
-pub fn load_track(path: &Path, scale: f64) -> Result<Track, SceneError> {
+/// Loads a track file at `scale` (the scene's factor), or at the file's own intended scale when
+/// `scale` is `None`.
+pub fn load_track(path: &Path, scale: impl Into<Option<f64>>) -> Result<Track, SceneError> {
     let source = std::fs::read_to_string(path).map_err(|e| SceneError {
         file: path.to_path_buf(),
         line: 0,
@@ -69,10 +79,16 @@ pub fn load_track(path: &Path, scale: f64) -> Result<Track, SceneError> {
     parse_track(path, &source, scale)
 }
 
-/// Parses and validates track text (`path` is only used in messages).
-pub fn parse_track(path: &Path, source: &str, scale: f64) -> Result<Track, SceneError> {
+/// Parses and validates track text at `scale`, or at the file's own scale when `scale` is
+/// `None` (`path` is only used in messages).
+pub fn parse_track(
+    path: &Path,
+    source: &str,
+    scale: impl Into<Option<f64>>,
+) -> Result<Track, SceneError> {
     let file: TrackFile = parse_ron(path, source)?;
-    if !scale.is_finite() || scale <= 0.0 {
+    let scale = scale.into();
+    if let Some(scale) = scale.filter(|s| !s.is_finite() || *s <= 0.0) {
         return Err(SceneError::at(
             path,
             (0, 0),
@@ -88,7 +104,7 @@ pub fn parse_track(path: &Path, source: &str, scale: f64) -> Result<Track, Scene
             TrackError::BadScale(file.scale).to_string(),
         ));
     }
-    let k = file.scale * scale;
+    let k = scale.unwrap_or(file.scale);
     let pts: Vec<Vector2<f64>> = file
         .centre
         .iter()
@@ -119,6 +135,7 @@ pub fn parse_track(path: &Path, source: &str, scale: f64) -> Result<Track, Scene
         .map_err(|e| locate_error(path, source, &e, dropped_last))?;
     let mut track = track;
     track.scale = k;
+    track.intended_scale = file.scale;
     Ok(track)
 }
 
@@ -164,17 +181,12 @@ fn border_widths(
     };
     let left = conv(&b.left, "left")?;
     let right = conv(&b.right, "right")?;
-    let dist = |poly: &[Vector2<f64>], p: &Vector2<f64>| {
-        let n = poly.len();
-        (0..n)
-            .map(|i| {
-                let (a, c) = (poly[i], poly[(i + 1) % n]);
-                let d = c - a;
-                let t = ((p - a).dot(&d) / d.norm_squared()).clamp(0.0, 1.0);
-                (p - (a + d * t)).norm()
-            })
-            .fold(f64::INFINITY, f64::min)
+    // Distance from a centre-line point to a closed border: parry's polyline point query.
+    let dist = |poly: &Polyline, p: &Vector2<f64>| {
+        let q = to_parry(p);
+        (poly.project_local_point(q, false).point - q).length()
     };
+    let (left, right) = (closed_polyline(&left), closed_polyline(&right));
     Ok(TrackWidth::PerPoint {
         left: pts.iter().map(|p| dist(&left, p)).collect(),
         right: pts.iter().map(|p| dist(&right, p)).collect(),

@@ -6,12 +6,10 @@
 //!   with d(0) wrapped into [-S/2, S/2). The lap clock starts when d first reaches 0 (at t = 0
 //!   for a start on or just past the line) and lap k completes when d reaches k S; the crossing
 //!   time is interpolated linearly between the two samples around it.
-//! - Violations: the footprint is an l x w rectangle centred on the axle centre and aligned with
-//!   the heading; a sample violates the track when any corner lies outside the borders, and its
-//!   depth is the largest distance of a corner beyond its border.
+//! - Violations: see [`super::violations`]; [`analyse_run`] counts them with
+//!   [`super::track_violations`].
 
-use super::{Projection, Track};
-use crate::model::Pose;
+use super::{track_violations, Footprint, Projection, Track, ViolationStats};
 use nalgebra::Vector2;
 
 /// Follows the projected arc length of a moving point and unwraps it.
@@ -165,62 +163,6 @@ impl LapCounter {
     }
 }
 
-/// The robot's footprint: an l x w rectangle centred on the axle centre.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Footprint {
-    /// Length along the heading, m.
-    pub length: f64,
-    /// Width across, m.
-    pub width: f64,
-}
-
-impl Footprint {
-    /// The four corners at `pose`.
-    pub fn corners(&self, pose: &Pose) -> [Vector2<f64>; 4] {
-        let (s, c) = pose.theta.sin_cos();
-        let (hl, hw) = (0.5 * self.length, 0.5 * self.width);
-        let p = Vector2::new(pose.x, pose.y);
-        let f = Vector2::new(c, s);
-        let n = Vector2::new(-s, c);
-        [
-            p + f * hl + n * hw,
-            p + f * hl - n * hw,
-            p - f * hl + n * hw,
-            p - f * hl - n * hw,
-        ]
-    }
-
-    /// How far the footprint reaches outside the track at `pose` (0 when inside), m.
-    pub fn violation(&self, track: &Track, pose: &Pose, hint: Option<usize>) -> f64 {
-        self.corners(pose)
-            .iter()
-            .map(|c| track.outside_distance(c, hint).0)
-            .fold(0.0, f64::max)
-    }
-}
-
-/// Counts of footprint violations over a run.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct ViolationStats {
-    /// Samples examined.
-    pub samples: usize,
-    /// Samples with some corner outside the track.
-    pub violating: usize,
-    /// Deepest violation, m.
-    pub max_depth: f64,
-}
-
-impl ViolationStats {
-    /// Adds one sample of depth `depth`.
-    pub fn add(&mut self, depth: f64) {
-        self.samples += 1;
-        if depth > 0.0 {
-            self.violating += 1;
-            self.max_depth = self.max_depth.max(depth);
-        }
-    }
-}
-
 /// Laps and violations of a recorded run.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct LapReport {
@@ -232,7 +174,8 @@ pub struct LapReport {
     pub progress: f64,
 }
 
-/// Analyses a recorded trajectory (e.g. `sim::Record`'s t, x, y, theta).
+/// Analyses a recorded trajectory (e.g. `sim::Record`'s t, x, y, theta): laps from the axle
+/// centre's progress, violations by [`track_violations`] (the one definition).
 pub fn analyse_run(
     track: &Track,
     footprint: &Footprint,
@@ -241,21 +184,14 @@ pub fn analyse_run(
     y: &[f64],
     theta: &[f64],
 ) -> LapReport {
+    let n = t.len().min(x.len()).min(y.len()).min(theta.len());
     let mut laps = LapCounter::new();
-    let mut viol = ViolationStats::default();
-    for k in 0..t.len().min(x.len()).min(y.len()).min(theta.len()) {
-        let p = Vector2::new(x[k], y[k]);
-        laps.update(track, t[k], &p);
-        let pose = Pose {
-            x: x[k],
-            y: y[k],
-            theta: theta[k],
-        };
-        viol.add(footprint.violation(track, &pose, laps.progress.hint()));
+    for k in 0..n {
+        laps.update(track, t[k], &Vector2::new(x[k], y[k]));
     }
     LapReport {
         lap_times: laps.lap_times(),
-        violations: viol,
+        violations: track_violations(track, footprint, &x[..n], &y[..n], &theta[..n]),
         progress: laps.progress(),
     }
 }
