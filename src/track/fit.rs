@@ -1,14 +1,14 @@
-//! Does a robot fit on a track? A track is refused when it is not wider, at its narrowest, than
-//! the robot needs:
+//! Does a robot fit on a track? Issue 12's rule: a track is refused when, at its narrowest, it is
+//! not wider than the robot's footprint plus its margin, i.e. than
 //!
-//! - the chassis must fit across: width > w_chassis;
-//! - the racing MPC keeps the axle centre `inset` inside each border (the border inset, see
-//!   `MpcConfig::border_margin`), so the corridor left to the axle centre, width - 2 inset, must
-//!   be positive: width > 2 inset.
+//!   w_chassis + 2 inset,
 //!
-//! The required width is the larger of the two (with an inset of at least half the chassis width,
-//! as both the paper's plain reading and our half-diagonal default are, it is 2 inset: the chassis
-//! plus, on each side, the margin of the inset beyond its half-width).
+//! where `inset` is the distance the racing MPC keeps the axle centre inside each border (its
+//! border margin, `MpcConfig::border_margin`). Then the corridor left to the axle centre,
+//! width - 2 inset, is wider than the chassis itself. The rule is a choice, not a feasibility
+//! limit: the MPC's border constraints leave the axle centre a corridor as soon as
+//! width > 2 inset. Issue 12 reports a race at scale 1 on a 0.46 m wide track with the 0.25 m
+//! robot (default inset 0.188 m: required 0.625 m) ending with 43 490 track violations.
 
 use super::Track;
 
@@ -30,9 +30,9 @@ pub struct TooNarrow {
 }
 
 impl TooNarrow {
-    /// The width the robot needs, m: max(w_chassis, 2 inset).
+    /// The width the robot needs, m: w_chassis + 2 inset.
     pub fn required_width(&self) -> f64 {
-        self.chassis_width.max(2.0 * self.inset)
+        self.chassis_width + 2.0 * self.inset
     }
 
     /// The scale at which the narrowest width equals the required width (any larger scale fits).
@@ -46,8 +46,8 @@ impl std::fmt::Display for TooNarrow {
         write!(
             f,
             "track `{}` at scale {} is {:.3} m wide at its narrowest, and the robot needs more \
-             than {:.3} m (its chassis is {:.3} m wide and the MPC keeps the axle centre {:.3} m \
-             inside each border): set `scale` above {:.3} (the track's intended scale is {})",
+             than {:.3} m (its {:.3} m wide chassis plus the MPC's {:.3} m border inset on each \
+             side): set `scale` above {:.3} (the track's intended scale is {})",
             self.track,
             self.scale,
             self.min_width,
@@ -62,7 +62,7 @@ impl std::fmt::Display for TooNarrow {
 
 impl std::error::Error for TooNarrow {}
 
-/// Refuses `track` when its narrowest width is not larger than max(`chassis_width`, 2 `inset`)
+/// Refuses `track` when its narrowest width is not larger than `chassis_width` + 2 `inset`
 /// (see the module documentation). Both lengths in m; a chassis width that is not finite and
 /// positive, or an inset that is not finite and non-negative, is refused too.
 pub fn check_fits(track: &Track, chassis_width: f64, inset: f64) -> Result<(), TooNarrow> {
