@@ -5,10 +5,13 @@
 //!   barycentric coordinate).
 //! - The whole centre line: parry's `Polyline` point query, which searches the polyline's
 //!   bounding-volume hierarchy.
-//! - Near a hint: our own windowed search over +-`window` segments around the hint index (parry
-//!   has no windowed search along a polyline), each segment through parry's segment query. It
-//!   falls back to the whole centre line when the best segment lies on the window's edge or is
-//!   farther than twice the widest half-width from the point.
+//! - Near a hint: the best of the +-`window` segments around the hint index, falling back to the
+//!   whole centre line when that best segment lies on the window's edge or is farther than twice
+//!   the widest half-width from the point. parry has no windowed search along a polyline, so
+//!   this is ours: the whole-line answer is computed first (parry's hierarchy is faster than a
+//!   61-segment scan, measured in `benches/track.rs`), and when its segment lies within the
+//!   window it is the window's best too and is returned; otherwise the window is scanned
+//!   segment by segment, each through parry's segment query.
 //!
 //! On top of parry's answer we keep the arc-length bookkeeping: the interpolated arc length s
 //! and the signed lateral offset (positive to the left of the segment's direction).
@@ -109,8 +112,12 @@ impl Track {
         window: usize,
     ) -> Projection {
         let n = self.len();
+        let global = self.project_global(p);
         if let Some(h) = hint {
-            if 2 * window + 1 < n {
+            // The window's best is the global best whenever that lies in the window; the
+            // segment-by-segment search is needed only when it does not.
+            let offset = (global.segment + n - h % n) % n;
+            if 2 * window + 1 < n && offset.min(n - offset) > window {
                 let mut best = self.project_segment(p, h % n);
                 let mut best_k = 0isize;
                 for k in -(window as isize)..=(window as isize) {
@@ -127,7 +134,7 @@ impl Track {
                 }
             }
         }
-        self.project_global(p)
+        global
     }
 
     /// Eq. (19): the index of the centre-line point nearest to `p` (windowed around `hint` when
