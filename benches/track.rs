@@ -4,7 +4,8 @@
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use diffdrive::model::Pose;
-use diffdrive::track::{analyse_run, load_track, Footprint, Track};
+use diffdrive::scene::load_track;
+use diffdrive::track::{analyse_run, Footprint, Track};
 use nalgebra::Vector2;
 use std::hint::black_box;
 use std::path::Path;

@@ -1,7 +1,8 @@
 //! Tracks carry their intended scale, and a track too narrow for the robot is refused with a
 //! message that names `scale`, the track's width and the scale that would fit.
 
-use diffdrive::track::{check_fits, load_track, parse_track};
+use diffdrive::scene::{load_track, parse_track};
+use diffdrive::track::check_fits;
 use std::path::{Path, PathBuf};
 
 fn track_file(name: &str) -> PathBuf {

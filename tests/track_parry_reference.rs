@@ -3,8 +3,9 @@
 //! reference): the same numbers to 1e-9 on the bundled tracks at their intended scale.
 
 use diffdrive::model::Pose;
+use diffdrive::scene::load_track;
 use diffdrive::track::{
-    analyse_run, load_track, track_violations, Footprint, Projection, Track, PROJECTION_WINDOW,
+    analyse_run, track_violations, Footprint, Projection, Track, PROJECTION_WINDOW,
 };
 use nalgebra::Vector2;
 use rand::{Rng, SeedableRng};

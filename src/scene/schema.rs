@@ -13,8 +13,10 @@
 //! )
 //! ```
 
+use crate::control::mpc::{Formulation, MpcConfig};
 use crate::control::tracking::{TrackingDesign, TrackingGains};
 use crate::control::{Discretization, PiGains};
+use crate::plant::PlantSettings;
 use crate::reference::Reference;
 use serde::{Deserialize, Serialize};
 
@@ -98,66 +100,6 @@ impl Default for InnerSpec {
     }
 }
 
-/// Which plant.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
-pub enum PlantKind {
-    /// The paper's LPV model (eq. 3 re-linearised, eq. 1 kinematics).
-    Lpv,
-    /// The full nonlinear model (RK4).
-    Nonlinear,
-    /// The Rapier rigid-body simulation.
-    Physics,
-}
-
-impl PlantKind {
-    /// All three, in the order reports list them.
-    pub const ALL: [PlantKind; 3] = [PlantKind::Lpv, PlantKind::Nonlinear, PlantKind::Physics];
-
-    /// `lpv`, `nonlinear`, `physics`.
-    pub fn name(&self) -> &'static str {
-        match self {
-            PlantKind::Lpv => "lpv",
-            PlantKind::Nonlinear => "nonlinear",
-            PlantKind::Physics => "physics",
-        }
-    }
-}
-
-/// Plant settings.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct PlantSettings {
-    /// The plant `diffdrive run` uses without `--plant` (default Physics).
-    #[serde(default = "default_plant")]
-    pub default: PlantKind,
-    /// Plant steps per inner-loop sample (default 1).
-    #[serde(default = "default_substeps")]
-    pub substeps: usize,
-    /// The LPV plant's re-linearisation period, s (default 1/15, the paper's outer rate).
-    #[serde(default = "default_relin")]
-    pub lpv_relinearize_period: f64,
-}
-
-fn default_plant() -> PlantKind {
-    PlantKind::Physics
-}
-fn default_substeps() -> usize {
-    1
-}
-fn default_relin() -> f64 {
-    1.0 / 15.0
-}
-
-impl Default for PlantSettings {
-    fn default() -> Self {
-        PlantSettings {
-            default: default_plant(),
-            substeps: default_substeps(),
-            lpv_relinearize_period: default_relin(),
-        }
-    }
-}
-
 /// What the scene does.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub enum Task {
@@ -181,10 +123,11 @@ pub enum Task {
     Racing {
         /// The track file, relative to the scene file.
         track: String,
-        /// Scale factor applied to the track's coordinates (the bundled tracks were made for
-        /// 6 cm cars: 5.0 suits our 28 x 25 cm robot).
-        #[serde(default = "default_scale")]
-        scale: f64,
+        /// Scale factor applied to the track file's coordinates; it replaces the file's own
+        /// intended `scale` (default: that intended scale; the bundled tracks, made for 6 cm
+        /// cars, say 5.0 for our 28 x 25 cm robot).
+        #[serde(default)]
+        scale: Option<f64>,
         /// Laps to drive (default 1).
         #[serde(default = "default_laps")]
         laps: usize,
@@ -197,9 +140,6 @@ pub enum Task {
     },
 }
 
-fn default_scale() -> f64 {
-    1.0
-}
 fn default_laps() -> usize {
     1
 }
@@ -270,6 +210,27 @@ impl Default for MpcSpec {
             trust_region: default_trust(),
             v_max: default_vmax(),
             formulation: FormulationSpec::Condensed,
+        }
+    }
+}
+
+impl MpcSpec {
+    /// The controller's settings for driving `laps` laps; the settings this file does not name
+    /// keep [`MpcConfig::default`].
+    pub fn to_config(&self, laps: usize) -> MpcConfig {
+        MpcConfig {
+            horizon: self.horizon,
+            rate_hz: self.rate_hz,
+            q_rho: self.q_rho,
+            r: (self.r, self.r),
+            trust_region: self.trust_region,
+            v_max: self.v_max,
+            formulation: match self.formulation {
+                FormulationSpec::Condensed => Formulation::Condensed,
+                FormulationSpec::Sparse => Formulation::Sparse,
+            },
+            laps,
+            ..MpcConfig::default()
         }
     }
 }

@@ -2,9 +2,11 @@
 //! tangents, normals, smoothed curvature, borders, and the checks that reject open,
 //! self-intersecting or folding tracks.
 
-use super::geometry::{closed_polyline, cross, left_normal, CentrePolyline};
+use super::geometry::{closed_polyline, cross, left_normal, to_parry, CentrePolyline};
 use super::{Track, TrackError};
 use nalgebra::Vector2;
+use parry2d_f64::query::PointQuery;
+use parry2d_f64::shape::Polyline;
 
 /// Largest allowed gap between the last and the first point, as a multiple of the median
 /// segment length, for the implied closing segment.
@@ -94,6 +96,24 @@ pub fn first_self_intersection(pts: &[Vector2<f64>]) -> Option<(usize, usize)> {
         }
     }
     found
+}
+
+/// Per-point half-widths from explicit borders: each centre-line point's distance to the left
+/// and to the right border, each a closed polyline (parry's polyline point query).
+pub fn widths_from_borders(
+    pts: &[Vector2<f64>],
+    left: &[Vector2<f64>],
+    right: &[Vector2<f64>],
+) -> TrackWidth {
+    let dist = |poly: &Polyline, p: &Vector2<f64>| {
+        let q = to_parry(p);
+        (poly.project_local_point(q, false).point - q).length()
+    };
+    let (left, right) = (closed_polyline(left), closed_polyline(right));
+    TrackWidth::PerPoint {
+        left: pts.iter().map(|p| dist(&left, p)).collect(),
+        right: pts.iter().map(|p| dist(&right, p)).collect(),
+    }
 }
 
 /// The half-widths to the left and to the right at each of `n` points, checked.

@@ -135,6 +135,19 @@ impl Track {
     pub fn s_start(&self) -> f64 {
         self.s_start
     }
+    /// This track, recorded as scaled by `k` from its file (the coordinates given to
+    /// [`Track::new`] already were).
+    #[must_use]
+    pub fn with_scale(mut self, k: f64) -> Track {
+        self.scale = k;
+        self
+    }
+    /// This track, recorded as meant to be raced at scale `k` (its file's `scale`).
+    #[must_use]
+    pub fn with_intended_scale(mut self, k: f64) -> Track {
+        self.intended_scale = k;
+        self
+    }
     /// The factor applied to the file's coordinates (1 for a track built in code).
     pub fn scale(&self) -> f64 {
         self.scale

@@ -22,13 +22,13 @@
 //! - [`projection`]: nearest-point projection and distance outside the track;
 //! - [`violations`]: the footprint-outside-the-track definition;
 //! - [`fit`]: whether a robot fits on a track;
-//! - `laps`: progress and lap counting;
-//! - `file`: RON track files, loaded by [`load_track`] with errors that name the file,
-//!   line:column and field.
+//! - `laps`: progress and lap counting.
+//!
+//! Files are RON (`scenes/tracks/*.ron`), loaded by [`crate::scene::load_track`] with errors that
+//! name the file, line:column and field.
 
 pub mod build;
 mod error;
-mod file;
 pub mod fit;
 pub mod geometry;
 mod laps;
@@ -36,11 +36,10 @@ pub mod projection;
 pub mod violations;
 
 pub use build::{
-    first_self_intersection, segments_intersect, TrackWidth, CURVATURE_SMOOTHING,
-    MAX_CLOSING_GAP_RATIO,
+    first_self_intersection, segments_intersect, widths_from_borders, TrackWidth,
+    CURVATURE_SMOOTHING, MAX_CLOSING_GAP_RATIO,
 };
 pub use error::TrackError;
-pub use file::{load_track, parse_track, TrackFile};
 pub use fit::{check_fits, TooNarrow};
 pub use geometry::{left_normal, Track};
 pub use laps::{analyse_run, LapCounter, LapReport, ProgressTracker};

@@ -20,12 +20,10 @@
 //! `scale` (the track's intended scale; the bundled tracks, made for 6 cm cars, say 5.0 for our
 //! 28 x 25 cm robot). The scene's factor replaces the file's, it does not multiply it.
 
-use super::geometry::{closed_polyline, to_parry};
-use super::{Track, TrackError, TrackWidth};
-use crate::scene::{line_col, locate_field, parse_ron, SceneError};
+use super::error::{line_col, locate_field, SceneError};
+use super::load::parse_ron;
+use crate::track::{widths_from_borders, Track, TrackError, TrackWidth};
 use nalgebra::Vector2;
-use parry2d_f64::query::PointQuery;
-use parry2d_f64::shape::Polyline;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
@@ -133,10 +131,7 @@ pub fn parse_track(
     let dropped_last = pts.len() >= 2 && pts[0] == pts[pts.len() - 1];
     let track = Track::new(&file.name, &pts, width, file.s_start * k)
         .map_err(|e| locate_error(path, source, &e, dropped_last))?;
-    let mut track = track;
-    track.scale = k;
-    track.intended_scale = file.scale;
-    Ok(track)
+    Ok(track.with_scale(k).with_intended_scale(file.scale))
 }
 
 fn border_widths(
@@ -168,7 +163,7 @@ fn border_widths(
                 format!("point {i} is not finite"),
             ));
         }
-        if let Some((a, bb)) = super::first_self_intersection(&out) {
+        if let Some((a, bb)) = crate::track::first_self_intersection(&out) {
             return Err(item_error(
                 path,
                 source,
@@ -181,16 +176,7 @@ fn border_widths(
     };
     let left = conv(&b.left, "left")?;
     let right = conv(&b.right, "right")?;
-    // Distance from a centre-line point to a closed border: parry's polyline point query.
-    let dist = |poly: &Polyline, p: &Vector2<f64>| {
-        let q = to_parry(p);
-        (poly.project_local_point(q, false).point - q).length()
-    };
-    let (left, right) = (closed_polyline(&left), closed_polyline(&right));
-    Ok(TrackWidth::PerPoint {
-        left: pts.iter().map(|p| dist(&left, p)).collect(),
-        right: pts.iter().map(|p| dist(&right, p)).collect(),
-    })
+    Ok(widths_from_borders(pts, &left, &right))
 }
 
 /// Position of the `index`-th `(` of the list that follows `field:`.
