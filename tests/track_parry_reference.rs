@@ -3,7 +3,7 @@
 //! reference): the same numbers to 1e-9 on the bundled tracks at their intended scale.
 
 use diffdrive::model::Pose;
-use diffdrive::scene::load_track;
+use diffdrive::scene::load_track_scaled;
 use diffdrive::track::{
     analyse_run, track_violations, Footprint, Projection, Track, PROJECTION_WINDOW,
 };
@@ -136,7 +136,7 @@ const TOL: f64 = 1e-9;
 
 fn bundled(name: &str) -> Track {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("scenes/tracks/{name}.ron"));
-    let t = load_track(&path, None).unwrap();
+    let t = load_track_scaled(&path, None).unwrap();
     assert_eq!(t.scale(), 5.0, "the bundled tracks' intended scale");
     t
 }

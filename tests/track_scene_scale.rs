@@ -49,15 +49,16 @@ fn a_scene_without_scale_races_at_the_tracks_intended_scale() {
 #[test]
 fn a_track_too_narrow_for_the_robot_is_refused_naming_scale_and_width() {
     let dir = tmp("narrow");
-    // P1 is 0.25 m wide and 0.28 m long: it needs 0.25 + 2 x 0.1877 = 0.625 m; ORCA at scale 1
-    // is 0.37 m wide.
+    // P1 is 0.25 m wide; with the MPC's default inset (half the chassis width, 0.125 m) it needs
+    // 0.25 + 2 x 0.125 = 0.5 m; ORCA at scale 1 is 0.37 m wide.
     let path = scene(&dir, "orca-x1", "orca", Some(1.0));
     let e = load_scene(&path).unwrap_err();
     assert_eq!(e.field.as_deref(), Some("scale"), "{e}");
     // The `scale:` line of the scene (line 8, after `track:`), column 9.
     assert_eq!((e.line, e.column), (8, 9), "{e}");
     assert!(e.message.contains("0.370 m wide"), "{e}");
-    assert!(e.message.contains("0.625 m"), "{e}");
+    assert!(e.message.contains("0.500 m"), "{e}");
+    assert!(e.message.contains("above 1.351"), "{e}");
     let out = Command::new(env!("CARGO_BIN_EXE_diffdrive"))
         .arg("validate")
         .arg(&path)

@@ -38,7 +38,7 @@ pub(crate) fn validate_task(
             check_race(*scale, *laps, *max_time, at)?;
             check_mpc(mpc, inner_rate, at)?;
             let cfg = mpc.to_config(*laps);
-            let track = load_race_track(track, *scale, robots, cfg.border_margin, at)?;
+            let track = load_race_track(track, *scale, robots, &cfg.border_inset, at)?;
             Ok(SceneTask::Racing {
                 track: Box::new(track),
                 mpc: cfg,
@@ -178,6 +178,9 @@ fn check_mpc(mpc: &MpcSpec, inner_rate: f64, at: &Locator) -> Result<(), SceneEr
             return Err(at.err(f, format!("must be finite and positive, got {v}")));
         }
     }
+    if let Err(e) = mpc.config(1) {
+        return Err(at.err(e.field, e.why));
+    }
     if mpc.rate_hz > inner_rate {
         return Err(at.err(
             "mpc.rate_hz",
@@ -190,32 +193,31 @@ fn check_mpc(mpc: &MpcSpec, inner_rate: f64, at: &Locator) -> Result<(), SceneEr
     Ok(())
 }
 
-/// Loads the race track at the scene's `scale` (or the file's intended one) and refuses it when
-/// it is too narrow for a robot ([`crate::track::check_fits`], with the MPC's border inset:
-/// `border_margin`, or half the footprint's diagonal when `None`, as `RacingMpc::new` uses).
 fn load_race_track(
     file: &str,
     scale: Option<f64>,
     robots: &[(RobotCase, Robot)],
-    border_margin: Option<f64>,
+    inset: &crate::control::mpc::BorderInset,
     at: &Locator,
 ) -> Result<crate::track::Track, SceneError> {
     let dir = at.path.parent().unwrap_or(Path::new("."));
-    let t = super::track_file::load_track(&dir.join(file), scale).map_err(|mut e| {
+    let t = super::track_file::load_track_scaled(&dir.join(file), scale).map_err(|mut e| {
         if e.line == 0 {
             let pos = locate_field(at.src, "track").unwrap_or((1, 1));
             e = SceneError::at(at.path, pos, Some("track".into()), e.to_string());
         }
         e
     })?;
-    for (_, robot) in robots {
+    for (case, robot) in robots {
         let fp = crate::track::Footprint {
             length: robot.chassis_length,
             width: robot.chassis_width,
         };
-        let inset = border_margin.unwrap_or(fp.half_diagonal());
-        if let Err(why) = crate::track::check_fits(&t, robot.chassis_width, inset) {
-            // At the scene's `scale` when it gives one, else at `track` (whose file set it).
+        if let Err(mut why) = crate::track::check_fits(&t, fp.width, inset.metres(&fp)) {
+            // Say it in the scene's terms: its factor (or the file's intended one it fell back
+            // to), which scales the width in proportion.
+            why.scale = scale.unwrap_or(t.intended_scale());
+            // The fix is the scale (or a narrower robot): point at the scale.
             let pos = locate_field(at.src, "scale")
                 .or_else(|| locate_field(at.src, "track"))
                 .unwrap_or((1, 1));
@@ -223,7 +225,7 @@ fn load_race_track(
                 at.path,
                 pos,
                 Some("scale".into()),
-                why.to_string(),
+                format!("{why} (robot `{}`)", case.name),
             ));
         }
     }

@@ -5,7 +5,7 @@
 //! Track(
 //!     name: "orca",
 //!     width: Some(0.37),      // constant width, m (or give `borders` instead)
-//!     scale: 5.0,             // optional, default 1: the scale the track is meant to be raced at
+//!     scale: 1.0,             // optional, default 1: multiplies every length in the file
 //!     s_start: 0.0,           // optional, default 0: start line, as arc length in file units
 //!     centre: [ (x, y), ... ],// closed centre line, m (closure implied, see the track module)
 //!     // borders: Some(Borders(left: [ (x, y), ... ], right: [ ... ])),
@@ -13,12 +13,7 @@
 //! ```
 //!
 //! With `borders`, the half-widths at each centre-line point are its distances to the left and to
-//! the right border polylines (closed, as parry polylines).
-//!
-//! Every length in the file (points, width, borders, `s_start`) is in file units and is
-//! multiplied by one factor at load: the scene's `scale` when it gives one, else the file's own
-//! `scale` (the track's intended scale; the bundled tracks, made for 6 cm cars, say 5.0 for our
-//! 28 x 25 cm robot). The scene's factor replaces the file's, it does not multiply it.
+//! the right border polylines (closed). The scene's own scale factor multiplies the file's.
 
 use super::error::{line_col, locate_field, SceneError};
 use super::load::parse_ron;
@@ -49,10 +44,14 @@ pub struct TrackFile {
     /// Explicit borders (when `width` is not given).
     #[serde(default)]
     pub borders: Option<Borders>,
-    /// The scale the track is meant to be raced at: the factor applied to every length in the
-    /// file when the scene gives none.
+    /// Scale applied to every length in the file (a unit conversion; default 1).
     #[serde(default = "one")]
     pub scale: f64,
+    /// The factor a racing scene applies on top of `scale` when it names none: the size the
+    /// track is meant to be driven at (default 1; the bundled 1:43 tracks say 5, which makes
+    /// them 1.85 m wide for the 28 x 25 cm robot of the paper).
+    #[serde(default = "one")]
+    pub intended_scale: f64,
     /// Start line as an arc length along the centre line, in file units.
     #[serde(default)]
     pub s_start: f64,
@@ -64,9 +63,14 @@ fn one() -> f64 {
     1.0
 }
 
-/// Loads a track file at `scale` (the scene's factor), or at the file's own intended scale when
-/// `scale` is `None`.
-pub fn load_track(path: &Path, scale: impl Into<Option<f64>>) -> Result<Track, SceneError> {
+/// Loads a track file and scales it by `scale` (the scene's factor) on top of the file's own.
+pub fn load_track(path: &Path, scale: f64) -> Result<Track, SceneError> {
+    load_track_scaled(path, Some(scale))
+}
+
+/// Loads a track file scaled by the scene's factor, or by the file's `intended_scale` when the
+/// scene names none.
+pub fn load_track_scaled(path: &Path, scale: Option<f64>) -> Result<Track, SceneError> {
     let source = std::fs::read_to_string(path).map_err(|e| SceneError {
         file: path.to_path_buf(),
         line: 0,
@@ -74,19 +78,32 @@ pub fn load_track(path: &Path, scale: impl Into<Option<f64>>) -> Result<Track, S
         field: None,
         message: format!("cannot read the file: {e}"),
     })?;
-    parse_track(path, &source, scale)
+    parse_track_scaled(path, &source, scale)
 }
 
-/// Parses and validates track text at `scale`, or at the file's own scale when `scale` is
-/// `None` (`path` is only used in messages).
-pub fn parse_track(
+/// Parses and validates track text (`path` is only used in messages), scaled by `scale`.
+pub fn parse_track(path: &Path, source: &str, scale: f64) -> Result<Track, SceneError> {
+    parse_track_scaled(path, source, Some(scale))
+}
+
+/// [`parse_track`] with the file's `intended_scale` when `scale` is `None`.
+pub fn parse_track_scaled(
     path: &Path,
     source: &str,
-    scale: impl Into<Option<f64>>,
+    scale: Option<f64>,
 ) -> Result<Track, SceneError> {
     let file: TrackFile = parse_ron(path, source)?;
-    let scale = scale.into();
-    if let Some(scale) = scale.filter(|s| !s.is_finite() || *s <= 0.0) {
+    let intended = file.intended_scale;
+    if !intended.is_finite() || intended <= 0.0 {
+        return Err(SceneError::field(
+            path,
+            source,
+            "intended_scale",
+            format!("must be finite and positive, got {intended}"),
+        ));
+    }
+    let scale = scale.unwrap_or(intended);
+    if !scale.is_finite() || scale <= 0.0 {
         return Err(SceneError::at(
             path,
             (0, 0),
@@ -102,7 +119,7 @@ pub fn parse_track(
             TrackError::BadScale(file.scale).to_string(),
         ));
     }
-    let k = scale.unwrap_or(file.scale);
+    let k = file.scale * scale;
     let pts: Vec<Vector2<f64>> = file
         .centre
         .iter()
@@ -131,7 +148,7 @@ pub fn parse_track(
     let dropped_last = pts.len() >= 2 && pts[0] == pts[pts.len() - 1];
     let track = Track::new(&file.name, &pts, width, file.s_start * k)
         .map_err(|e| locate_error(path, source, &e, dropped_last))?;
-    Ok(track.with_scale(k).with_intended_scale(file.scale))
+    Ok(track.with_scale(k).with_intended_scale(intended))
 }
 
 fn border_widths(

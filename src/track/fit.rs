@@ -4,11 +4,12 @@
 //!   w_chassis + 2 inset,
 //!
 //! where `inset` is the distance the racing MPC keeps the axle centre inside each border (its
-//! border margin, `MpcConfig::border_margin`). Then the corridor left to the axle centre,
+//! border inset, `MpcConfig::border_inset` in metres for the robot's footprint). Then the corridor left to the axle centre,
 //! width - 2 inset, is wider than the chassis itself. The rule is a choice, not a feasibility
 //! limit: the MPC's border constraints leave the axle centre a corridor as soon as
 //! width > 2 inset. Issue 12 reports a race at scale 1 on a 0.46 m wide track with the 0.25 m
-//! robot (default inset 0.188 m: required 0.625 m) ending with 43 490 track violations.
+//! robot ending with 43 490 track violations; with an inset of half the chassis width (0.125 m)
+//! the rule asks for 0.5 m, with half the footprint's diagonal (0.188 m) for 0.625 m.
 
 use super::Track;
 
@@ -19,9 +20,10 @@ pub struct TooNarrow {
     pub track: String,
     /// The track's narrowest width at its current scale, m.
     pub min_width: f64,
-    /// The scale the track was loaded at.
+    /// The scale the track was loaded at ([`Track::scale`] from [`check_fits`]; a scene loader
+    /// may restate it as the scene's own factor, to which the width is also proportional).
     pub scale: f64,
-    /// The scale the track file asks for.
+    /// The factor the track file asks for when a scene names none ([`Track::intended_scale`]).
     pub intended_scale: f64,
     /// The chassis width, m.
     pub chassis_width: f64,

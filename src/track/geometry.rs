@@ -142,7 +142,7 @@ impl Track {
         self.scale = k;
         self
     }
-    /// This track, recorded as meant to be raced at scale `k` (its file's `scale`).
+    /// This track, recorded as meant to be raced at scale `k` (its file's `intended_scale`).
     #[must_use]
     pub fn with_intended_scale(mut self, k: f64) -> Track {
         self.intended_scale = k;
@@ -152,8 +152,8 @@ impl Track {
     pub fn scale(&self) -> f64 {
         self.scale
     }
-    /// The scale the track is meant to be raced at (the file's `scale`; 1 for a track built in
-    /// code): the factor a scene gets when it gives none.
+    /// The factor a racing scene applies when it names no `scale` (the track file's
+    /// `intended_scale`; 1 for a track built in code).
     pub fn intended_scale(&self) -> f64 {
         self.intended_scale
     }
