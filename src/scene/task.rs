@@ -37,10 +37,11 @@ pub(crate) fn validate_task(
         } => {
             check_race(*scale, *laps, *max_time, at)?;
             check_mpc(mpc, inner_rate, at)?;
-            let track = load_race_track(track, *scale, robots, at)?;
+            let cfg = mpc.to_config(*laps);
+            let track = load_race_track(track, *scale, robots, &cfg.border_inset, at)?;
             Ok(SceneTask::Racing {
                 track: Box::new(track),
-                mpc: mpc.to_config(*laps),
+                mpc: cfg,
                 max_time: *max_time,
             })
         }
@@ -196,6 +197,7 @@ fn load_race_track(
     file: &str,
     scale: Option<f64>,
     robots: &[(RobotCase, Robot)],
+    inset: &crate::control::mpc::BorderInset,
     at: &Locator,
 ) -> Result<crate::track::Track, SceneError> {
     let dir = at.path.parent().unwrap_or(Path::new("."));
@@ -207,21 +209,23 @@ fn load_race_track(
         e
     })?;
     for (case, robot) in robots {
-        if let Err(why) = t.validate_for_robot(robot.chassis_width) {
+        let fp = crate::track::Footprint {
+            length: robot.chassis_length,
+            width: robot.chassis_width,
+        };
+        if let Err(mut why) = crate::track::check_fits(&t, fp.width, inset.metres(&fp)) {
+            // Say it in the scene's terms: its factor (or the file's intended one it fell back
+            // to), which scales the width in proportion.
+            why.scale = scale.unwrap_or(t.intended_scale());
             // The fix is the scale (or a narrower robot): point at the scale.
-            let field = if scale.is_some() { "scale" } else { "track" };
-            return Err(at.err(
-                field,
-                format!(
-                    "{why} (robot `{}`, at scale {}{})",
-                    case.name,
-                    t.scale(),
-                    if scale.is_some() {
-                        ""
-                    } else {
-                        ", the track file's intended_scale: set `scale` in the scene"
-                    }
-                ),
+            let pos = locate_field(at.src, "scale")
+                .or_else(|| locate_field(at.src, "track"))
+                .unwrap_or((1, 1));
+            return Err(SceneError::at(
+                at.path,
+                pos,
+                Some("scale".into()),
+                format!("{why} (robot `{}`)", case.name),
             ));
         }
     }

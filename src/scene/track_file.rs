@@ -17,7 +17,7 @@
 
 use super::error::{line_col, locate_field, SceneError};
 use super::load::parse_ron;
-use crate::track::{Track, TrackError, TrackWidth};
+use crate::track::{widths_from_borders, Track, TrackError, TrackWidth};
 use nalgebra::Vector2;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
@@ -148,7 +148,7 @@ pub fn parse_track_scaled(
     let dropped_last = pts.len() >= 2 && pts[0] == pts[pts.len() - 1];
     let track = Track::new(&file.name, &pts, width, file.s_start * k)
         .map_err(|e| locate_error(path, source, &e, dropped_last))?;
-    Ok(track.with_scale(k))
+    Ok(track.with_scale(k).with_intended_scale(intended))
 }
 
 fn border_widths(
@@ -193,21 +193,7 @@ fn border_widths(
     };
     let left = conv(&b.left, "left")?;
     let right = conv(&b.right, "right")?;
-    let dist = |poly: &[Vector2<f64>], p: &Vector2<f64>| {
-        let n = poly.len();
-        (0..n)
-            .map(|i| {
-                let (a, c) = (poly[i], poly[(i + 1) % n]);
-                let d = c - a;
-                let t = ((p - a).dot(&d) / d.norm_squared()).clamp(0.0, 1.0);
-                (p - (a + d * t)).norm()
-            })
-            .fold(f64::INFINITY, f64::min)
-    };
-    Ok(TrackWidth::PerPoint {
-        left: pts.iter().map(|p| dist(&left, p)).collect(),
-        right: pts.iter().map(|p| dist(&right, p)).collect(),
-    })
+    Ok(widths_from_borders(pts, &left, &right))
 }
 
 /// Position of the `index`-th `(` of the list that follows `field:`.
