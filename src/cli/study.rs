@@ -111,38 +111,7 @@ fn tracking(a: StudyArgs) -> Result<(), CliError> {
                 "claim": v.claim, "plant": plant.name(), "verdict": v.verdict.label(), "reasons": v.reasons,
             }));
         }
-        // Figure: the C12/C13 metrics against curvature for both designs.
-        let ks: Vec<f64> = CURVATURES.iter().map(|c| c.1).collect();
-        let mut panels = Vec::new();
-        let figure: [(&str, &str, Getter); 4] = [
-            ("max_abs_y_error", "m", |m| m.max_abs_y_error),
-            ("max_abs_heading_error", "rad", |m| m.max_abs_heading_error),
-            ("max_abs_delta_voltage", "V", |m| {
-                m.common.max_abs_delta_voltage
-            }),
-            ("omega_overshoot", "%", |m| m.omega_overshoot),
-        ];
-        for (m, unit, get) in figure {
-            let mut p = Panel::new(m, "corner curvature (rad/m)", unit);
-            for &(_, design, _) in &DESIGNS {
-                let ys: Vec<f64> = ks
-                    .iter()
-                    .map(|&k| tracking_metric(rows, design, k, get))
-                    .collect();
-                p = p.line(design, ks.clone(), ys);
-            }
-            panels.push(p);
-        }
-        Figure::grid(
-            format!(
-                "Tracking study on the {} plant (P1 D-I vs P2 D-II)",
-                plant.name()
-            ),
-            panels,
-            2,
-        )
-        .with_size(1100, 800)
-        .save(&out, &format!("tracking-{}", plant.name()))?;
+        tracking_figure(*plant, rows, &out)?;
         for r in rows {
             crate::report::run_report::write_run(
                 &super::view(&r.result),
@@ -214,6 +183,46 @@ pub fn parse_horizons(arg: Option<&str>) -> Result<Vec<usize>, CliError> {
         )));
     }
     Ok(list)
+}
+
+/// The C12/C13 metrics against curvature for both designs, on one plant.
+fn tracking_figure(
+    plant: PlantKind,
+    rows: &[crate::study::tracking::TrackingRow],
+    out: &Path,
+) -> Result<(), CliError> {
+    let ks: Vec<f64> = CURVATURES.iter().map(|c| c.1).collect();
+    let mut panels = Vec::new();
+    let figure: [(&str, &str, Getter); 4] = [
+        ("max_abs_y_error", "m", |m| m.max_abs_y_error),
+        ("max_abs_heading_error", "rad", |m| m.max_abs_heading_error),
+        ("max_abs_delta_voltage", "V", |m| {
+            m.common.max_abs_delta_voltage
+        }),
+        ("omega_overshoot", "%", |m| m.omega_overshoot),
+    ];
+    for (m, unit, get) in figure {
+        let mut p = Panel::new(m, "corner curvature (rad/m)", unit);
+        for &(_, design, _) in &DESIGNS {
+            let ys: Vec<f64> = ks
+                .iter()
+                .map(|&k| tracking_metric(rows, design, k, get))
+                .collect();
+            p = p.line(design, ks.clone(), ys);
+        }
+        panels.push(p);
+    }
+    Figure::grid(
+        format!(
+            "Tracking study on the {} plant (P1 D-I vs P2 D-II)",
+            plant.name()
+        ),
+        panels,
+        2,
+    )
+    .with_size(1100, 800)
+    .save(out, &format!("tracking-{}", plant.name()))?;
+    Ok(())
 }
 
 fn racing(a: StudyArgs) -> Result<(), CliError> {
