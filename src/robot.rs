@@ -6,6 +6,9 @@
 
 use serde::{Deserialize, Serialize};
 
+mod derived;
+pub use derived::{limits, short, DerivedConstant};
+
 /// The armature-controlled DC motor that drives each wheel through a gearbox.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -264,6 +267,9 @@ impl Robot {
                     ),
                 });
             }
+        }
+        if bad.is_empty() {
+            bad.extend(self.derived_violations().into_iter().take(1));
         }
         if bad.is_empty() {
             // The yaw inertia about the axle must be at least the parallel-axis part m_c d^2 of

@@ -16,13 +16,13 @@ pub struct AnalyzeArgs {
     /// The robot file.
     pub robot: PathBuf,
     /// Overrides the robot's c.g. offset d, m.
-    #[arg(long, allow_hyphen_values = true)]
+    #[arg(long, allow_negative_numbers = true)]
     pub cg_offset: Option<f64>,
-    /// Operating speed v_eq, m/s.
-    #[arg(long, default_value_t = 2.0)]
+    /// Operating speed v_eq, m/s (>= 0).
+    #[arg(long, default_value_t = 2.0, allow_negative_numbers = true)]
     pub v: f64,
     /// Operating yaw rate omega_eq, rad/s.
-    #[arg(long, default_value_t = 1.2, allow_hyphen_values = true)]
+    #[arg(long, default_value_t = 1.2, allow_negative_numbers = true)]
     pub omega: f64,
     /// Print one JSON object.
     #[arg(long)]
@@ -62,8 +62,12 @@ pub fn run(a: AnalyzeArgs) -> Result<(), CliError> {
         )));
     }
     if !a.omega.is_finite() {
-        return Err(CliError::Input("--omega: must be finite".into()));
+        return Err(CliError::Input(format!(
+            "--omega: the operating yaw rate must be finite, got {}",
+            a.omega
+        )));
     }
+    super::flags::operating_point_error(&a.robot, &robot, a.v, a.omega, false)?;
     if let Some(map) = &a.map {
         let out = a
             .out
@@ -83,7 +87,9 @@ pub fn run(a: AnalyzeArgs) -> Result<(), CliError> {
         return Ok(());
     }
     let p = LpvPlant::new(&robot, a.v, a.omega);
-    let poles = sorted(p.a.complex_eigenvalues().iter().copied().collect());
+    let a_p = nalgebra::DMatrix::from_column_slice(4, 4, p.a.as_slice());
+    let poles = crate::linear::eigenvalues(&a_p)
+        .map_err(|e| CliError::Runtime(format!("the poles of the plant: {e}")))?;
     let stable = poles.iter().all(|z| z.re < 0.0);
     let mech = sorted(mechanical_eigenvalues(&robot, a.v, a.omega).to_vec());
     let dc = dc_gain(&p);

@@ -5,6 +5,8 @@
 //! d >= 0, D-II for d < 0). An unstable closed loop is reported (with its poles) and the command
 //! then exits with status 2: the gains are not a usable inner loop.
 
+pub use super::flags::check_gains;
+use super::flags::operating_point_error;
 use super::CliError;
 use crate::control::{LoopAnalysis, PaperTable2, PiGains};
 use crate::linear::{logspace, sigma, step_response, StateSpace};
@@ -57,6 +59,7 @@ impl PlantArgs {
                 self.omega
             )));
         }
+        operating_point_error(&self.robot, &robot, self.v, self.omega, true)?;
         Ok(robot)
     }
 
@@ -121,14 +124,6 @@ pub fn paper_design_for(d: f64) -> PiGains {
     }
 }
 
-/// Checks gains (finite, positive, including the roll-off) for the CLI.
-pub fn check_gains(gains: &PiGains, what: &str) -> Result<(), CliError> {
-    match gains.validate().into_iter().next() {
-        None => Ok(()),
-        Some((field, reason)) => Err(CliError::Input(format!("{what}: {field} {reason}"))),
-    }
-}
-
 fn resolve_gains(a: &InnerArgs, d: f64) -> Result<PiGains, CliError> {
     let mut gains = match (&a.design, &a.gains) {
         (Some(name), _) => match name.to_ascii_lowercase().as_str() {
@@ -144,6 +139,14 @@ fn resolve_gains(a: &InnerArgs, d: f64) -> Result<PiGains, CliError> {
         (None, None) => paper_design_for(d),
     };
     if let Some(p) = a.rolloff {
+        let max = crate::model::conditioning::MAX_RATE;
+        if !(p.is_finite() && p > 0.0 && p <= max) {
+            return Err(CliError::Input(format!(
+                "--rolloff: the roll-off pole must be finite, > 0 and at most {max:e} rad/s, \
+                 got {}",
+                crate::robot::short(p)
+            )));
+        }
         gains.rolloff = p;
     }
     check_gains(
@@ -154,9 +157,6 @@ fn resolve_gains(a: &InnerArgs, d: f64) -> Result<PiGains, CliError> {
             "gains"
         },
     )?;
-    if a.rolloff.is_some() {
-        check_gains(&gains, "--rolloff")?;
-    }
     Ok(gains)
 }
 

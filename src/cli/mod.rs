@@ -5,6 +5,7 @@ use clap::{Parser, Subcommand};
 use std::process::ExitCode;
 
 mod analyze;
+mod flags;
 pub mod inner;
 mod reproduce;
 mod run;

@@ -12,6 +12,10 @@ use crate::report::json::finite_or_null;
 use serde_json::json;
 use std::path::PathBuf;
 
+/// Largest `--starts`: each start is one Nelder–Mead search of up to a few thousand H-infinity
+/// evaluations, so 100 starts bound a run to minutes, not hours.
+pub const MAX_STARTS: usize = 100;
+
 /// Arguments of `tune`.
 #[derive(Debug, clap::Args)]
 pub struct TuneArgs {
@@ -21,7 +25,7 @@ pub struct TuneArgs {
     /// Weights file (RON, see `scenes/weights/default.ron`); default: the built-in weights.
     #[arg(long)]
     pub weights: Option<PathBuf>,
-    /// Number of seeded random starts after the paper's gains.
+    /// Number of seeded random starts after the paper's gains (at most 100).
     #[arg(long, default_value_t = TuneOptions::default().random_starts)]
     pub starts: usize,
     /// Seed of the random starts.
@@ -37,6 +41,12 @@ pub struct TuneArgs {
 
 /// Runs `tune`.
 pub fn run(a: TuneArgs) -> Result<(), CliError> {
+    if a.starts > MAX_STARTS {
+        return Err(CliError::Input(format!(
+            "--starts: {} random starts exceed the limit {MAX_STARTS}",
+            a.starts
+        )));
+    }
     let robot = a.plant.robot()?;
     let weights = match &a.weights {
         Some(path) => load_weights(path)?,
@@ -54,7 +64,16 @@ pub fn run(a: TuneArgs) -> Result<(), CliError> {
         ..TuneOptions::default()
     };
     let started = std::time::Instant::now();
-    let result = tune(&problem, &first, &options).map_err(|e| CliError::Runtime(e.to_string()))?;
+    // The plant passed its checks and the weights theirs, so a failure to stabilise the loop
+    // from every start is a property of these inputs, not an internal error.
+    let result = tune(&problem, &first, &options).map_err(|e| {
+        CliError::Input(format!(
+            "{} at v = {} m/s, omega = {} rad/s: {e}",
+            a.plant.robot.display(),
+            a.plant.v,
+            a.plant.omega
+        ))
+    })?;
     let elapsed = started.elapsed().as_secs_f64();
     let analysis = LoopAnalysis::new(&plant, &result.gains)
         .map_err(|e| CliError::Runtime(format!("loop analysis of the tuned gains: {e}")))?;

@@ -24,10 +24,57 @@
 //! complementary sensitivity T_e falls 3 dB.
 
 use crate::linear::{append, LinearError, StateSpace};
+use crate::robot::short;
 use crate::scene::{load_ron, locate_item_field, SceneError};
 use nalgebra::DMatrix;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
+
+/// Smallest admitted weight gain (dc_gain, hf_gain, constant).
+///
+/// The weighted cost gamma of problem (4) scales with the weights, and the H-infinity level-set
+/// iteration forms `gamma^2 I - D^T D`: gains within [1e-8, 1e8] keep gamma^2 within about
+/// [1e-16, 1e16] times the unweighted norms, clear of underflow and overflow and of the
+/// iteration's 1e-10 relative tolerance. The default weights use 0.01 to 100.
+pub const MIN_GAIN: f64 = 1e-8;
+/// Largest admitted weight gain (see [`MIN_GAIN`]).
+pub const MAX_GAIN: f64 = 1e8;
+/// Admitted range of a weight's crossover and of its pole `a`, rad/s: the plant's modes are
+/// at most 1e9 rad/s (`model::conditioning::MAX_RATE`), and 1e-6 rad/s is a period of 72 days.
+pub const FREQUENCY_RANGE: (f64, f64) = (1e-6, 1e9);
+
+/// Bounds of a first-order weight: gains in [[`MIN_GAIN`], [`MAX_GAIN`]], crossover and pole
+/// `a = w_c sqrt((1 - h^2)/(k^2 - 1))` in [`FREQUENCY_RANGE`].
+fn bound_weight(k: f64, wc: f64, h: f64) -> Vec<(&'static str, String)> {
+    let mut bad = Vec::new();
+    for (field, v) in [("dc_gain", k), ("hf_gain", h)] {
+        if !(MIN_GAIN..=MAX_GAIN).contains(&v) {
+            bad.push((
+                field,
+                format!("must lie in [{MIN_GAIN:e}, {MAX_GAIN:e}], got {}", short(v)),
+            ));
+        }
+    }
+    let (lo, hi) = FREQUENCY_RANGE;
+    if !(lo..=hi).contains(&wc) {
+        bad.push((
+            "crossover",
+            format!("must lie in [{lo:e}, {hi:e}] rad/s, got {}", short(wc)),
+        ));
+    }
+    let a = wc * ((1.0 - h * h) / (k * k - 1.0)).sqrt();
+    if bad.is_empty() && a.is_finite() && !(lo..=hi).contains(&a) {
+        bad.push((
+            "dc_gain",
+            format!(
+                "the weight's pole a = w_c sqrt((1 - h^2)/(k^2 - 1)) = {} rad/s lies outside \
+                 [{lo:e}, {hi:e}] rad/s (dc_gain or hf_gain too close to 1)",
+                short(a)
+            ),
+        ));
+    }
+    bad
+}
 
 /// One SISO weight.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -57,6 +104,14 @@ impl Weight {
                     bad.push((
                         "",
                         format!("a constant weight must be finite and > 0, got {c}"),
+                    ));
+                } else if !(MIN_GAIN..=MAX_GAIN).contains(&c) {
+                    bad.push((
+                        "",
+                        format!(
+                            "a constant weight must lie in [{MIN_GAIN:e}, {MAX_GAIN:e}], got {}",
+                            short(c)
+                        ),
                     ));
                 }
             }
@@ -88,6 +143,9 @@ impl Weight {
                              unstable weight)"
                         ),
                     ));
+                }
+                if bad.is_empty() {
+                    bad.extend(bound_weight(dc_gain, crossover, hf_gain));
                 }
                 if bad.is_empty() && (dc_gain - 1.0) * (1.0 - hf_gain) <= 0.0 {
                     bad.push((

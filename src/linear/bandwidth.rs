@@ -37,6 +37,24 @@ pub(crate) fn search_range(sys: &StateSpace) -> (f64, f64) {
     (lo, hi)
 }
 
+/// Widest search range, in decades: 64 decades (6 401 grid points) bound the work of
+/// [`bandwidth`] and [`crate::linear::margins`]; poles spreading wider than that (beyond what any
+/// physical system here has: the robot's rates are capped at 1e12) are refused.
+pub(crate) const MAX_DECADES: f64 = 64.0;
+
+/// The log grid of [`search_range`] at [`POINTS_PER_DECADE`]; an error if the range is wider
+/// than [`MAX_DECADES`] or not finite.
+pub(crate) fn search_grid(sys: &StateSpace) -> Result<Vec<f64>> {
+    let (lo, hi) = search_range(sys);
+    if !(lo.is_finite() && hi.is_finite()) || hi - lo > MAX_DECADES {
+        return Err(LinearError::InvalidArgument(format!(
+            "the poles span 10^{lo}..10^{hi} rad/s, more than {MAX_DECADES} decades"
+        )));
+    }
+    let npts = ((hi - lo) * POINTS_PER_DECADE as f64).ceil() as usize + 1;
+    Ok(logspace(lo, hi, npts))
+}
+
 /// First frequency (rad/s) at which `|G(j w)|` falls `|db_drop|` dB below `|G(0)|`
 /// (`db_drop < 0`, e.g. -3.0), or `None` if the gain never drops that far on the search range
 /// (python-control returns `inf` there).
@@ -45,7 +63,8 @@ pub(crate) fn search_range(sys: &StateSpace) -> (f64, f64) {
 /// decades beyond the poles) below the threshold brackets the crossing with the sample
 /// before it (or 0), then bisection to 1e-10 relative.
 ///
-/// Errors: not SISO, `db_drop >= 0` or not finite, infinite DC gain (a pole at s = 0 or
+/// Errors: not SISO, `db_drop >= 0` or not finite, poles spread over more than
+/// [`MAX_DECADES`], infinite DC gain (a pole at s = 0 or
 /// z = 1; python-control returns NaN).
 pub fn bandwidth(sys: &StateSpace, db_drop: f64) -> Result<Option<f64>> {
     sys.validate()?;
@@ -63,9 +82,7 @@ pub fn bandwidth(sys: &StateSpace, db_drop: f64) -> Result<Option<f64>> {
     let target = dc * 10f64.powf(db_drop / 20.0);
     let gain = |w: f64| sys.freq_response(w)[(0, 0)].norm();
     let below = |w: f64| gain(w) - target < 0.0;
-    let (lo, hi) = search_range(sys);
-    let npts = ((hi - lo) * POINTS_PER_DECADE as f64).ceil() as usize + 1;
-    let grid = logspace(lo, hi, npts);
+    let grid = search_grid(sys)?;
     let Some(idx) = grid.iter().position(|&w| below(w)) else {
         return Ok(None);
     };

@@ -52,7 +52,8 @@ impl EigenWorkspace {
     /// Computes the eigenvalues of the `n x n` matrix whose entry (i, j) is `get(i, j)` and
     /// writes them (unsorted, conjugate pairs adjacent) into `out`.
     ///
-    /// Returns an error if an input entry is not finite or the QR iteration does not converge.
+    /// Returns an error if an input entry is not finite, an eigenvalue overflows, or the QR
+    /// iteration does not converge (at most 60 sweeps per eigenvalue, so it always returns).
     pub fn compute(
         &mut self,
         n: usize,
@@ -73,10 +74,28 @@ impl EigenWorkspace {
             out.push(Complex::new(self.a[n + 2], 0.0));
             return Ok(());
         }
+        // Entries beyond 1e150 (or all below 1e-150) would overflow (underflow) in the
+        // products of the QR sweeps: scale by a power of two, which is exact, and scale the
+        // eigenvalues back. Matrices in between are left untouched (results unchanged).
+        let big = self.a.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        let scale = if big > 1e150 || (big > 0.0 && big < 1e-150) {
+            2f64.powi(big.log2().round() as i32)
+        } else {
+            1.0
+        };
+        if scale != 1.0 {
+            self.a.iter_mut().for_each(|v| *v /= scale);
+        }
         balance(&mut self.a, n);
         hessenberg(&mut self.a, n);
         hqr(&mut self.a, n, &mut self.wr, &mut self.wi)?;
-        out.extend((1..=n).map(|i| Complex::new(self.wr[i], self.wi[i])));
+        out.extend((1..=n).map(|i| Complex::new(self.wr[i] * scale, self.wi[i] * scale)));
+        if out.iter().any(|z| !z.re.is_finite() || !z.im.is_finite()) {
+            out.clear();
+            return Err(LinearError::NonFinite(
+                "an eigenvalue overflowed (the matrix's entries are too large)".into(),
+            ));
+        }
         Ok(())
     }
 }

@@ -151,7 +151,8 @@ impl FreqEvaluator {
 }
 
 /// Largest singular value of a row-major p x m complex matrix: closed forms for rank-one
-/// shapes and 2 x k, an SVD otherwise.
+/// shapes and 2 x k, an SVD otherwise, all on the matrix scaled by its largest entry modulus
+/// (so squares of entries up to `f64::MAX` cannot overflow); `+inf` if an entry is not finite.
 pub(crate) fn sigma_max_rowmajor(g: &[C64], p: usize, m: usize) -> f64 {
     if p == 0 || m == 0 {
         return 0.0;
@@ -159,6 +160,20 @@ pub(crate) fn sigma_max_rowmajor(g: &[C64], p: usize, m: usize) -> f64 {
     if g.iter().any(|v| !v.re.is_finite() || !v.im.is_finite()) {
         return f64::INFINITY;
     }
+    let scale = g.iter().fold(0.0f64, |s, v| s.max(v.norm()));
+    if scale == 0.0 {
+        return 0.0;
+    }
+    if !scale.is_finite() {
+        return f64::INFINITY;
+    }
+    let inv = 1.0 / scale;
+    let g: Vec<C64> = g.iter().map(|v| v * inv).collect();
+    scale * sigma_max_unit(&g, p, m)
+}
+
+/// [`sigma_max_rowmajor`] of a finite matrix whose entries have modulus at most 1.
+fn sigma_max_unit(g: &[C64], p: usize, m: usize) -> f64 {
     if p == 1 || m == 1 {
         return g.iter().map(|v| v.norm_sqr()).sum::<f64>().sqrt();
     }

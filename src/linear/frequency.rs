@@ -3,6 +3,7 @@
 use nalgebra::{Complex, DMatrix};
 
 use super::error::{LinearError, Result};
+use super::linalg::scaled_singular_values;
 use super::state_space::StateSpace;
 
 /// `n` points logarithmically spaced from `10^lo_exp` to `10^hi_exp` inclusive (like numpy's
@@ -21,7 +22,8 @@ pub fn logspace(lo_exp: f64, hi_exp: f64, n: usize) -> Vec<f64> {
 }
 
 /// Singular values of a complex matrix in descending order; all `+inf` if an entry is not
-/// finite (for example at a pole).
+/// finite (for example at a pole). Entries of any finite size are accepted: the SVD runs on
+/// the matrix scaled by its largest entry, so it cannot overflow.
 pub fn singular_values(g: &DMatrix<Complex<f64>>) -> Vec<f64> {
     let k = g.nrows().min(g.ncols());
     if k == 0 {
@@ -33,7 +35,7 @@ pub fn singular_values(g: &DMatrix<Complex<f64>>) -> Vec<f64> {
     if g.len() == 1 {
         return vec![g[(0, 0)].norm()];
     }
-    let mut sv: Vec<f64> = g.clone().singular_values().iter().copied().collect();
+    let mut sv = scaled_singular_values(g);
     sv.sort_by(|a, b| b.total_cmp(a));
     sv
 }

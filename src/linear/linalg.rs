@@ -84,6 +84,49 @@ pub fn one_norm(a: &DMatrix<f64>) -> f64 {
         .fold(0.0, f64::max)
 }
 
+/// Largest singular value of a real matrix (0 for an empty matrix, `+inf` if an entry is not
+/// finite). The matrix is scaled by its largest entry before the SVD, so finite entries up to
+/// `f64::MAX` cannot overflow inside it (nalgebra's SVD panics on the NaN an overflow makes);
+/// `sigma(c M) = c sigma(M)` undoes the scaling exactly up to rounding.
+pub fn sigma_max_real(d: &DMatrix<f64>) -> f64 {
+    if d.is_empty() {
+        return 0.0;
+    }
+    if d.iter().any(|v| !v.is_finite()) {
+        return f64::INFINITY;
+    }
+    let scale = d.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    if scale == 0.0 {
+        return 0.0;
+    }
+    if d.len() == 1 {
+        return scale;
+    }
+    (d / scale)
+        .singular_values()
+        .iter()
+        .copied()
+        .fold(0.0, f64::max)
+        * scale
+}
+
+/// Singular values (unsorted) of a complex matrix whose entries are all finite, computed on the
+/// matrix scaled by its largest entry modulus (see [`sigma_max_real`]); all zero for a zero
+/// matrix.
+pub fn scaled_singular_values(g: &DMatrix<Complex<f64>>) -> Vec<f64> {
+    let scale = g.iter().fold(0.0f64, |m, v| m.max(v.norm()));
+    let k = g.nrows().min(g.ncols());
+    if scale == 0.0 || !scale.is_finite() {
+        return vec![if scale == 0.0 { 0.0 } else { f64::INFINITY }; k];
+    }
+    let inv = Complex::new(1.0 / scale, 0.0);
+    (g * inv)
+        .singular_values()
+        .iter()
+        .map(|v| v * scale)
+        .collect()
+}
+
 /// Converts a real matrix to a complex one.
 pub fn to_complex(a: &DMatrix<f64>) -> DMatrix<Complex<f64>> {
     a.map(|v| Complex::new(v, 0.0))

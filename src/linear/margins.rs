@@ -2,9 +2,8 @@
 
 use nalgebra::Complex;
 
-use super::bandwidth::{search_range, POINTS_PER_DECADE};
+use super::bandwidth::search_grid;
 use super::error::{LinearError, Result};
-use super::frequency::logspace;
 use super::state_space::StateSpace;
 
 /// Gain and phase margins of a loop `L` (closed with unity negative feedback).
@@ -45,7 +44,7 @@ fn bisect(f: &dyn Fn(f64) -> f64, mut a: f64, mut b: f64) -> f64 {
 /// poles) and refined by bisection: phase crossovers are sign changes of `Im L` with
 /// `Re L < 0` (plus `w = 0` if `L(0) < 0`), gain crossovers are sign changes of `|L| - 1`.
 ///
-/// Errors: not SISO or invalid system.
+/// Errors: not SISO, invalid system, or poles spread over more than 64 decades.
 pub fn margins(sys: &StateSpace) -> Result<Margins> {
     sys.validate()?;
     if !sys.is_siso() {
@@ -54,9 +53,7 @@ pub fn margins(sys: &StateSpace) -> Result<Margins> {
         ));
     }
     let l = |w: f64| -> Complex<f64> { sys.freq_response(w)[(0, 0)] };
-    let (lo, hi) = search_range(sys);
-    let npts = ((hi - lo) * POINTS_PER_DECADE as f64).ceil() as usize + 1;
-    let grid = logspace(lo, hi, npts);
+    let grid = search_grid(sys)?;
 
     let mut out = Margins {
         gain_margin: f64::INFINITY,

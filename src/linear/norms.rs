@@ -26,7 +26,7 @@ use nalgebra::{Complex, DMatrix};
 use super::eigen::EigenWorkspace;
 use super::error::{LinearError, Result};
 use super::freq_eval::FreqEvaluator;
-use super::linalg::solve;
+use super::linalg::{sigma_max_real, solve};
 use super::state_space::StateSpace;
 
 /// Relative gap of the level-set test: the returned `gamma` is within a factor `1 + 2 TOL` of
@@ -239,21 +239,6 @@ fn polish_max(ev: &mut FreqEvaluator, lo: f64, hi: f64, best: &mut f64, w_best: 
             }
         }
     }
-}
-
-/// Largest singular value of a real matrix.
-fn sigma_max_real(d: &DMatrix<f64>) -> f64 {
-    if d.is_empty() {
-        return 0.0;
-    }
-    if d.len() == 1 {
-        return d[(0, 0)].abs();
-    }
-    d.clone()
-        .singular_values()
-        .iter()
-        .copied()
-        .fold(0.0, f64::max)
 }
 
 /// Bruinsma–Steinbuch iteration for a continuous system whose poles are off the imaginary

@@ -1,6 +1,7 @@
 //! The paper's equations: unicycle kinematics and its LPV form (eq. 1), the offset-c.g. dynamics
 //! (eq. 2), the DC motors, the 4th-order LPV plant (eq. 3) and the full nonlinear model.
 
+pub mod conditioning;
 pub mod contact;
 pub mod dynamics;
 pub mod kinematics;
@@ -8,6 +9,7 @@ pub mod lpv_plant;
 pub mod motor;
 pub mod nonlinear;
 
+pub use conditioning::{check_operating_point, check_plant, Blame};
 pub use contact::contact_forces;
 pub use dynamics::{accelerations, mechanical_eigenvalues, LinearDynamics};
 pub use kinematics::{unicycle_rhs, LpvKinematics, Pose};
