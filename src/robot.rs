@@ -175,12 +175,12 @@ impl Robot {
             if !v.is_finite() {
                 bad.push(InvalidParameter {
                     field: field.into(),
-                    reason: format!("must be finite, got {v}"),
+                    reason: format!("must be finite, got {}", short(v)),
                 });
             } else if v <= 0.0 {
                 bad.push(InvalidParameter {
                     field: field.into(),
-                    reason: format!("must be positive, got {v}"),
+                    reason: format!("must be positive, got {}", short(v)),
                 });
             }
         };
@@ -207,7 +207,7 @@ impl Robot {
             if !v.is_finite() || v < 0.0 {
                 bad.push(InvalidParameter {
                     field: field.into(),
-                    reason: format!("must be finite and non-negative, got {v}"),
+                    reason: format!("must be finite and non-negative, got {}", short(v)),
                 });
             }
         };
@@ -216,7 +216,7 @@ impl Robot {
         if !self.cg_offset.is_finite() {
             bad.push(InvalidParameter {
                 field: "cg_offset".into(),
-                reason: format!("must be finite, got {}", self.cg_offset),
+                reason: format!("must be finite, got {}", short(self.cg_offset)),
             });
         } else if self.chassis_length.is_finite()
             && self.cg_offset.abs() > 0.5 * self.chassis_length
@@ -225,8 +225,8 @@ impl Robot {
                 field: "cg_offset".into(),
                 reason: format!(
                     "|cg_offset| = {} m lies beyond the chassis (half length {} m)",
-                    self.cg_offset.abs(),
-                    0.5 * self.chassis_length
+                    short(self.cg_offset.abs()),
+                    short(0.5 * self.chassis_length)
                 ),
             });
         }
@@ -241,7 +241,8 @@ impl Robot {
                     field: "wheel_separation".into(),
                     reason: format!(
                         "{} m is more than twice the chassis width {} m",
-                        self.wheel_separation, self.chassis_width
+                        short(self.wheel_separation),
+                        short(self.chassis_width)
                     ),
                 });
             }
@@ -250,7 +251,7 @@ impl Robot {
             if !cx.is_finite() || cx.abs() > 0.5 * self.chassis_length + 1e-12 {
                 bad.push(InvalidParameter {
                     field: "contact.caster_x".into(),
-                    reason: format!("must lie on the chassis (|x| <= l/2), got {cx}"),
+                    reason: format!("must lie on the chassis (|x| <= l/2), got {}", short(cx)),
                 });
             } else if cx.abs() < 1e-9 {
                 bad.push(InvalidParameter {
@@ -263,7 +264,7 @@ impl Robot {
                     reason: format!(
                         "the c.g. ({} m ahead of the axle) must lie between the axle and the \
                          caster, or the robot tips over",
-                        self.com_offset()
+                        short(self.com_offset())
                     ),
                 });
             }
@@ -281,8 +282,9 @@ impl Robot {
                 bad.push(InvalidParameter {
                     field: "yaw_inertia".into(),
                     reason: format!(
-                        "{} kg m^2 is not above m_c d^2 + 2 m_w (d_w/2)^2 = {floor} kg m^2",
-                        self.yaw_inertia
+                        "{} kg m^2 is not above m_c d^2 + 2 m_w (d_w/2)^2 = {} kg m^2",
+                        short(self.yaw_inertia),
+                        short(floor)
                     ),
                 });
             }

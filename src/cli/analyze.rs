@@ -16,13 +16,13 @@ pub struct AnalyzeArgs {
     /// The robot file.
     pub robot: PathBuf,
     /// Overrides the robot's c.g. offset d, m.
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true)]
     pub cg_offset: Option<f64>,
     /// Operating speed v_eq, m/s (>= 0).
-    #[arg(long, default_value_t = 2.0, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = 2.0, allow_hyphen_values = true)]
     pub v: f64,
     /// Operating yaw rate omega_eq, rad/s.
-    #[arg(long, default_value_t = 1.2, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = 1.2, allow_hyphen_values = true)]
     pub omega: f64,
     /// Print one JSON object.
     #[arg(long)]
@@ -58,7 +58,7 @@ pub fn run(a: AnalyzeArgs) -> Result<(), CliError> {
     if !a.v.is_finite() || a.v < 0.0 {
         return Err(CliError::Input(format!(
             "--v: the operating speed must be finite and non-negative, got {}",
-            a.v
+            crate::robot::short(a.v)
         )));
     }
     if !a.omega.is_finite() {

@@ -43,12 +43,10 @@ pub const MAX_GAIN: f64 = 1e6;
 
 /// Checks gains (finite, positive, including the roll-off) for the CLI.
 ///
-/// Also bounds g1, z1, g2, z2 by [`MAX_GAIN`] and the roll-off pole by
+/// Every gain must be finite and positive ([`PiGains::validate`]'s rule, with shortened numbers
+/// in the message); this also bounds g1, z1, g2, z2 by [`MAX_GAIN`] and the roll-off pole by
 /// [`crate::model::conditioning::MAX_RATE`] (a faster pole than any admitted plant mode).
 pub fn check_gains(gains: &PiGains, what: &str) -> Result<(), CliError> {
-    if let Some((field, reason)) = gains.validate().into_iter().next() {
-        return Err(CliError::Input(format!("{what}: {field} {reason}")));
-    }
     let max_rate = crate::model::conditioning::MAX_RATE;
     for (field, v, max) in [
         ("g1", gains.g1, MAX_GAIN),
@@ -57,6 +55,12 @@ pub fn check_gains(gains: &PiGains, what: &str) -> Result<(), CliError> {
         ("z2", gains.z2, MAX_GAIN),
         ("rolloff", gains.rolloff, max_rate),
     ] {
+        if !(v.is_finite() && v > 0.0) {
+            return Err(CliError::Input(format!(
+                "{what}: {field} must be finite and positive, got {}",
+                crate::robot::short(v)
+            )));
+        }
         if v > max {
             return Err(CliError::Input(format!(
                 "{what}: {field} = {} exceeds the limit {max:e}",

@@ -24,13 +24,13 @@ pub struct PlantArgs {
     /// The robot file (RON).
     pub robot: PathBuf,
     /// Override the robot's c.g. offset d, m (negative: behind the axle).
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true)]
     pub cg_offset: Option<f64>,
     /// Operating speed v_eq, m/s (>= 0).
-    #[arg(long, default_value_t = 2.0, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = 2.0, allow_hyphen_values = true)]
     pub v: f64,
     /// Operating yaw rate omega_eq, rad/s.
-    #[arg(long, default_value_t = 1.2, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = 1.2, allow_hyphen_values = true)]
     pub omega: f64,
 }
 
@@ -50,7 +50,7 @@ impl PlantArgs {
         if !self.v.is_finite() || self.v < 0.0 {
             return Err(CliError::Input(format!(
                 "--v: the operating speed must be finite and >= 0, got {}",
-                self.v
+                crate::robot::short(self.v)
             )));
         }
         if !self.omega.is_finite() {
@@ -82,7 +82,7 @@ pub struct InnerArgs {
     #[arg(long, allow_hyphen_values = true)]
     pub gains: Option<String>,
     /// Roll-off pole p of p/(s + p), rad/s (default 100, the paper's).
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true)]
     pub rolloff: Option<f64>,
     /// Write the Figure 5 singular-value plot, step responses and the analysis as JSON here.
     #[arg(long)]

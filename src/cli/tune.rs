@@ -26,10 +26,10 @@ pub struct TuneArgs {
     #[arg(long)]
     pub weights: Option<PathBuf>,
     /// Number of seeded random starts after the paper's gains (at most 100).
-    #[arg(long, default_value_t = TuneOptions::default().random_starts)]
+    #[arg(long, default_value_t = TuneOptions::default().random_starts, allow_hyphen_values = true)]
     pub starts: usize,
     /// Seed of the random starts.
-    #[arg(long, default_value_t = TuneOptions::default().seed)]
+    #[arg(long, default_value_t = TuneOptions::default().seed, allow_hyphen_values = true)]
     pub seed: u64,
     /// Also tune the roll-off pole (otherwise fixed at 100 rad/s).
     #[arg(long)]

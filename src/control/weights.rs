@@ -103,7 +103,7 @@ impl Weight {
                 if !c.is_finite() || c <= 0.0 {
                     bad.push((
                         "",
-                        format!("a constant weight must be finite and > 0, got {c}"),
+                        format!("a constant weight must be finite and > 0, got {}", short(c)),
                     ));
                 } else if !(MIN_GAIN..=MAX_GAIN).contains(&c) {
                     bad.push((
@@ -121,26 +121,31 @@ impl Weight {
                 hf_gain,
             } => {
                 if !dc_gain.is_finite() || dc_gain <= 0.0 {
-                    bad.push(("dc_gain", format!("must be finite and > 0, got {dc_gain}")));
+                    bad.push((
+                        "dc_gain",
+                        format!("must be finite and > 0, got {}", short(dc_gain)),
+                    ));
                 }
                 if !hf_gain.is_finite() {
                     bad.push((
                         "hf_gain",
                         format!(
-                            "must be finite, got {hf_gain} (an unbounded high-frequency gain is \
-                             an improper weight)"
+                            "must be finite, got {} (an unbounded high-frequency gain is an \
+                             improper weight)",
+                            short(hf_gain)
                         ),
                     ));
                 } else if hf_gain <= 0.0 {
-                    bad.push(("hf_gain", format!("must be > 0, got {hf_gain}")));
+                    bad.push(("hf_gain", format!("must be > 0, got {}", short(hf_gain))));
                 }
                 if !crossover.is_finite() || crossover <= 0.0 {
                     bad.push((
                         "crossover",
                         format!(
-                            "must be finite and > 0, got {crossover} (a non-positive crossover \
-                             puts the weight's pole on or right of the imaginary axis: an \
-                             unstable weight)"
+                            "must be finite and > 0, got {} (a non-positive crossover puts the \
+                             weight's pole on or right of the imaginary axis: an unstable \
+                             weight)",
+                            short(crossover)
                         ),
                     ));
                 }
@@ -152,7 +157,9 @@ impl Weight {
                         "hf_gain",
                         format!(
                             "the gain must cross 1: need dc_gain > 1 > hf_gain or dc_gain < 1 < \
-                             hf_gain, got dc_gain = {dc_gain}, hf_gain = {hf_gain}"
+                             hf_gain, got dc_gain = {}, hf_gain = {}",
+                            short(dc_gain),
+                            short(hf_gain)
                         ),
                     ));
                 }

@@ -78,11 +78,11 @@ pub fn bandwidth(sys: &StateSpace, db_drop: f64) -> Result<Option<f64>> {
             "db_drop must be a negative number of dB, got {db_drop}"
         )));
     }
+    let grid = search_grid(sys)?;
     let dc = sys.dc_gain()?[(0, 0)].abs();
     let target = dc * 10f64.powf(db_drop / 20.0);
     let gain = |w: f64| sys.freq_response(w)[(0, 0)].norm();
     let below = |w: f64| gain(w) - target < 0.0;
-    let grid = search_grid(sys)?;
     let Some(idx) = grid.iter().position(|&w| below(w)) else {
         return Ok(None);
     };

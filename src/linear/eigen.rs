@@ -79,7 +79,7 @@ impl EigenWorkspace {
         // eigenvalues back. Matrices in between are left untouched (results unchanged).
         let big = self.a.iter().fold(0.0f64, |m, v| m.max(v.abs()));
         let scale = if big > 1e150 || (big > 0.0 && big < 1e-150) {
-            2f64.powi(big.log2().round() as i32)
+            2f64.powi(big.log2().floor() as i32)
         } else {
             1.0
         };
