@@ -70,8 +70,8 @@ pub fn run(a: TuneArgs) -> Result<(), CliError> {
         CliError::Input(format!(
             "{} at v = {} m/s, omega = {} rad/s: {e}",
             a.plant.robot.display(),
-            a.plant.v,
-            a.plant.omega
+            crate::robot::short(a.plant.v),
+            crate::robot::short(a.plant.omega)
         ))
     })?;
     let elapsed = started.elapsed().as_secs_f64();

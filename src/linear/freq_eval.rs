@@ -167,8 +167,8 @@ pub(crate) fn sigma_max_rowmajor(g: &[C64], p: usize, m: usize) -> f64 {
     if !scale.is_finite() {
         return f64::INFINITY;
     }
-    let inv = 1.0 / scale;
-    let g: Vec<C64> = g.iter().map(|v| v * inv).collect();
+    // Divide (not multiply by 1 / scale, which overflows for a subnormal scale).
+    let g: Vec<C64> = g.iter().map(|v| v / scale).collect();
     scale * sigma_max_unit(&g, p, m)
 }
 

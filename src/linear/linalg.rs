@@ -119,8 +119,8 @@ pub fn scaled_singular_values(g: &DMatrix<Complex<f64>>) -> Vec<f64> {
     if scale == 0.0 || !scale.is_finite() {
         return vec![if scale == 0.0 { 0.0 } else { f64::INFINITY }; k];
     }
-    let inv = Complex::new(1.0 / scale, 0.0);
-    (g * inv)
+    // Divide (not multiply by 1 / scale, which overflows for a subnormal scale).
+    g.map(|v| v / scale)
         .singular_values()
         .iter()
         .map(|v| v * scale)

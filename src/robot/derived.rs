@@ -13,7 +13,9 @@ use super::{InvalidParameter, Robot};
 ///   of eq. (2) (m_c d omega / m_hat, ...) fall twelve decades below the motor rates, and A_p is
 ///   numerically singular (wheel_radius 1e-9 gives a condition number above 1e20).
 /// - Every entry of A_p and B_p of eq. (3) at rest (v = omega = 0) must be finite and at most
-///   1e12 in magnitude, the bound of `model::conditioning::MAX_ENTRY`.
+///   1e12 in magnitude, the bound of `model::conditioning::MAX_ENTRY`; the entries through which
+///   the motors act (current to acceleration, voltage to current) at least 1e-12
+///   ([`limits::MIN_AUTHORITY`]).
 pub mod limits {
     /// Shortest electrical time constant l_a / r_a, s.
     pub const MIN_ELECTRICAL_TIME_CONSTANT: f64 = 1e-9;
@@ -23,6 +25,11 @@ pub mod limits {
     pub const MAX_SPIN_RATIO: f64 = 1e6;
     /// Largest magnitude of an entry of A_p or B_p at rest.
     pub const MAX_RATE_ENTRY: f64 = 1e12;
+    /// Smallest motor authority: the current-to-acceleration gains k_t k_g / (m_hat r) and
+    /// k_t k_g d_w / (2 I_hat r) and the input gain 1 / l_a. Below it the motors cannot move the
+    /// robot in any run: at 1e-12 m/s^2 per ampere, 1 A takes 1e12 s (30 000 years) to reach
+    /// 1 m/s.
+    pub const MIN_AUTHORITY: f64 = 1e-12;
 }
 
 /// One constant derived from the robot's fields, with its admitted range and the fields it is
@@ -64,6 +71,7 @@ impl Robot {
             m.damping * kg * kg,
         );
         let rate = (-MAX_RATE_ENTRY, MAX_RATE_ENTRY);
+        let authority = (MIN_AUTHORITY, MAX_RATE_ENTRY);
         let c = |name, value, range, fields| DerivedConstant {
             name,
             value,
@@ -102,19 +110,19 @@ impl Robot {
             c(
                 "input gain 1 / l_a of B_p (A/(V s))",
                 1.0 / la,
-                rate,
+                authority,
                 &["motor.inductance"][..],
             ),
             c(
                 "A_p[v][i] = k_t k_g / (m_hat r) (m/(s^2 A))",
                 kt / (mh * r),
-                rate,
+                authority,
                 MOTOR_RATE_FIELDS,
             ),
             c(
                 "A_p[omega][i] = k_t k_g d_w / (2 I_hat r) (1/(s^2 A))",
                 kt * dw / (2.0 * ih * r),
-                rate,
+                authority,
                 &[
                     "motor.torque_constant",
                     "motor.gear_ratio",
