@@ -10,7 +10,7 @@ pub mod motor;
 pub mod nonlinear;
 
 pub use conditioning::{check_operating_point, check_plant, Blame};
-pub use contact::contact_forces;
+pub use contact::{contact_forces, ContactForces};
 pub use dynamics::{accelerations, mechanical_eigenvalues, LinearDynamics};
 pub use kinematics::{unicycle_rhs, LpvKinematics, Pose};
 pub use lpv_plant::{input_map, LpvPlant};
