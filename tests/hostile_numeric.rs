@@ -44,7 +44,17 @@ fn singular_values_of_huge_finite_entries_are_exact_not_a_panic() {
     let g = DMatrix::from_row_slice(
         3,
         3,
-        &[c(co * 1e305), c(-s * 1e300), z, c(s * 1e305), c(co * 1e300), z, z, z, z],
+        &[
+            c(co * 1e305),
+            c(-s * 1e300),
+            z,
+            c(s * 1e305),
+            c(co * 1e300),
+            z,
+            z,
+            z,
+            z,
+        ],
     );
     assert!(rel(sigma_max(&g), 1e305) < 1e-14);
 }
@@ -74,7 +84,10 @@ fn eigenvalues_of_huge_entries_are_scaled_back_exactly() {
     // power-of-two scaling the QR step forms 1e300 * 1e300 = inf.
     let a = DMatrix::from_row_slice(2, 2, &[0.0, 1e300, 1e300, 0.0]);
     let e = eigenvalues(&a).unwrap();
-    assert!(rel(e[0].re, -1e300) < 1e-14 && rel(e[1].re, 1e300) < 1e-14, "{e:?}");
+    assert!(
+        rel(e[0].re, -1e300) < 1e-14 && rel(e[1].re, 1e300) < 1e-14,
+        "{e:?}"
+    );
     // A 3x3 companion-like matrix scaled by 2^-1000: triangular, so its eigenvalues are its
     // diagonal (1, 2, 3) times the scale.
     let k = 2f64.powi(-1000);
@@ -152,7 +165,11 @@ fn the_paper_robots_pass_every_limit() {
         assert!(r.validate().is_empty(), "d = {d}: {:?}", r.validate());
         // The inner-loop operating points of the paper and of the maps (v up to 5 m/s).
         for v in [0.5, 2.0, 5.0] {
-            assert_eq!(check_operating_point(&r, v, 1.2, true), Ok(()), "d = {d}, v = {v}");
+            assert_eq!(
+                check_operating_point(&r, v, 1.2, true),
+                Ok(()),
+                "d = {d}, v = {v}"
+            );
         }
     }
 }
@@ -163,7 +180,9 @@ fn extreme_finite_robot_fields_are_blamed_on_that_field() {
         ("motor.inductance", |r| r.motor.inductance = 1e-200),
         ("motor.resistance", |r| r.motor.resistance = 1e200),
         ("motor.gear_ratio", |r| r.motor.gear_ratio = 1e80),
-        ("motor.back_emf_constant", |r| r.motor.back_emf_constant = 1e150),
+        ("motor.back_emf_constant", |r| {
+            r.motor.back_emf_constant = 1e150
+        }),
         ("motor.torque_constant", |r| r.motor.torque_constant = 1e308),
         ("wheel_radius", |r| r.wheel_radius = 1e-9),
     ];
@@ -171,15 +190,25 @@ fn extreme_finite_robot_fields_are_blamed_on_that_field() {
         let mut r = Robot::table1();
         mutate(&mut r);
         let bad = r.validate();
-        assert_eq!(bad.first().map(|b| b.field.as_str()), Some(field), "{bad:?}");
+        assert_eq!(
+            bad.first().map(|b| b.field.as_str()),
+            Some(field),
+            "{bad:?}"
+        );
     }
 }
 
 #[test]
 fn an_operating_point_is_blamed_on_the_flag_that_breaks_it() {
     let r = Robot::table1().with_cg_offset(-0.04);
-    assert_eq!(check_operating_point(&r, 1e308, 1.2, false).unwrap_err().0, Blame::Speed);
-    assert_eq!(check_operating_point(&r, 2.0, 1e160, false).unwrap_err().0, Blame::YawRate);
+    assert_eq!(
+        check_operating_point(&r, 1e308, 1.2, false).unwrap_err().0,
+        Blame::Speed
+    );
+    assert_eq!(
+        check_operating_point(&r, 2.0, 1e160, false).unwrap_err().0,
+        Blame::YawRate
+    );
 }
 
 // ---- the command line: exit 2 naming the flag or the field, quickly ----
@@ -203,25 +232,41 @@ fn cli_refuses_extreme_operating_points_naming_the_flag() {
     assert_refused(&["analyze", p2, "--v", "-1"], "--v: the operating speed");
     assert_refused(&["inner", p2, "--v", "1e308"], "--v");
     assert_refused(&["inner", p2, "--omega", "1e10"], "--omega");
-    assert_refused(&["inner", p2, "--gains", "1e308,12.5,8.5,3.5"], "--gains: g1");
+    assert_refused(
+        &["inner", p2, "--gains", "1e308,12.5,8.5,3.5"],
+        "--gains: g1",
+    );
     assert_refused(&["inner", p2, "--rolloff", "1e308"], "--rolloff");
     assert_refused(&["tune", p2, "--starts", "1000000"], "--starts");
 }
 
 #[test]
 fn cli_refuses_extreme_robot_files_at_the_field() {
-    let dir = std::env::temp_dir().join(format!("diffdrive-hostile-numeric-{}", std::process::id()));
+    let dir =
+        std::env::temp_dir().join(format!("diffdrive-hostile-numeric-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let src = std::fs::read_to_string(
         std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/robots/p2.ron"),
     )
     .unwrap();
     for (from, to, field) in [
-        ("inductance: 1.729e-3", "inductance: 1e-200", "motor.inductance"),
+        (
+            "inductance: 1.729e-3",
+            "inductance: 1e-200",
+            "motor.inductance",
+        ),
         ("resistance: 3.01", "resistance: 1e200", "motor.resistance"),
         ("gear_ratio: 50.0", "gear_ratio: 1e80", "motor.gear_ratio"),
-        ("back_emf_constant: 9.5e-3", "back_emf_constant: 1e150", "motor.back_emf_constant"),
-        ("torque_constant: 9.5e-3", "torque_constant: 1e308", "motor.torque_constant"),
+        (
+            "back_emf_constant: 9.5e-3",
+            "back_emf_constant: 1e150",
+            "motor.back_emf_constant",
+        ),
+        (
+            "torque_constant: 9.5e-3",
+            "torque_constant: 1e308",
+            "motor.torque_constant",
+        ),
         ("wheel_radius: 0.042", "wheel_radius: 1e-9", "wheel_radius"),
     ] {
         assert!(src.contains(from));
@@ -237,7 +282,8 @@ fn cli_refuses_extreme_robot_files_at_the_field() {
 
 #[test]
 fn cli_refuses_extreme_weights_naming_the_field() {
-    let dir = std::env::temp_dir().join(format!("diffdrive-hostile-weights-{}", std::process::id()));
+    let dir =
+        std::env::temp_dir().join(format!("diffdrive-hostile-weights-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let src = std::fs::read_to_string(
         std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/weights/default.ron"),
@@ -246,7 +292,14 @@ fn cli_refuses_extreme_weights_naming_the_field() {
     let f = dir.join("w.ron");
     std::fs::write(&f, src.replacen("dc_gain: 100.0", "dc_gain: 1e300", 1)).unwrap();
     assert_refused(
-        &["tune", "scenes/robots/p2.ron", "--weights", f.to_str().unwrap(), "--starts", "0"],
+        &[
+            "tune",
+            "scenes/robots/p2.ron",
+            "--weights",
+            f.to_str().unwrap(),
+            "--starts",
+            "0",
+        ],
         "w1[0].dc_gain",
     );
     std::fs::remove_dir_all(&dir).ok();

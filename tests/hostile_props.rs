@@ -226,7 +226,12 @@ fn source(rel: &str) -> String {
 
 /// Checks the outcome of one run against the properties of the module doc; a non-empty `bad`
 /// means the run must be refused with a message naming one of these inputs.
-fn check(args: &[String], code: Option<i32>, err: &str, bad: &[String]) -> Result<(), TestCaseError> {
+fn check(
+    args: &[String],
+    code: Option<i32>,
+    err: &str,
+    bad: &[String],
+) -> Result<(), TestCaseError> {
     prop_assert!(!err.contains("panicked"), "{args:?} panicked: {err}");
     prop_assert!(
         code == Some(0) || code == Some(2),
@@ -307,7 +312,13 @@ fn blamable(inputs: &[(String, bool)]) -> Vec<String> {
 #[test]
 fn analyze_survives_hostile_robots_and_flags() {
     let src = source("scenes/robots/p2.ron");
-    let strategy = (mutation(), flag("v"), flag("omega"), flag("cg-offset"), any::<bool>());
+    let strategy = (
+        mutation(),
+        flag("v"),
+        flag("omega"),
+        flag("cg-offset"),
+        any::<bool>(),
+    );
     let n = std::sync::atomic::AtomicUsize::new(0);
     runner(160)
         .run(&strategy, |(m, v, w, d, json)| {
@@ -380,7 +391,16 @@ fn tune_survives_hostile_robots_weights_and_flags() {
     // A weights mutation: one of the twelve numbers replaced by a pool value.
     let weights = proptest::option::weighted(0.5, (0..12usize, pool_value()));
     let starts = proptest::sample::select(
-        &["0", "1", "2", "101", "1000000", "-1", "x", "18446744073709551616"][..],
+        &[
+            "0",
+            "1",
+            "2",
+            "101",
+            "1000000",
+            "-1",
+            "x",
+            "18446744073709551616",
+        ][..],
     );
     let strategy = (mutation(), (flag("v"), flag("omega")), weights, starts);
     let n = std::sync::atomic::AtomicUsize::new(0);

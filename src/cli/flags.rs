@@ -70,3 +70,15 @@ pub fn check_gains(gains: &PiGains, what: &str) -> Result<(), CliError> {
     }
     Ok(())
 }
+
+/// User text for a message: at most 32 characters, the rest replaced by `...` (so a pasted
+/// 300-digit number or a 5 000-character string does not flood the message).
+pub fn clip(text: &str) -> String {
+    const MAX: usize = 32;
+    if text.chars().count() <= MAX {
+        text.to_string()
+    } else {
+        let head: String = text.chars().take(MAX).collect();
+        format!("{head}...")
+    }
+}

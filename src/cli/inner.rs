@@ -97,13 +97,18 @@ pub fn parse_gains(text: &str) -> Result<PiGains, CliError> {
     let parts: Vec<&str> = text.split(',').map(str::trim).collect();
     if parts.len() != 4 {
         return Err(CliError::Input(format!(
-            "--gains: expected four numbers g1,z1,g2,z2, got `{text}`"
+            "--gains: expected four numbers g1,z1,g2,z2, got `{}`",
+            super::flags::clip(text)
         )));
     }
     let mut v = [0.0; 4];
     for (k, p) in parts.iter().enumerate() {
         v[k] = p.parse::<f64>().map_err(|_| {
-            CliError::Input(format!("--gains: `{p}` is not a number (in `{text}`)"))
+            CliError::Input(format!(
+                "--gains: `{}` is not a number (in `{}`)",
+                super::flags::clip(p),
+                super::flags::clip(text)
+            ))
         })?;
     }
     Ok(PiGains {

@@ -3,6 +3,7 @@
 
 mod error;
 mod load;
+pub mod names;
 mod robot_file;
 mod scene_file;
 pub mod schema;

@@ -185,6 +185,7 @@ pub fn load_scene(path: &Path) -> Result<Scene, SceneError> {
         path,
         src: &loaded.source,
     };
+    super::names::check_names(&spec, &at)?;
     let robots = load_robots(&spec, &at)?;
     check_inner_and_plant(&spec, &at)?;
     let task = super::task::validate_task(&spec, &robots, &at)?;

@@ -102,6 +102,8 @@ impl Default for InnerSpec {
 
 /// What the scene does.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+// Rejects unknown fields inside every struct variant (issue 13, class 4).
+#[serde(deny_unknown_fields)]
 pub enum Task {
     /// A scripted sequence of (v_c, omega_c) commands fed straight to the inner loop (the
     /// validation manoeuvres).
@@ -255,6 +257,8 @@ pub enum TrackingGainsSpec {
 
 /// One piece of a scripted command sequence.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+// Rejects unknown fields inside every struct variant (issue 13, class 4).
+#[serde(deny_unknown_fields)]
 pub enum CommandPiece {
     /// Hold (v_c, omega_c) for `duration` seconds.
     Hold {

@@ -1,0 +1,137 @@
+//! Issue 13, classes 4 and 8 at scene load: unknown fields inside enum variants (`Racing(..,
+//! lap: 3)`, `Line(length, lenght)`, `Hold(.., omega)`, `Arc(.., radius)`, extras in
+//! `Tracking(..)` / `Commands(..)`) are refused, and scene and robot names that would become
+//! paths outside the output folder (absolute, `..`, separators, NUL, non-ASCII, too long) or
+//! that repeat are refused with the field located. The unmodified scenes still load.
+
+use diffdrive::scene::load_scene;
+use std::path::{Path, PathBuf};
+
+fn repo(rel: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join(rel)
+}
+
+/// Writes `scenes/<rel>` with `from` replaced by `to` (which must occur) into a temporary
+/// folder laid out like `scenes/` (so `../robots/..` and `../tracks/..` resolve), loads it and
+/// returns the error text, or `None` if it loads.
+fn load_mutated(rel: &str, from: &str, to: &str) -> Option<String> {
+    let src = std::fs::read_to_string(repo(&format!("scenes/{rel}"))).unwrap();
+    assert!(src.contains(from), "`{from}` not in {rel}");
+    let tag = format!("{:x}", fxhash(&(rel.to_string() + from + to)));
+    let root = std::env::temp_dir().join(format!(
+        "diffdrive-hostile-scenes-{}-{tag}",
+        std::process::id()
+    ));
+    let sub = Path::new(rel).parent().unwrap();
+    std::fs::create_dir_all(root.join(sub)).unwrap();
+    for link in ["robots", "tracks"] {
+        let dst = root.join(link);
+        if !dst.exists() {
+            std::fs::create_dir_all(&dst).unwrap();
+            for e in std::fs::read_dir(repo(&format!("scenes/{link}"))).unwrap() {
+                let e = e.unwrap();
+                std::fs::copy(e.path(), dst.join(e.file_name())).unwrap();
+            }
+        }
+    }
+    let file = root.join(rel);
+    std::fs::write(&file, src.replacen(from, to, 1)).unwrap();
+    let r = load_scene(&file).err().map(|e| e.to_string());
+    std::fs::remove_dir_all(&root).ok();
+    r
+}
+
+/// A small deterministic string hash (FNV-1a) for unique folder names.
+fn fxhash(s: &str) -> u64 {
+    s.bytes().fold(0xcbf2_9ce4_8422_2325, |h, b| {
+        (h ^ b as u64).wrapping_mul(0x100_0000_01b3)
+    })
+}
+
+#[test]
+fn the_shipped_scenes_load() {
+    for rel in [
+        "tracking/p1-d1-pi3.ron",
+        "tracking/p2-d2-pi5.ron",
+        "racing/p1-d1-orca.ron",
+        "validation/validate.ron",
+    ] {
+        assert_eq!(load_mutated(rel, "Scene(", "Scene("), None, "{rel}");
+    }
+}
+
+#[test]
+fn unknown_fields_inside_variants_are_refused() {
+    for (rel, from, to, field) in [
+        (
+            "racing/p1-d1-orca.ron",
+            "laps: 1,",
+            "laps: 1, lap: 3,",
+            "lap",
+        ),
+        (
+            "tracking/p1-d1-pi3.ron",
+            "Line(length: 5.0)",
+            "Line(length: 2.0, lenght: 50.0)",
+            "lenght",
+        ),
+        (
+            "tracking/p1-d1-pi3.ron",
+            "Arc(curvature: 1.0471975511965976,",
+            "Arc(radius: 3.0, curvature: 1.0471975511965976,",
+            "radius",
+        ),
+        (
+            "tracking/p1-d1-pi3.ron",
+            "rate_hz: 15.0,",
+            "rate_hz: 15.0, extra: 1.0,",
+            "extra",
+        ),
+        (
+            "validation/validate.ron",
+            "Hold(duration: 1.0, v_c: 1.0, omega_c: 0.0)",
+            "Hold(duration: 1.0, v_c: 1.0, omega_c: 0.0, omega: 5.0)",
+            "omega",
+        ),
+    ] {
+        let err = load_mutated(rel, from, to);
+        let err = err.unwrap_or_else(|| panic!("{rel}: `{to}` was accepted"));
+        assert!(err.contains(field), "{rel}: {err}");
+    }
+}
+
+#[test]
+fn unsafe_or_repeated_names_are_refused_at_the_name() {
+    let rel = "tracking/p1-d1-pi3.ron";
+    let long = "x".repeat(65);
+    for bad in [
+        "/abs/path/R",
+        "../../X",
+        "a/b",
+        "..",
+        "nul\\u{0}",
+        "é",
+        long.as_str(),
+    ] {
+        let to = format!("RobotCase(name: \"{bad}\",");
+        let err = load_mutated(rel, "RobotCase(name: \"p1\",", &to)
+            .unwrap_or_else(|| panic!("robot name {bad:?} was accepted"));
+        assert!(err.contains("robots[0].name"), "{bad:?}: {err}");
+        let to = format!("name: \"{bad}\",");
+        let err = load_mutated(rel, "name: \"tracking-p1-d1-pi3\",", &to)
+            .unwrap_or_else(|| panic!("scene name {bad:?} was accepted"));
+        assert!(err.contains("the scene name"), "{bad:?}: {err}");
+    }
+    let two = "RobotCase(name: \"p1\", file: \"../robots/p1.ron\", gains: D1),\n        \
+               RobotCase(name: \"p1\", file: \"../robots/p2.ron\", gains: D2),";
+    let err = load_mutated(
+        rel,
+        "RobotCase(name: \"p1\", file: \"../robots/p1.ron\", gains: D1),",
+        two,
+    )
+    .expect("two robots named p1 were accepted");
+    assert!(
+        err.contains("robots[1].name") && err.contains("same name"),
+        "{err}"
+    );
+}
