@@ -135,3 +135,86 @@ fn unsafe_or_repeated_names_are_refused_at_the_name() {
         "{err}"
     );
 }
+
+#[test]
+fn runs_too_large_to_record_are_refused_with_the_estimate() {
+    // 1e6 s at 1 kHz is 1e9 samples, beyond the default 2e6.
+    for (rel, from, to) in [
+        (
+            "validation/validate.ron",
+            "Hold(duration: 1.0, v_c: 1.0, omega_c: 0.0)",
+            "Hold(duration: 1e6, v_c: 1.0, omega_c: 0.0)",
+        ),
+        ("tracking/p1-d1-pi3.ron", "Line(length: 5.0)", "Line(length: 1e9)"),
+        ("tracking/p1-d1-pi3.ron", "speed: 2.0,", "speed: 1e-6,"),
+        (
+            "tracking/p1-d1-pi3.ron",
+            "Arc(curvature: 1.0471975511965976, angle: 1.5707963267948966)",
+            "Arc(curvature: 0.001, angle: 1e6)",
+        ),
+        // Two durations of 1e308 sum to infinity.
+        (
+            "validation/validate.ron",
+            "Hold(duration: 1.0, v_c: 1.0, omega_c: 0.0),\n            Hold(duration: 1.0, v_c: 2.0, omega_c: 0.0)",
+            "Hold(duration: 1e308, v_c: 1.0, omega_c: 0.0),\n            Hold(duration: 1e308, v_c: 2.0, omega_c: 0.0)",
+        ),
+    ] {
+        let err = load_mutated(rel, from, to).unwrap_or_else(|| panic!("{to} was accepted"));
+        assert!(
+            err.contains("samples") || err.contains("finite") || err.contains("must be"),
+            "{to}: {err}"
+        );
+        assert!(err.len() < 600, "{to}: message too long: {err}");
+    }
+    // The message carries the estimate: 1e6 s * 1000 Hz + 1 = 1.000e9 samples.
+    let err = load_mutated(
+        "validation/validate.ron",
+        "Hold(duration: 1.0, v_c: 1.0, omega_c: 0.0)",
+        "Hold(duration: 1e6, v_c: 1.0, omega_c: 0.0)",
+    )
+    .unwrap();
+    assert!(err.contains("1.000e9 samples"), "{err}");
+}
+
+#[test]
+fn the_cap_is_the_callers_to_raise() {
+    // The same 1e9-sample scene loads with a cap of 1e10 (what `run --max-samples 1e10` passes).
+    let src = std::fs::read_to_string(repo("scenes/validation/validate.ron")).unwrap();
+    let root = std::env::temp_dir().join(format!("diffdrive-hostile-cap-{}", std::process::id()));
+    std::fs::create_dir_all(root.join("validation")).unwrap();
+    std::fs::create_dir_all(root.join("robots")).unwrap();
+    for e in std::fs::read_dir(repo("scenes/robots")).unwrap() {
+        let e = e.unwrap();
+        std::fs::copy(e.path(), root.join("robots").join(e.file_name())).unwrap();
+    }
+    let f = root.join("validation/v.ron");
+    let text = src.replacen(
+        "Hold(duration: 1.0, v_c: 1.0, omega_c: 0.0)",
+        "Hold(duration: 1e6, v_c: 1.0, omega_c: 0.0)",
+        1,
+    );
+    std::fs::write(&f, text).unwrap();
+    assert!(load_scene(&f).is_err());
+    assert!(diffdrive::scene::load_scene_with(&f, 1e10).is_ok());
+    std::fs::remove_dir_all(&root).ok();
+}
+
+#[test]
+fn runs_shorter_than_one_outer_period_are_refused() {
+    // Line(length: 1e-300) at 2 m/s lasts ~1e-300 s (plus the rest of the path), so shrink
+    // every segment: one line of 1e-300 m.
+    let src = std::fs::read_to_string(repo("scenes/tracking/p1-d1-pi3.ron")).unwrap();
+    let start = src.find("segments: [").unwrap();
+    let end = start + src[start..].find(']').unwrap() + 1;
+    let from = &src[start..end];
+    let err = load_mutated(
+        "tracking/p1-d1-pi3.ron",
+        from,
+        "segments: [Line(length: 1e-300)]",
+    )
+    .expect("a 5e-301 s run was accepted");
+    assert!(
+        err.contains("less than one outer-loop period") || err.contains("length"),
+        "{err}"
+    );
+}

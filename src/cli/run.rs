@@ -3,7 +3,7 @@
 use super::{progress_bar, view, CliError, PlantChoice};
 use crate::plant::PlantKind;
 use crate::report::run_report::write_run;
-use crate::scene::{load_scene, SceneTask};
+use crate::scene::{load_scene_with, SceneTask};
 use crate::study::{run_case_with, RunOptions, RunResult};
 use rayon::prelude::*;
 use std::path::PathBuf;
@@ -29,11 +29,21 @@ pub struct RunArgs {
     /// (one subfolder per robot and plant).
     #[arg(long)]
     pub dump_qp: Option<PathBuf>,
+    /// Largest number of samples one run may record (default 2e6; see the README's input
+    /// limits).
+    #[arg(long, default_value_t = crate::scene::run_size::DEFAULT_MAX_SAMPLES)]
+    pub max_samples: f64,
 }
 
 /// Runs the command.
 pub fn run(a: RunArgs) -> Result<(), CliError> {
-    let mut scene = load_scene(&a.scene)?;
+    if !(a.max_samples.is_finite() && a.max_samples >= 1.0) {
+        return Err(CliError::Input(format!(
+            "--max-samples: must be a finite number >= 1, got {}",
+            crate::robot::short(a.max_samples)
+        )));
+    }
+    let mut scene = load_scene_with(&a.scene, a.max_samples)?;
     if let Some(h) = a.horizon {
         let SceneTask::Racing { mpc, .. } = &mut scene.task else {
             return Err(CliError::Input(

@@ -177,8 +177,14 @@ impl Locator<'_> {
     }
 }
 
-/// Loads and validates a scene file and the robot files it names.
+/// Loads and validates a scene file and the robot files it names, refusing runs beyond
+/// [`super::run_size::DEFAULT_MAX_SAMPLES`] recorded samples.
 pub fn load_scene(path: &Path) -> Result<Scene, SceneError> {
+    load_scene_with(path, super::run_size::DEFAULT_MAX_SAMPLES)
+}
+
+/// [`load_scene`] with another cap on the recorded samples of one run.
+pub fn load_scene_with(path: &Path, max_samples: f64) -> Result<Scene, SceneError> {
     let loaded = load_ron::<SceneSpec>(path)?;
     let spec = loaded.value;
     let at = Locator {
@@ -189,12 +195,14 @@ pub fn load_scene(path: &Path) -> Result<Scene, SceneError> {
     let robots = load_robots(&spec, &at)?;
     check_inner_and_plant(&spec, &at)?;
     let task = super::task::validate_task(&spec, &robots, &at)?;
-    Ok(Scene {
+    let scene = Scene {
         spec,
         robots,
         path: path.to_path_buf(),
         task,
-    })
+    };
+    super::run_size::check_run_size(&scene, &at, max_samples)?;
+    Ok(scene)
 }
 
 /// The scene's robots, loaded from their files with the scene's overrides applied.
