@@ -7,7 +7,7 @@
 use serde::{Deserialize, Serialize};
 
 mod derived;
-pub use derived::{limits, short, DerivedConstant};
+pub use derived::{clip_message, limits, short, DerivedConstant};
 
 /// The armature-controlled DC motor that drives each wheel through a gearbox.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]

@@ -261,3 +261,39 @@ pub fn short(x: f64) -> String {
         format!("{x}")
     }
 }
+
+/// User text quoted in a message, shortened: every run of more than 12 digits becomes its first
+/// 6 digits and `...(N digits)`, and every word longer than 80 characters its first 40 and `...`
+/// (issue 13: a 300-digit number or a 5 000-character name must not flood the message).
+pub fn clip_message(text: &str) -> String {
+    let mut out = String::with_capacity(text.len().min(1024));
+    let mut digits = String::new();
+    let flush = |digits: &mut String, out: &mut String| {
+        if digits.len() > 12 {
+            out.push_str(&digits[..6]);
+            out.push_str(&format!("...({} digits)", digits.len()));
+        } else {
+            out.push_str(digits);
+        }
+        digits.clear();
+    };
+    for c in text.chars() {
+        if c.is_ascii_digit() {
+            digits.push(c);
+        } else {
+            flush(&mut digits, &mut out);
+            out.push(c);
+        }
+    }
+    flush(&mut digits, &mut out);
+    out.split(' ')
+        .map(|w| {
+            if w.chars().count() > 80 {
+                format!("{}...", w.chars().take(40).collect::<String>())
+            } else {
+                w.to_string()
+            }
+        })
+        .collect::<Vec<_>>()
+        .join(" ")
+}

@@ -32,7 +32,8 @@ impl SceneError {
             line,
             column,
             field,
-            message: message.into(),
+            // Long digit runs and words quoted from the input are shortened (issue 13).
+            message: crate::robot::clip_message(&message.into()),
         }
     }
 

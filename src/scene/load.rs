@@ -49,6 +49,7 @@ pub fn parse_ron<T: DeserializeOwned>(path: &Path, source: &str) -> Result<T, Sc
             },
             other => other.to_string(),
         };
+        let field = field.map(|f| crate::robot::clip_message(&f));
         SceneError::at(path, pos, field, message)
     })
 }

@@ -88,4 +88,17 @@ mod tests {
         assert!(name_problem(&"x".repeat(65)).is_some());
         assert!(name_problem(&"x".repeat(64)).is_none());
     }
+
+    #[test]
+    fn clip_message_shortens_digit_runs_and_long_words() {
+        use crate::robot::clip_message;
+        let n = format!("1{}", "0".repeat(300));
+        assert_eq!(
+            clip_message(&format!("got {n} here")),
+            "got 100000...(301 digits) here"
+        );
+        assert_eq!(clip_message("got 123456789012 ok"), "got 123456789012 ok");
+        let w = "x".repeat(100);
+        assert_eq!(clip_message(&w), format!("{}...", "x".repeat(40)));
+    }
 }
