@@ -141,7 +141,7 @@ fn analyze_survives_hostile_robots_and_flags() {
         any::<bool>(),
     );
     let n = std::sync::atomic::AtomicUsize::new(0);
-    runner(160)
+    runner(400)
         .run(&strategy, |(m, v, w, d, json)| {
             let n = n.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
             let case = Case::new("analyze", n);
@@ -182,7 +182,7 @@ fn inner_survives_hostile_robots_and_flags() {
         any::<bool>(),
     );
     let n = std::sync::atomic::AtomicUsize::new(0);
-    runner(120)
+    runner(300)
         .run(&strategy, |(m, (v, w, d), g, p, with_out)| {
             let n = n.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
             let case = Case::new("inner", n);
@@ -225,7 +225,7 @@ fn tune_survives_hostile_robots_weights_and_flags() {
     );
     let strategy = (mutation(), (flag("v"), flag("omega")), weights, starts);
     let n = std::sync::atomic::AtomicUsize::new(0);
-    runner(20)
+    runner(60)
         .run(&strategy, |(m, (v, w), wm, s)| {
             let n = n.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
             let case = Case::new("tune", n);

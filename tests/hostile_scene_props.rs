@@ -90,7 +90,7 @@ fn run_survives_hostile_scenes() {
     let robots = robots.to_str().unwrap().to_string();
     let strategy = (0..SCENES.len(), scene_mutation(), any::<bool>());
     let n = std::sync::atomic::AtomicUsize::new(0);
-    runner(40)
+    runner(200)
         .run(&strategy, |(s, m, with_out)| {
             let n = n.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
             let case = Case::new("scene", n);

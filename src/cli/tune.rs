@@ -11,8 +11,9 @@ use crate::scene::load_weights;
 use serde_json::json;
 use std::path::PathBuf;
 
-/// Largest `--starts`: each start is one Nelder–Mead search of up to a few thousand H-infinity
-/// evaluations, so 100 starts bound a run to minutes, not hours.
+/// Largest `--starts`: each start costs at most 50 draws and 400 evaluations of gamma (the
+/// default 3 starts on `scenes/robots/p2.ron` took 3.0 s here), so 100 starts bound a run to
+/// minutes, not hours.
 pub const MAX_STARTS: usize = 100;
 
 /// Arguments of `tune`.

@@ -6,8 +6,8 @@
 //! The limits and why:
 //! - [`MAX_ENTRY`] = 1e12 on every entry of A_p and B_p. Table I's largest entry is
 //!   r_a / l_a ≈ 1.7e3 1/s, so 1e12 is nine decades beyond the paper's robot; it keeps every
-//!   product of two entries (the Hamiltonian of the H-infinity norm and the Gramians multiply
-//!   them) below 1e24, far from overflow at 1.8e308.
+//!   product of two entries (the Hamiltonian of the H-infinity norm multiplies them) below
+//!   1e24, far from overflow at 1.8e308.
 //! - [`MAX_RATE`] = 1e9 rad/s on the largest eigenvalue modulus of A_p, i.e. no time constant
 //!   below 1 ns: the frequency grids of the analysis end two decades above the fastest pole,
 //!   and a 1 ns mode is six decades faster than the electrical time constant of a small DC
@@ -47,7 +47,7 @@ pub fn check_plant(p: &LpvPlant, need_dc_gain: bool) -> Result<(), String> {
     let a = DMatrix::from_column_slice(4, 4, p.a.as_slice());
     let eig = crate::linear::eigenvalues(&a).map_err(|e| format!("the poles of A_p: {e}"))?;
     let fastest = eig.iter().map(|z| z.norm()).fold(0.0, f64::max);
-    if !(fastest <= MAX_RATE) {
+    if fastest.is_nan() || fastest > MAX_RATE {
         return Err(format!(
             "the fastest pole of the plant has |s| = {} rad/s, beyond the limit {MAX_RATE:e} \
              rad/s (a time constant below 1 ns)",
@@ -56,7 +56,7 @@ pub fn check_plant(p: &LpvPlant, need_dc_gain: bool) -> Result<(), String> {
     }
     if need_dc_gain {
         let kappa = condition_number(&a);
-        if !(kappa <= MAX_CONDITION) {
+        if kappa.is_nan() || kappa > MAX_CONDITION {
             return Err(format!(
                 "A_p is singular or ill-conditioned (1-norm condition number {}, limit \
                  {MAX_CONDITION:e}): the plant's DC gain is not defined to four digits",

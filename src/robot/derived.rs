@@ -11,7 +11,8 @@ use super::{InvalidParameter, Robot};
 /// - The spin-inertia ratios m_hat / m and I_hat / I must be at most 1e6: beyond that the
 ///   wheels' spin inertia swamps the body's mass and inertia so much that the c.g.-offset terms
 ///   of eq. (2) (m_c d omega / m_hat, ...) fall twelve decades below the motor rates, and A_p is
-///   numerically singular (wheel_radius 1e-9 gives a condition number above 1e20).
+///   numerically singular (wheel_radius 1e-9 with Table I's other values, ratio 9.8e11, made
+///   `inner` fail with "singular matrix" before this bound).
 /// - Every entry of A_p and B_p of eq. (3) at rest (v = omega = 0) must be finite and at most
 ///   1e12 in magnitude, the bound of `model::conditioning::MAX_ENTRY`; the entries through which
 ///   the motors act (current to acceleration, voltage to current) at least 1e-12

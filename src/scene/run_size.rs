@@ -38,7 +38,7 @@ pub(crate) fn check_run_size(
     let t = scene.duration();
     let rate = scene.spec.inner.rate_hz;
     let samples = estimated_samples(scene);
-    if !(samples <= max_samples) {
+    if samples.is_nan() || samples > max_samples {
         return Err(at.err(
             field,
             format!(
@@ -53,7 +53,7 @@ pub(crate) fn check_run_size(
         ));
     }
     let period = 1.0 / scene.outer_rate_hz();
-    if !(t >= period) {
+    if t.is_nan() || t < period {
         return Err(at.err(
             field,
             format!(
