@@ -176,7 +176,8 @@ fn the_paper_robots_pass_every_limit() {
 
 #[test]
 fn extreme_finite_robot_fields_are_blamed_on_that_field() {
-    let cases: [(&str, fn(&mut Robot)); 6] = [
+    type Mutate = fn(&mut Robot);
+    let cases: [(&str, Mutate); 6] = [
         ("motor.inductance", |r| r.motor.inductance = 1e-200),
         ("motor.resistance", |r| r.motor.resistance = 1e200),
         ("motor.gear_ratio", |r| r.motor.gear_ratio = 1e80),
