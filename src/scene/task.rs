@@ -37,10 +37,11 @@ pub(crate) fn validate_task(
         } => {
             check_race(*scale, *laps, *max_time, at)?;
             check_mpc(mpc, inner_rate, at)?;
-            let track = load_race_track(track, *scale, robots, at)?;
+            let cfg = mpc.to_config(*laps);
+            let track = load_race_track(track, *scale, robots, &cfg.border_inset, at)?;
             Ok(SceneTask::Racing {
                 track: Box::new(track),
-                mpc: mpc.to_config(*laps),
+                mpc: cfg,
                 max_time: *max_time,
             })
         }
@@ -134,8 +135,13 @@ fn tracking(
     })
 }
 
-fn check_race(scale: f64, laps: usize, max_time: f64, at: &Locator) -> Result<(), SceneError> {
-    if !scale.is_finite() || scale <= 0.0 {
+fn check_race(
+    scale: Option<f64>,
+    laps: usize,
+    max_time: f64,
+    at: &Locator,
+) -> Result<(), SceneError> {
+    if let Some(scale) = scale.filter(|s| !s.is_finite() || *s <= 0.0) {
         return Err(at.err("scale", format!("must be finite and positive, got {scale}")));
     }
     if laps == 0 || laps > 1000 {
@@ -172,6 +178,9 @@ fn check_mpc(mpc: &MpcSpec, inner_rate: f64, at: &Locator) -> Result<(), SceneEr
             return Err(at.err(f, format!("must be finite and positive, got {v}")));
         }
     }
+    if let Err(e) = mpc.config(1) {
+        return Err(at.err(e.field, e.why));
+    }
     if mpc.rate_hz > inner_rate {
         return Err(at.err(
             "mpc.rate_hz",
@@ -186,21 +195,38 @@ fn check_mpc(mpc: &MpcSpec, inner_rate: f64, at: &Locator) -> Result<(), SceneEr
 
 fn load_race_track(
     file: &str,
-    scale: f64,
+    scale: Option<f64>,
     robots: &[(RobotCase, Robot)],
+    inset: &crate::control::mpc::BorderInset,
     at: &Locator,
 ) -> Result<crate::track::Track, SceneError> {
     let dir = at.path.parent().unwrap_or(Path::new("."));
-    let t = super::track_file::load_track(&dir.join(file), scale).map_err(|mut e| {
+    let t = super::track_file::load_track_scaled(&dir.join(file), scale).map_err(|mut e| {
         if e.line == 0 {
             let pos = locate_field(at.src, "track").unwrap_or((1, 1));
             e = SceneError::at(at.path, pos, Some("track".into()), e.to_string());
         }
         e
     })?;
-    for (i, (_, robot)) in robots.iter().enumerate() {
-        if let Err(why) = t.validate_for_robot(robot.chassis_width) {
-            return Err(at.item_err("robots", i, "file", why));
+    for (case, robot) in robots {
+        let fp = crate::track::Footprint {
+            length: robot.chassis_length,
+            width: robot.chassis_width,
+        };
+        if let Err(mut why) = crate::track::check_fits(&t, fp.width, inset.metres(&fp)) {
+            // Say it in the scene's terms: its factor (or the file's intended one it fell back
+            // to), which scales the width in proportion.
+            why.scale = scale.unwrap_or(t.intended_scale());
+            // The fix is the scale (or a narrower robot): point at the scale.
+            let pos = locate_field(at.src, "scale")
+                .or_else(|| locate_field(at.src, "track"))
+                .unwrap_or((1, 1));
+            return Err(SceneError::at(
+                at.path,
+                pos,
+                Some("scale".into()),
+                format!("{why} (robot `{}`)", case.name),
+            ));
         }
     }
     Ok(t)

@@ -18,7 +18,8 @@ pub struct RacingCapture {
     /// Wall time of every MPC step, ms.
     pub step_ms: Vec<f64>,
     /// Where each step's QP is written (`qp-00000.json`, ...; the format is documented on
-    /// [`crate::control::mpc::qp::QpExport`]), when asked.
+    /// [`crate::control::mpc::qp::QpExport`]), with Clarabel's own file of the same QP beside
+    /// it (`qp-00000.clarabel.json`, `DefaultSolver::load_from_file` reads it), when asked.
     pub dump_dir: Option<PathBuf>,
     /// QP files that could not be written.
     pub dump_errors: usize,
@@ -40,6 +41,11 @@ impl Observer<RacingMpc> for RacingCapture {
         if let (Some(dir), Some(qp)) = (&self.dump_dir, mpc.export_qp()) {
             let path = dir.join(format!("qp-{:05}.json", self.steps));
             if qp.write_json(&path).is_err() {
+                self.dump_errors += 1;
+            }
+            // Beside it, the same QP in Clarabel's own file format (load_from_file reads it).
+            let native = dir.join(format!("qp-{:05}.clarabel.json", self.steps));
+            if mpc.save_qp_clarabel(&native).is_err() {
                 self.dump_errors += 1;
             }
         }
