@@ -24,8 +24,55 @@
 //! complementary sensitivity T_e falls 3 dB.
 
 use crate::linear::{append, LinearError, StateSpace};
+use crate::robot::short;
 use nalgebra::DMatrix;
 use serde::{Deserialize, Serialize};
+
+/// Smallest admitted weight gain (dc_gain, hf_gain, constant).
+///
+/// The weighted cost gamma of problem (4) scales with the weights, and the H-infinity level-set
+/// iteration forms `gamma^2 I - D^T D`: gains within [1e-8, 1e8] scale gamma by at most 1e8
+/// either way, so gamma^2 stays far from overflow and underflow (issue 13 reports weights of
+/// 1e300 making `tune` fail with "no start stabilises"). The default weights use 0.01 to 100.
+pub const MIN_GAIN: f64 = 1e-8;
+/// Largest admitted weight gain (see [`MIN_GAIN`]).
+pub const MAX_GAIN: f64 = 1e8;
+/// Admitted range of a weight's crossover and of its pole `a`, rad/s: the plant's modes are
+/// at most 1e9 rad/s (`model::conditioning::MAX_RATE`), and 1e-6 rad/s is a period of 72 days.
+pub const FREQUENCY_RANGE: (f64, f64) = (1e-6, 1e9);
+
+/// Bounds of a first-order weight: gains in [[`MIN_GAIN`], [`MAX_GAIN`]], crossover and pole
+/// `a = w_c sqrt((1 - h^2)/(k^2 - 1))` in [`FREQUENCY_RANGE`].
+fn bound_weight(k: f64, wc: f64, h: f64) -> Vec<(&'static str, String)> {
+    let mut bad = Vec::new();
+    for (field, v) in [("dc_gain", k), ("hf_gain", h)] {
+        if !(MIN_GAIN..=MAX_GAIN).contains(&v) {
+            bad.push((
+                field,
+                format!("must lie in [{MIN_GAIN:e}, {MAX_GAIN:e}], got {}", short(v)),
+            ));
+        }
+    }
+    let (lo, hi) = FREQUENCY_RANGE;
+    if !(lo..=hi).contains(&wc) {
+        bad.push((
+            "crossover",
+            format!("must lie in [{lo:e}, {hi:e}] rad/s, got {}", short(wc)),
+        ));
+    }
+    let a = wc * ((1.0 - h * h) / (k * k - 1.0)).sqrt();
+    if bad.is_empty() && a.is_finite() && !(lo..=hi).contains(&a) {
+        bad.push((
+            "dc_gain",
+            format!(
+                "the weight's pole a = w_c sqrt((1 - h^2)/(k^2 - 1)) = {} rad/s lies outside \
+                 [{lo:e}, {hi:e}] rad/s (dc_gain or hf_gain too close to 1)",
+                short(a)
+            ),
+        ));
+    }
+    bad
+}
 
 /// One SISO weight.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -54,7 +101,15 @@ impl Weight {
                 if !c.is_finite() || c <= 0.0 {
                     bad.push((
                         "",
-                        format!("a constant weight must be finite and > 0, got {c}"),
+                        format!("a constant weight must be finite and > 0, got {}", short(c)),
+                    ));
+                } else if !(MIN_GAIN..=MAX_GAIN).contains(&c) {
+                    bad.push((
+                        "",
+                        format!(
+                            "a constant weight must lie in [{MIN_GAIN:e}, {MAX_GAIN:e}], got {}",
+                            short(c)
+                        ),
                     ));
                 }
             }
@@ -64,35 +119,45 @@ impl Weight {
                 hf_gain,
             } => {
                 if !dc_gain.is_finite() || dc_gain <= 0.0 {
-                    bad.push(("dc_gain", format!("must be finite and > 0, got {dc_gain}")));
+                    bad.push((
+                        "dc_gain",
+                        format!("must be finite and > 0, got {}", short(dc_gain)),
+                    ));
                 }
                 if !hf_gain.is_finite() {
                     bad.push((
                         "hf_gain",
                         format!(
-                            "must be finite, got {hf_gain} (an unbounded high-frequency gain is \
-                             an improper weight)"
+                            "must be finite, got {} (an unbounded high-frequency gain is an \
+                             improper weight)",
+                            short(hf_gain)
                         ),
                     ));
                 } else if hf_gain <= 0.0 {
-                    bad.push(("hf_gain", format!("must be > 0, got {hf_gain}")));
+                    bad.push(("hf_gain", format!("must be > 0, got {}", short(hf_gain))));
                 }
                 if !crossover.is_finite() || crossover <= 0.0 {
                     bad.push((
                         "crossover",
                         format!(
-                            "must be finite and > 0, got {crossover} (a non-positive crossover \
-                             puts the weight's pole on or right of the imaginary axis: an \
-                             unstable weight)"
+                            "must be finite and > 0, got {} (a non-positive crossover puts the \
+                             weight's pole on or right of the imaginary axis: an unstable \
+                             weight)",
+                            short(crossover)
                         ),
                     ));
+                }
+                if bad.is_empty() {
+                    bad.extend(bound_weight(dc_gain, crossover, hf_gain));
                 }
                 if bad.is_empty() && (dc_gain - 1.0) * (1.0 - hf_gain) <= 0.0 {
                     bad.push((
                         "hf_gain",
                         format!(
                             "the gain must cross 1: need dc_gain > 1 > hf_gain or dc_gain < 1 < \
-                             hf_gain, got dc_gain = {dc_gain}, hf_gain = {hf_gain}"
+                             hf_gain, got dc_gain = {}, hf_gain = {}",
+                            short(dc_gain),
+                            short(hf_gain)
                         ),
                     ));
                 }
