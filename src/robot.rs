@@ -26,10 +26,12 @@ pub struct Motor {
     pub supply_voltage: Option<f64>,
 }
 
-/// Where the passive caster sits and how much the floor grips; used only to report the normal
-/// loads on the wheels and their friction use. Defaults: the caster at the chassis end on the
-/// c.g.'s side of the axle (x = +l/2 when d >= 0, -l/2 when d < 0, so that the c.g. lies inside
-/// the support triangle), mu = 0.8 (rubber on a hard floor).
+/// The floor contacts: where the passive caster sits, how much the floor grips the wheels, and
+/// how high the c.g. is (for the load transfer). The physics plant uses all of it (Coulomb wheel
+/// cones, normal loads); the model plants only report friction use. Defaults: the caster at the
+/// chassis end on the c.g.'s side of the axle (x = +l/2 when d >= 0, -l/2 when d < 0, so that
+/// the c.g. lies inside the support triangle), mu = 0.8 (rubber on a hard floor), c.g. height 0
+/// (static loads), caster rolling resistance 0.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Contact {
@@ -37,9 +39,17 @@ pub struct Contact {
     /// chassis end on the c.g.'s side of the axle.
     #[serde(default)]
     pub caster_x: Option<f64>,
-    /// Coulomb friction coefficient between the wheels and the floor.
+    /// Coulomb friction coefficient between the wheels and the floor (>= 0).
     #[serde(default = "default_mu")]
     pub friction_coefficient: f64,
+    /// Height of the whole robot's centre of mass above the floor, m (>= 0, below the chassis
+    /// length): the quasi-static load transfer between axle and caster and between the wheels.
+    #[serde(default)]
+    pub cg_height: f64,
+    /// Rolling resistance coefficient of the caster (>= 0): a force c_rr N_caster against the
+    /// caster's velocity. The ideal swivel carries no other horizontal force.
+    #[serde(default)]
+    pub caster_rolling_resistance: f64,
 }
 
 fn default_mu() -> f64 {
@@ -51,7 +61,47 @@ impl Default for Contact {
         Contact {
             caster_x: None,
             friction_coefficient: default_mu(),
+            cg_height: 0.0,
+            caster_rolling_resistance: 0.0,
         }
+    }
+}
+
+impl Contact {
+    /// The invalid contact fields of a robot with chassis length `chassis_length` (m), with the
+    /// reason (the caster position is checked by [`Robot::validate`], which knows the c.g.).
+    pub fn validate(&self, chassis_length: f64) -> Vec<InvalidParameter> {
+        let mut bad = Vec::new();
+        let mu = self.friction_coefficient;
+        if !mu.is_finite() || mu < 0.0 {
+            bad.push(InvalidParameter {
+                field: "contact.friction_coefficient".into(),
+                reason: format!("must be finite and non-negative, got {mu}"),
+            });
+        }
+        let h = self.cg_height;
+        if !h.is_finite() || h < 0.0 {
+            bad.push(InvalidParameter {
+                field: "contact.cg_height".into(),
+                reason: format!("must be finite and non-negative, got {h} m"),
+            });
+        } else if chassis_length.is_finite() && h >= chassis_length {
+            bad.push(InvalidParameter {
+                field: "contact.cg_height".into(),
+                reason: format!(
+                    "{h} m is not below the chassis length {chassis_length} m (a tower, not a \
+                     rover: the quasi-static load transfer would not hold)"
+                ),
+            });
+        }
+        let crr = self.caster_rolling_resistance;
+        if !crr.is_finite() || crr < 0.0 {
+            bad.push(InvalidParameter {
+                field: "contact.caster_rolling_resistance".into(),
+                reason: format!("must be finite and non-negative, got {crr}"),
+            });
+        }
+        bad
     }
 }
 
@@ -79,7 +129,7 @@ pub struct Robot {
     pub cg_offset: f64,
     /// The motors (both identical).
     pub motor: Motor,
-    /// Caster and friction, for the wheel-load report. Optional; see [`Contact`] for defaults.
+    /// Caster, friction and c.g. height: the floor contacts. Optional; see [`Contact`] for defaults.
     #[serde(default)]
     pub contact: Contact,
 }
@@ -193,10 +243,6 @@ impl Robot {
         positive("motor.resistance", self.motor.resistance);
         positive("motor.torque_constant", self.motor.torque_constant);
         positive("motor.gear_ratio", self.motor.gear_ratio);
-        positive(
-            "contact.friction_coefficient",
-            self.contact.friction_coefficient,
-        );
         if let Some(v) = self.motor.supply_voltage {
             positive("motor.supply_voltage", v);
         }
@@ -243,6 +289,7 @@ impl Robot {
                 });
             }
         }
+        bad.extend(self.contact.validate(self.chassis_length));
         if let Some(cx) = self.contact.caster_x {
             if !cx.is_finite() || cx.abs() > 0.5 * self.chassis_length + 1e-12 {
                 bad.push(InvalidParameter {

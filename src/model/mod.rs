@@ -8,7 +8,10 @@ pub mod lpv_plant;
 pub mod motor;
 pub mod nonlinear;
 
-pub use contact::contact_forces;
+pub use contact::{
+    contact_forces, normal_loads, steady_turn_forces, steady_turn_grips, steady_turn_slide_speed,
+    NormalLoads, SlipTelemetry, SteadyTurnForces, GRAVITY,
+};
 pub use dynamics::{accelerations, mechanical_eigenvalues, LinearDynamics};
 pub use kinematics::{unicycle_rhs, LpvKinematics, Pose};
 pub use lpv_plant::{input_map, LpvPlant};

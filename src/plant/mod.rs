@@ -4,7 +4,7 @@
 //! Rapier rigid-body simulation. Controllers see only a [`Measurement`], so the same inner and
 //! outer loops drive all three.
 
-use crate::model::Pose;
+use crate::model::{Pose, SlipTelemetry};
 
 mod factory;
 mod lpv;
@@ -14,7 +14,7 @@ mod physics;
 pub use factory::build_plant;
 pub use lpv::LpvModelPlant;
 pub use nonlinear::NonlinearPlant;
-pub use physics::{PhysicsPlant, CONTACT_DISTANCE, WALL_SOLVER_ITERATIONS};
+pub use physics::{PhysicsPlant, WheelContact, CONTACT_DISTANCE, WALL_SOLVER_ITERATIONS};
 
 /// What a plant exposes to the controllers and to the record.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -119,6 +119,18 @@ pub trait Plant: Send {
     fn measurement(&self) -> Measurement;
     /// The wheel contact forces over the last step, when the plant can tell.
     fn contact_forces(&self) -> Option<ContactForces>;
+    /// What the wheel encoders measure, (v, omega) = (r (w_r + w_l)/2, r (w_r - w_l)/d_w). The
+    /// default, for plants whose wheels cannot slip, is the body motion of
+    /// [`Plant::measurement`] itself (the two are the same there).
+    fn encoder_motion(&self) -> (f64, f64) {
+        let m = self.measurement();
+        (m.v, m.omega)
+    }
+    /// What the wheel contacts did over the last step; `None` (the default) for plants whose
+    /// wheels cannot slip.
+    fn slip_telemetry(&self) -> Option<SlipTelemetry> {
+        None
+    }
     /// Takes the events since the last call.
     fn drain_events(&mut self) -> Vec<PlantEvent>;
     /// Puts the plant in motion at speed `v`, yaw rate `omega` and armature currents

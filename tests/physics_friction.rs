@@ -1,0 +1,274 @@
+//! Guarantees of the Coulomb wheel contact of the physics plant (issue 11, item 8). Every
+//! reference number comes from a closed form derived in the test's comment or in
+//! `model::contact` (`steady_turn_slide_speed`: the rigid-body steady-turn forces against the two
+//! friction cones), never from the plant itself.
+
+use diffdrive::control::{Discretization, PiController, PiGains};
+use diffdrive::model::{steady_turn_forces, steady_turn_slide_speed, Pose, GRAVITY};
+use diffdrive::plant::{PhysicsPlant, Plant, WheelContact};
+use diffdrive::robot::Robot;
+
+const DT: f64 = 1e-3;
+
+/// A robot with c.g. offset `d`, caster at `caster_x` (not the default chassis end) and
+/// friction coefficient `mu`.
+fn robot(d: f64, caster_x: f64, mu: f64) -> Robot {
+    let mut r = Robot::table1().with_cg_offset(d);
+    r.contact.caster_x = Some(caster_x);
+    r.contact.friction_coefficient = mu;
+    r
+}
+
+/// The two robots of the onset tests: c.g. ahead (caster ahead, at 0.10 m instead of the
+/// default 0.14 m) and c.g. behind (caster behind, at -0.10 m), both at mu = 0.5.
+fn onset_robots() -> [Robot; 2] {
+    [robot(0.04, 0.10, 0.5), robot(-0.04, -0.10, 0.5)]
+}
+
+/// Starts `robot` on a steady left turn of radius `radius` at speed `v` and holds the wheel
+/// torques of that turn, tau_i = r F_x,i (the steady spin balance I_w omega_w' = tau - r F_x
+/// with omega_w' = 0), for `t` seconds; returns (max |lateral slip| over the run, whether a
+/// wheel was on its cone after the first step).
+fn hold_turn(robot: &Robot, v: f64, radius: f64, t: f64) -> (f64, bool) {
+    let f = steady_turn_forces(robot, v, radius);
+    let tau = [
+        robot.wheel_radius * f.longitudinal[0],
+        robot.wheel_radius * f.longitudinal[1],
+    ];
+    let mut plant = PhysicsPlant::new(robot.clone(), Pose::default());
+    plant.set_state(v, v / radius, 0.0, 0.0);
+    let (mut max_slip, mut slid) = (0.0_f64, false);
+    for _ in 0..(t / DT).round() as usize {
+        plant.step_torques(tau[0], tau[1], DT);
+        let tel = plant.slip_telemetry().expect("telemetry");
+        max_slip = max_slip.max(tel.lateral_slip.abs());
+        slid |= tel.on_cone[0] || tel.on_cone[1];
+    }
+    (max_slip, slid)
+}
+
+/// Steady turn at 0.98 and 1.02 of the closed-form slide speed (R = 0.5 m), for a c.g. ahead
+/// and behind with a non-default caster: below, the axle holds the circle (lateral slip zero to
+/// rounding, no wheel on its cone); above, it slides at once (a wheel on its cone, lateral slip
+/// above 1 mm/s within 0.3 s).
+#[test]
+fn steady_turn_slides_at_the_closed_form_onset() {
+    let radius = 0.5;
+    for robot in onset_robots() {
+        let v_star = steady_turn_slide_speed(&robot, radius);
+        println!("d = {:+}: closed-form slide speed {v_star:.4} m/s", robot.cg_offset);
+        assert!(v_star.is_finite() && v_star > 0.5, "{v_star}");
+        let (slip_lo, slid_lo) = hold_turn(&robot, 0.98 * v_star, radius, 0.3);
+        let (slip_hi, slid_hi) = hold_turn(&robot, 1.02 * v_star, radius, 0.3);
+        println!("  0.98 v*: max lateral slip {slip_lo:.3e} m/s, slid {slid_lo}");
+        println!("  1.02 v*: max lateral slip {slip_hi:.3e} m/s, slid {slid_hi}");
+        assert!(!slid_lo && slip_lo < 1e-9, "{slip_lo}");
+        assert!(slid_hi && slip_hi > 1e-3, "{slip_hi}");
+    }
+}
+
+/// The inner loop (D-I, body feedback) drives a slow ramp v_c = 0.2 t on a circle of radius
+/// R = 0.5 m (omega_c = v_c / R); the speed at the first tick with a wheel on its cone is the
+/// measured onset. The ramp adds a longitudinal force m 0.2 N, about 1 % of the wheels' grip at
+/// mu = 0.5, so the measured onset lies within 3 % of the closed form (and not above it by more
+/// than 1 %). Then holding 0.9 v* for 2 s keeps the lateral slip at zero, holding 1.1 v* slides.
+#[test]
+fn closed_loop_ramp_onset_matches_closed_form() {
+    let radius = 0.5;
+    for robot in onset_robots() {
+        let v_star = steady_turn_slide_speed(&robot, radius);
+        let mut plant = PhysicsPlant::new(robot.clone(), Pose::default());
+        let mut pi = PiController::new(&robot, PiGains::D1, DT, Discretization::Tustin);
+        let mut onset = None;
+        for k in 0..((1.5 * v_star / 0.2) / DT) as usize {
+            let v_c = 0.2 * k as f64 * DT;
+            let m = plant.measurement();
+            let (er, el) = pi.voltages(m.v, m.omega, v_c, v_c / radius);
+            plant.step(er, el, DT);
+            let tel = plant.slip_telemetry().expect("telemetry");
+            if tel.on_cone[0] || tel.on_cone[1] {
+                onset = Some(plant.measurement().v);
+                break;
+            }
+        }
+        let onset = onset.expect("the ramp slid");
+        println!(
+            "d = {:+}: measured onset {onset:.4} m/s, closed form {v_star:.4} m/s ({:+.2} %)",
+            robot.cg_offset,
+            100.0 * (onset / v_star - 1.0)
+        );
+        assert!(onset > 0.97 * v_star && onset < 1.01 * v_star);
+        for (frac, slides) in [(0.9, false), (1.1, true)] {
+            let max_slip = hold_closed_loop(&robot, frac * v_star, radius);
+            println!("  hold {frac} v*: max lateral slip in the last second {max_slip:.3e} m/s");
+            if slides {
+                assert!(max_slip > 1e-2, "{max_slip}");
+            } else {
+                assert!(max_slip < 1e-9, "{max_slip}");
+            }
+        }
+    }
+}
+
+/// Ramps to `v` at 0.2 m/s^2 on the circle, holds it 2 s; max |lateral slip| in the last second.
+fn hold_closed_loop(robot: &Robot, v: f64, radius: f64) -> f64 {
+    let mut plant = PhysicsPlant::new(robot.clone(), Pose::default());
+    let mut pi = PiController::new(robot, PiGains::D1, DT, Discretization::Tustin);
+    let t_ramp = v / 0.2;
+    let n = ((t_ramp + 2.0) / DT) as usize;
+    let mut max_slip: f64 = 0.0;
+    for k in 0..n {
+        let t = k as f64 * DT;
+        let v_c = (0.2 * t).min(v);
+        let m = plant.measurement();
+        let (er, el) = pi.voltages(m.v, m.omega, v_c, v_c / radius);
+        plant.step(er, el, DT);
+        if t > t_ramp + 1.0 {
+            max_slip = max_slip.max(plant.lateral_slip().abs());
+        }
+    }
+    max_slip
+}
+
+/// Launch at mu = 0.1 with 12 V on both motors (a stall force of about 45 N per wheel, far
+/// above the grip). The caster (ideal swivel, no rolling resistance) carries no horizontal
+/// force, so the body's acceleration never exceeds mu (N_r + N_l) / m, N_r + N_l = W - N_c with
+/// N_c = W x_g / x_c (moment balance, c.g. height 0); both wheels slide, so after the first
+/// milliseconds it equals that bound, and the wheels spin ahead of the ground.
+#[test]
+fn low_mu_launch_is_grip_limited_and_wheels_spin() {
+    let robot = robot(0.025, 0.14, 0.1);
+    let m = robot.total_mass();
+    let weight = m * GRAVITY;
+    let n_wheels = weight - weight * robot.com_offset() / 0.14;
+    let a_max = 0.1 * n_wheels / m;
+    let mut plant = PhysicsPlant::new(robot.clone(), Pose::default());
+    let mut v_prev = 0.0;
+    for k in 0..300 {
+        plant.step(12.0, 12.0, DT);
+        let meas = plant.measurement();
+        let a = (meas.v - v_prev) / DT;
+        v_prev = meas.v;
+        assert!(a <= a_max * (1.0 + 1e-9), "step {k}: a = {a} > {a_max}");
+        if k >= 20 {
+            assert!((a / a_max - 1.0).abs() < 1e-6, "step {k}: a = {a}, bound {a_max}");
+            let tel = plant.slip_telemetry().expect("telemetry");
+            assert!(tel.on_cone[0] && tel.on_cone[1]);
+            assert!(tel.wheel_slip[0] > 0.05 && tel.wheel_slip[1] > 0.05, "{tel:?}");
+            let (v_enc, _) = plant.encoder_motion();
+            assert!(v_enc > meas.v + 0.05, "encoders {v_enc} vs body {}", meas.v);
+        }
+    }
+    println!("a_max = {a_max:.6} m/s^2, v(0.3 s) = {v_prev:.6} m/s");
+}
+
+/// Drives a robot through a launch and a turn under the inner loop; returns the measurements
+/// and telemetry of every tick.
+fn manoeuvre(
+    robot: &Robot,
+    contact: WheelContact,
+    v_c: f64,
+    omega_c: f64,
+    t: f64,
+) -> Vec<(diffdrive::plant::Measurement, diffdrive::model::SlipTelemetry)> {
+    let mut plant = PhysicsPlant::new(robot.clone(), Pose::default()).with_wheel_contact(contact);
+    let mut pi = PiController::new(robot, PiGains::D2, DT, Discretization::Tustin);
+    let mut out = Vec::new();
+    for k in 0..(t / DT).round() as usize {
+        let s = (k as f64 * DT / 2.0).min(1.0);
+        let m = plant.measurement();
+        let (er, el) = pi.voltages(m.v, m.omega, s * v_c, s * omega_c);
+        plant.step(er, el, DT);
+        out.push((plant.measurement(), plant.slip_telemetry().unwrap_or_default()));
+    }
+    out
+}
+
+/// Within the cones (a gentle manoeuvre ramped over 2 s at mu = 0.8, no wheel ever on its
+/// cone) Coulomb and NoSlip give the same trajectory to 1e-12 (in fact the same operations).
+#[test]
+fn within_the_cone_coulomb_is_no_slip() {
+    let robot = Robot::table1().with_cg_offset(-0.04);
+    let a = manoeuvre(&robot, WheelContact::Coulomb, 1.0, 1.0, 5.0);
+    let b = manoeuvre(&robot, WheelContact::NoSlip, 1.0, 1.0, 5.0);
+    for ((ma, ta), (mb, _)) in a.iter().zip(&b) {
+        assert!(!ta.on_cone[0] && !ta.on_cone[1], "slid at {}", ma.t);
+        let pa = [ma.pose.x, ma.pose.y, ma.pose.theta, ma.v, ma.omega, ma.i_r, ma.i_l];
+        let pb = [mb.pose.x, mb.pose.y, mb.pose.theta, mb.v, mb.omega, mb.i_r, mb.i_l];
+        for (x, y) in pa.iter().zip(pb) {
+            assert!((x - y).abs() <= 1e-12, "t = {}: {x} vs {y}", ma.t);
+        }
+    }
+    let last = a.last().expect("ticks").0;
+    assert!(last.v > 0.9 && last.omega > 0.9, "{last:?}");
+}
+
+/// The work of the wheel contact impulses is never positive: per tick in a sliding launch and
+/// turn at mu = 0.3 (the telemetry's energy change P^T (b + W P / 2)), and, independently, the
+/// kinetic energy of a robot coasting with zero wheel torques while sliding (v = 2 m/s,
+/// omega = 4 rad/s: lateral acceleration 8 m/s^2 > mu g = 2.9 m/s^2) never increases.
+#[test]
+fn friction_work_is_never_positive() {
+    let robot = Robot::table1().with_cg_offset(-0.04);
+    let mut low = robot.clone();
+    low.contact.friction_coefficient = 0.3;
+    let ticks = manoeuvre(&low, WheelContact::Coulomb, 2.0, 3.0, 4.0);
+    let slid = ticks.iter().filter(|(_, t)| t.on_cone[0] || t.on_cone[1]).count();
+    assert!(slid > 100, "only {slid} sliding ticks");
+    for (m, t) in &ticks {
+        assert!(t.friction_work <= 1e-12, "t = {}: work {}", m.t, t.friction_work);
+    }
+    let mut plant = PhysicsPlant::new(low.clone(), Pose::default());
+    plant.set_state(2.0, 4.0, 0.0, 0.0);
+    let mut ke = plant.kinetic_energy();
+    let mut sliding = 0;
+    for _ in 0..500 {
+        plant.step_torques(0.0, 0.0, DT);
+        let next = plant.kinetic_energy();
+        assert!(next <= ke * (1.0 + 1e-14), "{next} > {ke}");
+        ke = next;
+        sliding += usize::from(plant.slip_telemetry().is_some_and(|t| t.on_cone[0]));
+    }
+    assert!(sliding > 50, "{sliding}");
+}
+
+/// The same sliding run twice gives the same numbers bit for bit.
+#[test]
+fn sliding_runs_are_deterministic() {
+    let mut robot = Robot::table1().with_cg_offset(0.04);
+    robot.contact.friction_coefficient = 0.3;
+    let a = manoeuvre(&robot, WheelContact::Coulomb, 2.0, 3.0, 3.0);
+    let b = manoeuvre(&robot, WheelContact::Coulomb, 2.0, 3.0, 3.0);
+    assert!(a.iter().any(|(_, t)| t.on_cone[0] || t.on_cone[1]));
+    for ((ma, ta), (mb, tb)) in a.iter().zip(&b) {
+        assert_eq!(format!("{ma:?} {ta:?}"), format!("{mb:?} {tb:?}"));
+    }
+}
+
+/// Load transfer (c.g. height h = 0.2 m, c.g. x_g = 0.0325 m ahead, caster ahead at 0.14 m):
+/// the pitch balance N_c x_c = W x_g - m a_x h lifts the caster once a_x > g x_g / h
+/// = 1.59 m/s^2. A 12 V launch at mu = 0.8 accelerates harder than that at first (grip-limited
+/// near mu g), so the caster lifts (flagged, load clamped to 0); after 2 s the robot is near its
+/// no-load speed, a_x is near 0 and the caster is down again. The three loads always sum to the
+/// weight and are never negative.
+#[test]
+fn a_tall_robot_lifts_its_caster_in_a_hard_launch() {
+    let mut robot = robot(0.04, 0.14, 0.8);
+    robot.contact.cg_height = 0.2;
+    let weight = robot.total_mass() * GRAVITY;
+    let mut plant = PhysicsPlant::new(robot.clone(), Pose::default());
+    let mut lifted = false;
+    let mut last = None;
+    for _ in 0..2000 {
+        plant.step(12.0, 12.0, DT);
+        let tel = plant.slip_telemetry().expect("telemetry");
+        let l = tel.loads;
+        assert!((l.right + l.left + l.caster - weight).abs() < 1e-9 * weight, "{l:?}");
+        assert!(l.right >= 0.0 && l.left >= 0.0 && l.caster >= 0.0);
+        lifted |= tel.lifted[2];
+        last = Some(tel);
+    }
+    assert!(lifted);
+    let last = last.expect("ticks");
+    assert!(!last.lifted[2] && last.loads.caster > 0.0, "{last:?}");
+}
