@@ -20,15 +20,20 @@ fn robot(d: f64, caster_x: f64, mu: f64) -> Robot {
 }
 
 /// The two robots of the onset tests: c.g. ahead (caster ahead, at 0.10 m instead of the
-/// default 0.14 m) and c.g. behind (caster behind, at -0.10 m), both at mu = 0.5.
+/// default 0.14 m, c.g. height 0) and c.g. behind (caster behind, at -0.12 m instead of
+/// -0.14 m, c.g. height 0.05 m: load transfer between the wheels and to the caster), both at
+/// mu = 0.5. (A robot and its mirror image, d -> -d with x_c -> -x_c, have the same onset: the
+/// steady-turn forces and loads only swap between the wheels.)
 fn onset_robots() -> [Robot; 2] {
-    [robot(0.04, 0.10, 0.5), robot(-0.04, -0.10, 0.5)]
+    let mut behind = robot(-0.04, -0.12, 0.5);
+    behind.contact.cg_height = 0.05;
+    [robot(0.04, 0.10, 0.5), behind]
 }
 
 /// Starts `robot` on a steady left turn of radius `radius` at speed `v` and holds the wheel
 /// torques of that turn, tau_i = r F_x,i (the steady spin balance I_w omega_w' = tau - r F_x
 /// with omega_w' = 0), for `t` seconds; returns (max |lateral slip| over the run, whether a
-/// wheel was on its cone after the first step).
+/// wheel was on its cone in any step).
 fn hold_turn(robot: &Robot, v: f64, radius: f64, t: f64) -> (f64, bool) {
     let f = steady_turn_forces(robot, v, radius);
     let tau = [

@@ -1,6 +1,8 @@
 //! Guarantee: under the paper's inner loop (discrete PI at 1 kHz, D-I on P1 with d = +0.04 m,
-//! D-II on P2 with d = -0.04 m, Table I robots), the physics plant at its default step (the one
-//! `diffdrive validate` uses: `PhysicsPlant::new`, one 1 ms internal step per inner sample) and the
+//! D-II on P2 with d = -0.04 m, Table I robots), the physics plant with `NoSlip` wheel contact
+//! (the exact constraints eq. 2 assumes; its Coulomb default slides in these launches, where the
+//! friction demand exceeds mu = 0.8) at its default step (one 1 ms internal step per inner
+//! sample) and the
 //! nonlinear plant (RK4 of eq. 2 + motors + unicycle, 0.1 ms) agree within 1 % of each signal's
 //! range (v, omega, i_r, i_l, theta) and within 1 cm in position over 10 s of a command sequence
 //! of steps in v_c and omega_c, a chirp in omega_c and a steady turn at (2 m/s, 1.2 rad/s).
@@ -8,7 +10,7 @@
 
 use diffdrive::control::{Discretization, PiController, PiGains};
 use diffdrive::model::Pose;
-use diffdrive::plant::{NonlinearPlant, PhysicsPlant, Plant};
+use diffdrive::plant::{NonlinearPlant, PhysicsPlant, Plant, WheelContact};
 use diffdrive::robot::Robot;
 use diffdrive::sim::{simulate, Command, Outcome, Record, ScriptedCommands, SimConfig};
 
@@ -61,7 +63,7 @@ fn run(plant: &mut dyn Plant, robot: &Robot, gains: PiGains) -> Record {
 fn compare(d: f64, gains: PiGains) {
     let robot = Robot::table1().with_cg_offset(d);
     let phys = run(
-        &mut PhysicsPlant::new(robot.clone(), Pose::default()),
+        &mut PhysicsPlant::new(robot.clone(), Pose::default()).with_wheel_contact(WheelContact::NoSlip),
         &robot,
         gains,
     );

@@ -2,14 +2,19 @@
 //! straight into a wall at 0.8 m/s produces a `PlantEvent::Collision`, the chassis footprint
 //! (l = 0.28 m, centred on the axle) never passes the wall by more than Rapier's allowed contact
 //! penetration (5 mm, its default `normalized_allowed_linear_error` at 1 m length unit; we accept
-//! 1 cm), and the wheel constraints still hold against the wall (no lateral slip, the heading
-//! unchanged). The reference numbers are the wall position (x = 1.5 m) and Table I geometry.
+//! 1 cm). With `NoSlip` wheels the constraints still hold against the wall (no lateral slip, the
+//! heading unchanged). With Coulomb wheels (mu = 0.8) the pushing wheels spin on the floor: the
+//! stall force of the pushing motors exceeds mu N per wheel, so at the end each wheel's
+//! longitudinal force is mu N_wheel, N_wheel = (W - W x_g / x_c)/2 (static moment balance with the
+//! default caster x_c = l/2); the friction circle then leaves no lateral grip, so the heading is
+//! only printed. The reference numbers are the wall position (x = 1.5 m) and Table I geometry.
 //! The robots have a 12 V supply: without a clamp the PI integrator winds up against the wall
 //! and pushes with kilonewtons, which no bumper (and no soft contact) withstands.
 
 use diffdrive::control::{Discretization, PiController, PiGains};
 use diffdrive::model::Pose;
-use diffdrive::plant::{PhysicsPlant, PlantEvent};
+use diffdrive::model::GRAVITY;
+use diffdrive::plant::{PhysicsPlant, Plant, PlantEvent, WheelContact};
 use diffdrive::robot::Robot;
 use diffdrive::sim::{simulate, Command, Outcome, ScriptedCommands, SimConfig};
 
@@ -22,10 +27,17 @@ fn with_supply(mut robot: Robot) -> Robot {
 
 #[test]
 fn driving_into_a_wall_stops_at_it_and_reports_a_collision() {
+    drive_into_wall(WheelContact::NoSlip);
+    drive_into_wall(WheelContact::Coulomb);
+}
+
+fn drive_into_wall(contact: WheelContact) {
     let robot = with_supply(Robot::table1().with_cg_offset(0.04));
     let half_l = 0.5 * robot.chassis_length;
     let walls = vec![vec![(WALL_X, -3.0), (WALL_X, 3.0)]];
-    let mut plant = PhysicsPlant::new(robot.clone(), Pose::default()).with_walls(&walls);
+    let mut plant = PhysicsPlant::new(robot.clone(), Pose::default())
+        .with_walls(&walls)
+        .with_wheel_contact(contact);
     let mut pi = PiController::new(&robot, PiGains::D1, 1e-3, Discretization::Tustin);
     let mut outer = ScriptedCommands(|_| Command {
         v_c: 0.8,
@@ -57,19 +69,38 @@ fn driving_into_a_wall_stops_at_it_and_reports_a_collision() {
         "the chassis never reached the wall: {front}"
     );
     let n = rec.len() - 1;
+    let max_theta = rec.theta.iter().fold(0.0_f64, |a, th| a.max(th.abs()));
     println!(
-        "at the end: x {:.5}, v {:.2e}, theta {:.2e}, y {:.2e}, lateral slip {:.2e}, currents ({:.3}, {:.3})",
+        "{contact:?} at the end: x {:.5}, v {:.2e}, theta {:.2e} (max {max_theta:.2e}), y {:.2e}, lateral slip {:.2e}, currents ({:.3}, {:.3})",
         rec.x[n], rec.v[n], rec.theta[n], rec.y[n], plant.lateral_slip(), rec.i_r[n], rec.i_l[n]
     );
-    // Held at the wall: at rest, pushing, and still on its wheels.
+    // Held at the wall: at rest and pushing.
     assert!(rec.v[n].abs() < 1e-3);
-    assert!(rec.theta.iter().all(|th| th.abs() < 1e-6));
-    assert!(rec.y.iter().all(|y| y.abs() < 1e-6));
-    assert!(plant.lateral_slip().abs() < 1e-9);
     assert!(
         rec.i_r[n] > 0.1 && rec.i_l[n] > 0.1,
         "the motors should be pushing"
     );
+    match contact {
+        WheelContact::NoSlip => {
+            // Still on its wheels.
+            assert!(rec.theta.iter().all(|th| th.abs() < 1e-6));
+            assert!(rec.y.iter().all(|y| y.abs() < 1e-6));
+            assert!(plant.lateral_slip().abs() < 1e-9);
+        }
+        WheelContact::Coulomb => {
+            let weight = robot.total_mass() * GRAVITY;
+            let n_wheel = 0.5 * (weight - weight * robot.com_offset() / (0.5 * robot.chassis_length));
+            let grip = robot.contact.friction_coefficient * n_wheel;
+            let f = plant.contact_forces().expect("forces");
+            let tel = plant.slip_telemetry().expect("telemetry");
+            println!("longitudinal forces {:?}, mu N = {grip}", f.longitudinal);
+            assert!(tel.on_cone[0] && tel.on_cone[1], "{tel:?}");
+            for fx in f.longitudinal {
+                assert!((fx / grip - 1.0).abs() < 1e-9, "{fx} vs {grip}");
+            }
+            assert!(tel.wheel_slip[0] > 0.1 && tel.wheel_slip[1] > 0.1, "{tel:?}");
+        }
+    }
 }
 
 #[test]

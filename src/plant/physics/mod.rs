@@ -257,13 +257,16 @@ impl PhysicsPlant {
     }
 
     /// Starts from speed `v` (m/s, of the axle centre), yaw rate `omega` (rad/s) and armature
-    /// currents (A), on the no-slip manifold (wheel spins from [`crate::model::wheel_speeds`]).
+    /// currents (A), on the no-slip manifold (wheel spins from [`crate::model::wheel_speeds`]),
+    /// in steady motion: the load transfer starts from the centre of mass's acceleration on
+    /// that steady turn, omega^2 (-x_g, v / omega) = (-omega^2 x_g, v omega) in the body frame.
     pub fn set_state(&mut self, v: f64, omega: f64, i_r: f64, i_l: f64) {
         let (wr, wl) = crate::model::wheel_speeds(&self.robot, v, omega);
         self.wheel_spin = [wr, wl];
         self.current = [i_r, i_l];
         let xg = self.robot.com_offset();
         self.last_dtheta = 0.0;
+        self.last_accel = (-omega * omega * xg, v * omega);
         let rb = &mut self.world.bodies[self.body];
         let rot = *rb.rotation();
         // The centre of mass moves with v forward and x_g omega sideways.
