@@ -5,7 +5,7 @@
 
 use diffdrive::control::{Discretization, PiController, PiGains};
 use diffdrive::model::{steady_turn_forces, steady_turn_slide_speed, Pose, GRAVITY};
-use diffdrive::plant::{PhysicsPlant, Plant, WheelContact};
+use diffdrive::plant::{PhysicsPlant, Plant, WheelContact, MAX_SWEEPS};
 use diffdrive::robot::Robot;
 
 const DT: f64 = 1e-3;
@@ -209,7 +209,8 @@ fn within_the_cone_coulomb_is_no_slip() {
 }
 
 /// The work of the wheel contact impulses is never positive: per tick in a sliding launch and
-/// turn at mu = 0.3 (the telemetry's energy change P^T (b + W P / 2)), and, independently, the
+/// turn at mu = 0.3 (the telemetry's P^T s', impulses times the slip velocities they leave;
+/// the friction solve converged in every internal step), and, independently, the
 /// kinetic energy of a robot coasting with zero wheel torques while sliding (v = 2 m/s,
 /// omega = 4 rad/s: lateral acceleration 8 m/s^2 > mu g = 2.9 m/s^2) never increases.
 #[test]
@@ -220,6 +221,10 @@ fn friction_work_is_never_positive() {
     let ticks = manoeuvre(&low, WheelContact::Coulomb, 2.0, 3.0, 4.0);
     let slid = ticks.iter().filter(|(_, t)| t.on_cone[0] || t.on_cone[1]).count();
     assert!(slid > 100, "only {slid} sliding ticks");
+    let sweeps = ticks.iter().map(|(_, t)| t.solver_sweeps).max().unwrap_or(0);
+    let work: f64 = ticks.iter().map(|(_, t)| t.friction_work).sum();
+    println!("{slid} sliding ticks, most sweeps {sweeps}, friction work {work:.4} J");
+    assert!(sweeps < MAX_SWEEPS);
     for (m, t) in &ticks {
         assert!(t.friction_work <= 1e-12, "t = {}: work {}", m.t, t.friction_work);
     }

@@ -215,7 +215,11 @@ pub struct SlipTelemetry {
     pub on_cone: [bool; 2],
     /// (right, left, caster): the contact would have lifted in at least one internal step.
     pub lifted: [bool; 3],
-    /// Change of kinetic energy (chassis and wheel spins) caused by the wheel contact impulses
-    /// over the step, J: the work of the contact forces, never positive.
+    /// Work of the wheel contact impulses on the slip velocities they leave, summed over the
+    /// internal steps (P^T s' per contact solve), J: zero to rounding while the wheels grip,
+    /// negative while they slide, never positive.
     pub friction_work: f64,
+    /// Most Gauss-Seidel sweeps of the friction solve in one internal step (0 when the wheels
+    /// gripped throughout).
+    pub solver_sweeps: usize,
 }

@@ -14,7 +14,9 @@ mod physics;
 pub use factory::build_plant;
 pub use lpv::LpvModelPlant;
 pub use nonlinear::NonlinearPlant;
-pub use physics::{PhysicsPlant, WheelContact, CONTACT_DISTANCE, WALL_SOLVER_ITERATIONS};
+pub use physics::{
+    PhysicsPlant, WheelContact, CONTACT_DISTANCE, MAX_SWEEPS, WALL_SOLVER_ITERATIONS,
+};
 
 /// What a plant exposes to the controllers and to the record.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]

@@ -67,14 +67,25 @@ pub fn disc_qp(a: &Matrix2<f64>, b: &Vector2<f64>, c: f64) -> (Vector2<f64>, boo
     (if n > 0.0 { p * (c / n) } else { p }, true)
 }
 
-/// The block projected Gauss-Seidel solve of the module docs: impulses (x_r, y_r, x_l, y_l), N s,
-/// starting from `start` projected onto the discs, and which wheels end on their disc's edge.
+/// The result of [`solve_cones`].
+#[derive(Clone, Copy, Debug)]
+pub struct ConeSolution {
+    /// Impulses (x_r, y_r, x_l, y_l), N s.
+    pub p: Vector4<f64>,
+    /// (right, left): the impulse ends on its disc's edge.
+    pub on_cone: [bool; 2],
+    /// Gauss-Seidel sweeps done.
+    pub sweeps: usize,
+}
+
+/// The block projected Gauss-Seidel solve of the module docs, starting from `start` projected
+/// onto the discs.
 pub fn solve_cones(
     w: &Matrix4<f64>,
     b: &Vector4<f64>,
     cones: [f64; 2],
     start: Vector4<f64>,
-) -> (Vector4<f64>, [bool; 2]) {
+) -> ConeSolution {
     let mut p = start;
     for (i, &c) in cones.iter().enumerate() {
         let n = p[2 * i].hypot(p[2 * i + 1]);
@@ -90,7 +101,9 @@ pub fn solve_cones(
     ];
     let scale = cones[0].max(cones[1]);
     let mut on_cone = [false; 2];
-    for _ in 0..MAX_SWEEPS {
+    let mut sweeps = 0;
+    while sweeps < MAX_SWEEPS {
+        sweeps += 1;
         let mut change: f64 = 0.0;
         for i in 0..2 {
             let (own, other) = (2 * i, 2 - 2 * i);
@@ -109,5 +122,5 @@ pub fn solve_cones(
             break;
         }
     }
-    (p, on_cone)
+    ConeSolution { p, on_cone, sweeps }
 }

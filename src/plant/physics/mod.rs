@@ -92,7 +92,7 @@
 //! the sum of the two lateral impulses is determined there) and the normal loads of the last
 //! motor step. [`Plant::slip_telemetry`] gives the lateral slip of the axle, the wheel slips,
 //! the three normal loads, which wheel slid, which contact would have lifted, and the work of
-//! the wheel impulses (their change of the kinetic energy, never positive: see `friction`).
+//! the wheel impulses on the slip velocities they leave (never positive: see `friction`).
 //! [`Plant::encoder_motion`] gives what the wheel encoders measure,
 //! v = r (omega_w,r + omega_w,l)/2 and omega = r (omega_w,r - omega_w,l)/d_w, while
 //! [`Plant::measurement`] keeps the true body motion of the axle centre.
@@ -109,6 +109,7 @@ mod friction;
 mod walls;
 mod wheels;
 
+pub use friction::MAX_SWEEPS;
 pub use walls::{CONTACT_DISTANCE, WALL_SOLVER_ITERATIONS};
 pub use wheels::WheelContact;
 use wheels::WheelConstraints;
@@ -156,6 +157,8 @@ pub struct PhysicsPlant {
     loads: NormalLoads,
     /// Telemetry accumulated over the current step.
     telemetry: SlipTelemetry,
+    /// The wheel impulses of the last contact step when it slid (the friction solve's start).
+    warm: Option<[f64; 4]>,
     /// Wheel torques at the last internal step, N m.
     last_torque: [f64; 2],
     last_contact: Option<ContactForces>,
@@ -236,6 +239,7 @@ impl PhysicsPlant {
             last_accel: (0.0, 0.0),
             loads,
             telemetry: SlipTelemetry::default(),
+            warm: None,
             last_torque: [0.0; 2],
             last_contact: None,
             events: Vec::new(),
@@ -395,13 +399,14 @@ impl PhysicsPlant {
             WheelContact::Coulomb => {
                 let mu_h = self.robot.contact.friction_coefficient * h;
                 let cones = [mu_h * self.loads.right, mu_h * self.loads.left];
-                wheels.project_coulomb(q, cones)
+                wheels.project_coulomb(q, cones, self.warm)
             }
         };
         if !(q.iter().all(|x| x.is_finite()) && imp.p.iter().all(|x| x.is_finite())) {
             self.diverged = true;
             return;
         }
+        self.warm = (imp.sweeps > 0).then_some(imp.p);
         for (s, p) in self.impulse_sum.iter_mut().zip(imp.p) {
             *s += p;
         }
@@ -419,6 +424,7 @@ impl PhysicsPlant {
             tel.lifted[k] |= self.loads.lifted[k];
         }
         tel.friction_work += imp.work;
+        tel.solver_sweeps = tel.solver_sweeps.max(imp.sweeps);
         tel.lateral_slip = q[1] - self.robot.com_offset() * q[2];
         tel.wheel_slip = [
             r * q[3] - (q[0] + half * q[2]),

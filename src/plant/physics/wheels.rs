@@ -31,6 +31,8 @@ pub struct WheelImpulses {
     /// Work of the impulses on the slip velocities after them, P^T J q', J: zero to rounding
     /// where a wheel sticks, -kappa |P_i|^2 <= 0 where it slides (see `friction`).
     pub work: f64,
+    /// Gauss-Seidel sweeps of the friction solve (0 when the no-slip impulses fitted).
+    pub sweeps: usize,
 }
 
 /// The constant body-frame constraint pieces.
@@ -105,6 +107,7 @@ impl WheelConstraints {
             p,
             on_cone: [false; 2],
             work: self.work(&p, q),
+            sweeps: 0,
         }
     }
 
@@ -112,8 +115,14 @@ impl WheelConstraints {
     /// computed first; when some split of their lateral part puts both wheels inside their
     /// discs they are applied unchanged (then q is updated by exactly the operations of
     /// [`WheelConstraints::project_no_slip`]); otherwise [`solve_cones`] finds the sliding
-    /// impulses, warm-started from the no-slip ones.
-    pub fn project_coulomb(&self, q: &mut Vector5, cones: [f64; 2]) -> WheelImpulses {
+    /// impulses, started from `warm` (the impulses of the previous contact step, when it slid)
+    /// or else from the no-slip ones.
+    pub fn project_coulomb(
+        &self,
+        q: &mut Vector5,
+        cones: [f64; 2],
+        warm: Option<[f64; 4]>,
+    ) -> WheelImpulses {
         let lambda = -(self.kkt_inv * (self.jac3 * *q));
         if let Some(p) = stick_split(&lambda, cones) {
             *q += self.minv_jt3 * lambda;
@@ -121,17 +130,22 @@ impl WheelConstraints {
                 p,
                 on_cone: [false; 2],
                 work: self.work(&p, q),
+                sweeps: 0,
             };
         }
         let b4 = self.jac4 * *q;
-        let start = Vector4::new(lambda[1], 0.5 * lambda[0], lambda[2], 0.5 * lambda[0]);
-        let (p, on_cone) = solve_cones(&self.w4, &b4, cones, start);
-        *q += self.minv_jt4 * p;
-        let p = [p[0], p[1], p[2], p[3]];
+        let start = warm.map_or_else(
+            || Vector4::new(lambda[1], 0.5 * lambda[0], lambda[2], 0.5 * lambda[0]),
+            |w| Vector4::from_column_slice(&w),
+        );
+        let sol = solve_cones(&self.w4, &b4, cones, start);
+        *q += self.minv_jt4 * sol.p;
+        let p = [sol.p[0], sol.p[1], sol.p[2], sol.p[3]];
         WheelImpulses {
             p,
-            on_cone,
+            on_cone: sol.on_cone,
             work: self.work(&p, q),
+            sweeps: sol.sweeps,
         }
     }
 
