@@ -20,51 +20,64 @@ pub const MAX_SWEEPS: usize = 200;
 /// iteration.
 pub const SWEEP_TOLERANCE: f64 = 1e-13;
 
-/// The minimiser of (1/2) p^T A p + b^T p over the disc |p| <= c (A symmetric positive definite),
-/// and whether it lies on the disc's edge (the contact slides). On the edge the minimiser is
-/// p = -(A + kappa I)^-1 b with |p| = c, kappa > 0 found by Newton's method on
-/// 1/c - 1/|p(kappa)| (convex and decreasing in kappa, so Newton from kappa = 0 approaches the
-/// root from below, monotonically; the trust-region secular equation of More and Sorensen).
-pub fn disc_qp(a: &Matrix2<f64>, b: &Vector2<f64>, c: f64) -> (Vector2<f64>, bool) {
-    if c <= 0.0 {
-        return (Vector2::zeros(), b.norm() > 0.0);
-    }
-    let solve = |kappa: f64| -> Vector2<f64> {
-        let (p, q, s) = (a[(0, 0)] + kappa, a[(0, 1)], a[(1, 1)] + kappa);
-        let det = p * s - q * q;
-        -Vector2::new(s * b[0] - q * b[1], p * b[1] - q * b[0]) / det
-    };
-    let free = solve(0.0);
-    if free.norm() <= c {
-        return (free, false);
-    }
-    let mut kappa = 0.0;
-    let mut p = free;
-    for _ in 0..100 {
-        let n = p.norm();
-        // d|p|/dkappa = -p^T (A + kappa I)^-1 p / |p|.
-        let m = Matrix2::new(
-            a[(0, 0)] + kappa,
-            a[(0, 1)],
-            a[(1, 0)],
-            a[(1, 1)] + kappa,
-        );
-        let inv_p = m.try_inverse().map_or(Vector2::zeros(), |mi| mi * p);
-        let dn = -p.dot(&inv_p) / n;
-        let psi = 1.0 / c - 1.0 / n;
-        let dpsi = dn / (n * n);
-        let step = -psi / dpsi;
-        if !step.is_finite() {
-            break;
-        }
-        kappa += step;
-        p = solve(kappa);
-        if step.abs() <= 1e-15 * kappa {
-            break;
+/// One wheel's 2x2 block A = W_ii (symmetric positive definite), kept in its eigenbasis
+/// A = Q diag(a) Q^T for the disc problem.
+#[derive(Clone, Copy, Debug)]
+pub struct DiscBlock {
+    /// Eigenvectors (columns).
+    q: Matrix2<f64>,
+    /// Eigenvalues.
+    a: [f64; 2],
+}
+
+impl DiscBlock {
+    /// The block of `w` at rows and columns `at`, `at + 1`.
+    pub fn new(w: &Matrix4<f64>, at: usize) -> DiscBlock {
+        let eig = w.fixed_view::<2, 2>(at, at).into_owned().symmetric_eigen();
+        DiscBlock {
+            q: eig.eigenvectors,
+            a: [eig.eigenvalues[0], eig.eigenvalues[1]],
         }
     }
-    let n = p.norm();
-    (if n > 0.0 { p * (c / n) } else { p }, true)
+
+    /// The minimiser of (1/2) p^T A p + b^T p over the disc |p| <= c, and whether it lies on
+    /// the disc's edge (the contact slides). With beta = Q^T b, the unconstrained minimiser is
+    /// p = -Q (beta_j / a_j); on the edge it is p = -Q (beta_j / (a_j + kappa)) with |p| = c,
+    /// kappa > 0 found by Newton's method on psi = 1/c - 1/|p(kappa)| (convex and decreasing in
+    /// kappa, so Newton from kappa = 0 approaches the root from below, monotonically: the
+    /// trust-region secular equation of More and Sorensen).
+    pub fn solve(&self, b: &Vector2<f64>, c: f64) -> (Vector2<f64>, bool) {
+        if c <= 0.0 {
+            return (Vector2::zeros(), b.norm() > 0.0);
+        }
+        let beta = self.q.transpose() * b;
+        let at = |kappa: f64| -> Vector2<f64> {
+            Vector2::new(beta[0] / (self.a[0] + kappa), beta[1] / (self.a[1] + kappa))
+        };
+        let free = at(0.0);
+        if free.norm() <= c {
+            return (-(self.q * free), false);
+        }
+        let mut kappa = 0.0;
+        let mut y = free;
+        for _ in 0..100 {
+            let n = y.norm();
+            // dn/dkappa = -sum beta_j^2 / (a_j + kappa)^3 / n.
+            let dn = -(y[0] * y[0] / (self.a[0] + kappa) + y[1] * y[1] / (self.a[1] + kappa)) / n;
+            let step = -(1.0 / c - 1.0 / n) / (dn / (n * n));
+            if !step.is_finite() {
+                break;
+            }
+            kappa += step;
+            y = at(kappa);
+            if step.abs() <= 1e-15 * kappa {
+                break;
+            }
+        }
+        let n = y.norm();
+        let y = if n > 0.0 { y * (c / n) } else { y };
+        (-(self.q * y), true)
+    }
 }
 
 /// The result of [`solve_cones`].
@@ -82,6 +95,7 @@ pub struct ConeSolution {
 /// onto the discs.
 pub fn solve_cones(
     w: &Matrix4<f64>,
+    blocks: &[DiscBlock; 2],
     b: &Vector4<f64>,
     cones: [f64; 2],
     start: Vector4<f64>,
@@ -95,10 +109,7 @@ pub fn solve_cones(
             p[2 * i + 1] *= s;
         }
     }
-    let blocks = [
-        w.fixed_view::<2, 2>(0, 0).into_owned(),
-        w.fixed_view::<2, 2>(2, 2).into_owned(),
-    ];
+
     let scale = cones[0].max(cones[1]);
     let mut on_cone = [false; 2];
     let mut sweeps = 0;
@@ -110,7 +121,7 @@ pub fn solve_cones(
             let others = Vector2::new(p[other], p[other + 1]);
             let r = Vector2::new(b[own], b[own + 1])
                 + w.fixed_view::<2, 2>(own, other).into_owned() * others;
-            let (new, edge) = disc_qp(&blocks[i], &r, cones[i]);
+            let (new, edge) = blocks[i].solve(&r, cones[i]);
             change = change
                 .max((new[0] - p[own]).abs())
                 .max((new[1] - p[own + 1]).abs());

@@ -1,7 +1,7 @@
 //! The wheel-floor constraints of the physics plant in the body frame: the Jacobians, the exact
 //! no-slip projection and the Coulomb solve that reduces to it inside the friction cones.
 
-use super::friction::solve_cones;
+use super::friction::{solve_cones, DiscBlock};
 use crate::robot::Robot;
 use nalgebra::{Matrix3, Matrix4, SMatrix, SVector, Vector3, Vector4};
 use serde::{Deserialize, Serialize};
@@ -50,6 +50,8 @@ pub struct WheelConstraints {
     w4: Matrix4<f64>,
     /// M^-1 J^T of the per-wheel rows (5x4).
     minv_jt4: SMatrix<f64, 5, 4>,
+    /// The two wheels' diagonal blocks of `w4`.
+    blocks: [DiscBlock; 2],
 }
 
 impl WheelConstraints {
@@ -86,13 +88,15 @@ impl WheelConstraints {
             .try_inverse()
             .unwrap_or_else(|| Matrix3::from_element(f64::NAN));
         let minv_jt4 = minv * jac4.transpose();
+        let w4 = jac4 * minv_jt4;
         WheelConstraints {
             jac3,
             kkt_inv,
             minv_jt3,
             jac4,
-            w4: jac4 * minv_jt4,
+            w4,
             minv_jt4,
+            blocks: [DiscBlock::new(&w4, 0), DiscBlock::new(&w4, 2)],
         }
     }
 
@@ -138,7 +142,7 @@ impl WheelConstraints {
             || Vector4::new(lambda[1], 0.5 * lambda[0], lambda[2], 0.5 * lambda[0]),
             |w| Vector4::from_column_slice(&w),
         );
-        let sol = solve_cones(&self.w4, &b4, cones, start);
+        let sol = solve_cones(&self.w4, &self.blocks, &b4, cones, start);
         *q += self.minv_jt4 * sol.p;
         let p = [sol.p[0], sol.p[1], sol.p[2], sol.p[3]];
         WheelImpulses {
