@@ -23,8 +23,7 @@ fn step_benches(c: &mut Criterion) {
         ("noslip", WheelContact::NoSlip),
     ] {
         g.bench_function(name, |b| {
-            let mut plant =
-                PhysicsPlant::new(robot(), Pose::default()).with_wheel_contact(contact);
+            let mut plant = PhysicsPlant::new(robot(), Pose::default()).with_wheel_contact(contact);
             b.iter(|| {
                 plant.step(black_box(6.0), black_box(5.0), 1e-3);
                 black_box(plant.measurement())
@@ -58,8 +57,7 @@ fn closed_loop_benches(c: &mut Criterion) {
             b.iter(|| {
                 let mut plant =
                     PhysicsPlant::new(robot(), Pose::default()).with_wheel_contact(contact);
-                let mut pi =
-                    PiController::new(&robot(), PiGains::D2, 1e-3, Discretization::Tustin);
+                let mut pi = PiController::new(&robot(), PiGains::D2, 1e-3, Discretization::Tustin);
                 let mut outer = ScriptedCommands(|t: f64| Command {
                     v_c: if t < 1.0 { 1.0 } else { 2.0 },
                     omega_c: 1.2,

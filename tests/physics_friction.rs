@@ -61,7 +61,10 @@ fn steady_turn_slides_at_the_closed_form_onset() {
     let radius = 0.5;
     for robot in onset_robots() {
         let v_star = steady_turn_slide_speed(&robot, radius);
-        println!("d = {:+}: closed-form slide speed {v_star:.4} m/s", robot.cg_offset);
+        println!(
+            "d = {:+}: closed-form slide speed {v_star:.4} m/s",
+            robot.cg_offset
+        );
         assert!(v_star.is_finite() && v_star > 0.5, "{v_star}");
         let (slip_lo, slid_lo) = hold_turn(&robot, 0.98 * v_star, radius, 0.3);
         let (slip_hi, slid_hi) = hold_turn(&robot, 1.02 * v_star, radius, 0.3);
@@ -156,10 +159,16 @@ fn low_mu_launch_is_grip_limited_and_wheels_spin() {
         v_prev = meas.v;
         assert!(a <= a_max * (1.0 + 1e-9), "step {k}: a = {a} > {a_max}");
         if k >= 20 {
-            assert!((a / a_max - 1.0).abs() < 1e-6, "step {k}: a = {a}, bound {a_max}");
+            assert!(
+                (a / a_max - 1.0).abs() < 1e-6,
+                "step {k}: a = {a}, bound {a_max}"
+            );
             let tel = plant.slip_telemetry().expect("telemetry");
             assert!(tel.on_cone[0] && tel.on_cone[1]);
-            assert!(tel.wheel_slip[0] > 0.05 && tel.wheel_slip[1] > 0.05, "{tel:?}");
+            assert!(
+                tel.wheel_slip[0] > 0.05 && tel.wheel_slip[1] > 0.05,
+                "{tel:?}"
+            );
             let (v_enc, _) = plant.encoder_motion();
             assert!(v_enc > meas.v + 0.05, "encoders {v_enc} vs body {}", meas.v);
         }
@@ -175,7 +184,10 @@ fn manoeuvre(
     v_c: f64,
     omega_c: f64,
     t: f64,
-) -> Vec<(diffdrive::plant::Measurement, diffdrive::model::SlipTelemetry)> {
+) -> Vec<(
+    diffdrive::plant::Measurement,
+    diffdrive::model::SlipTelemetry,
+)> {
     let mut plant = PhysicsPlant::new(robot.clone(), Pose::default()).with_wheel_contact(contact);
     let mut pi = PiController::new(robot, PiGains::D2, DT, Discretization::Tustin);
     let mut out = Vec::new();
@@ -184,7 +196,10 @@ fn manoeuvre(
         let m = plant.measurement();
         let (er, el) = pi.voltages(m.v, m.omega, s * v_c, s * omega_c);
         plant.step(er, el, DT);
-        out.push((plant.measurement(), plant.slip_telemetry().unwrap_or_default()));
+        out.push((
+            plant.measurement(),
+            plant.slip_telemetry().unwrap_or_default(),
+        ));
     }
     out
 }
@@ -198,8 +213,24 @@ fn within_the_cone_coulomb_is_no_slip() {
     let b = manoeuvre(&robot, WheelContact::NoSlip, 1.0, 1.0, 5.0);
     for ((ma, ta), (mb, _)) in a.iter().zip(&b) {
         assert!(!ta.on_cone[0] && !ta.on_cone[1], "slid at {}", ma.t);
-        let pa = [ma.pose.x, ma.pose.y, ma.pose.theta, ma.v, ma.omega, ma.i_r, ma.i_l];
-        let pb = [mb.pose.x, mb.pose.y, mb.pose.theta, mb.v, mb.omega, mb.i_r, mb.i_l];
+        let pa = [
+            ma.pose.x,
+            ma.pose.y,
+            ma.pose.theta,
+            ma.v,
+            ma.omega,
+            ma.i_r,
+            ma.i_l,
+        ];
+        let pb = [
+            mb.pose.x,
+            mb.pose.y,
+            mb.pose.theta,
+            mb.v,
+            mb.omega,
+            mb.i_r,
+            mb.i_l,
+        ];
         for (x, y) in pa.iter().zip(pb) {
             assert!((x - y).abs() <= 1e-12, "t = {}: {x} vs {y}", ma.t);
         }
@@ -219,14 +250,26 @@ fn friction_work_is_never_positive() {
     let mut low = robot.clone();
     low.contact.friction_coefficient = 0.3;
     let ticks = manoeuvre(&low, WheelContact::Coulomb, 2.0, 3.0, 4.0);
-    let slid = ticks.iter().filter(|(_, t)| t.on_cone[0] || t.on_cone[1]).count();
+    let slid = ticks
+        .iter()
+        .filter(|(_, t)| t.on_cone[0] || t.on_cone[1])
+        .count();
     assert!(slid > 100, "only {slid} sliding ticks");
-    let sweeps = ticks.iter().map(|(_, t)| t.solver_sweeps).max().unwrap_or(0);
+    let sweeps = ticks
+        .iter()
+        .map(|(_, t)| t.solver_sweeps)
+        .max()
+        .unwrap_or(0);
     let work: f64 = ticks.iter().map(|(_, t)| t.friction_work).sum();
     println!("{slid} sliding ticks, most sweeps {sweeps}, friction work {work:.4} J");
     assert!(sweeps < MAX_SWEEPS);
     for (m, t) in &ticks {
-        assert!(t.friction_work <= 1e-12, "t = {}: work {}", m.t, t.friction_work);
+        assert!(
+            t.friction_work <= 1e-12,
+            "t = {}: work {}",
+            m.t,
+            t.friction_work
+        );
     }
     let mut plant = PhysicsPlant::new(low.clone(), Pose::default());
     plant.set_state(2.0, 4.0, 0.0, 0.0);
@@ -273,7 +316,10 @@ fn a_tall_robot_lifts_its_caster_in_a_hard_launch() {
         plant.step(12.0, 12.0, DT);
         let tel = plant.slip_telemetry().expect("telemetry");
         let l = tel.loads;
-        assert!((l.right + l.left + l.caster - weight).abs() < 1e-9 * weight, "{l:?}");
+        assert!(
+            (l.right + l.left + l.caster - weight).abs() < 1e-9 * weight,
+            "{l:?}"
+        );
         assert!(l.right >= 0.0 && l.left >= 0.0 && l.caster >= 0.0);
         lifted |= tel.lifted[2];
         last = Some(tel);
@@ -281,4 +327,38 @@ fn a_tall_robot_lifts_its_caster_in_a_hard_launch() {
     assert!(lifted);
     let last = last.expect("ticks");
     assert!(!last.lifted[2] && last.loads.caster > 0.0, "{last:?}");
+}
+
+/// The wheel spin balance I_w omega_w' = tau - r F_x holds in both regimes: with one motor step
+/// per plant step the mean wheel torque tau over a step is `last_wheel_torques` and F_x the
+/// step's mean longitudinal contact force, so I_w (omega_w(t + dt) - omega_w(t)) must equal
+/// (tau - r F_x) dt, gripping (mu = 0.8, 2 V and 1.5 V) and sliding (mu = 0.1, 12 V and 8 V).
+#[test]
+fn wheel_spin_balance_holds_gripping_and_sliding() {
+    for (mu, e, sliding) in [(0.8, (2.0, 1.5), false), (0.1, (12.0, 8.0), true)] {
+        let robot = robot(0.04, 0.14, mu);
+        let (iw, r) = (robot.wheel_inertia, robot.wheel_radius);
+        let mut plant = PhysicsPlant::new(robot.clone(), Pose::default());
+        plant.motor_substeps = 1;
+        let mut slid = 0;
+        for _ in 0..500 {
+            let (wr0, wl0) = plant.wheel_spins();
+            plant.step(e.0, e.1, DT);
+            let (wr, wl) = plant.wheel_spins();
+            let (tr, tl) = plant.last_wheel_torques();
+            let f = plant.contact_forces().expect("forces");
+            for (dw, tau, fx) in [
+                (wr - wr0, tr, f.longitudinal[0]),
+                (wl - wl0, tl, f.longitudinal[1]),
+            ] {
+                let lhs = iw * dw;
+                let rhs = (tau - r * fx) * DT;
+                let scale = (tau * DT).abs() + (r * fx * DT).abs();
+                assert!((lhs - rhs).abs() <= 1e-9 * scale, "mu {mu}: {lhs} vs {rhs}");
+            }
+            let tel = plant.slip_telemetry().expect("telemetry");
+            slid += usize::from(tel.on_cone[0] || tel.on_cone[1]);
+        }
+        assert_eq!(slid > 400, sliding, "mu {mu}: {slid} sliding steps of 500");
+    }
 }

@@ -26,8 +26,11 @@ fn with_contact(contact: &str) -> String {
 #[test]
 fn contact_fields_are_read_and_default() {
     let text = with_contact("caster_x: Some(-0.1), friction_coefficient: 0.3, cg_height: 0.05");
-    let r = parse_robot(Path::new("r.ron"), &text.replace("cg_offset: 0.025", "cg_offset: -0.025"))
-        .expect("valid");
+    let r = parse_robot(
+        Path::new("r.ron"),
+        &text.replace("cg_offset: 0.025", "cg_offset: -0.025"),
+    )
+    .expect("valid");
     assert_eq!(r.contact.caster_x, Some(-0.1));
     assert_eq!(r.contact.friction_coefficient, 0.3);
     assert_eq!(r.contact.cg_height, 0.05);
@@ -36,7 +39,10 @@ fn contact_fields_are_read_and_default() {
     assert_eq!(d.contact.caster_x, None);
     assert_eq!(d.contact.friction_coefficient, 0.8);
     assert_eq!(d.contact.cg_height, 0.0);
-    let zero = parse_robot(Path::new("r.ron"), &with_contact("friction_coefficient: 0.0"));
+    let zero = parse_robot(
+        Path::new("r.ron"),
+        &with_contact("friction_coefficient: 0.0"),
+    );
     assert!(zero.is_ok(), "mu = 0 is a valid (ice) floor: {zero:?}");
 }
 
@@ -47,7 +53,10 @@ fn bad_contact_fields_are_located() {
         ("friction_coefficient: inf", "contact.friction_coefficient"),
         ("cg_height: -0.01", "contact.cg_height"),
         ("cg_height: 0.28", "contact.cg_height"),
-        ("caster_rolling_resistance: -0.02", "contact.caster_rolling_resistance"),
+        (
+            "caster_rolling_resistance: -0.02",
+            "contact.caster_rolling_resistance",
+        ),
         ("caster_x: Some(0.5)", "contact.caster_x"),
     ] {
         let text = with_contact(contact);

@@ -63,7 +63,8 @@ fn run(plant: &mut dyn Plant, robot: &Robot, gains: PiGains) -> Record {
 fn compare(d: f64, gains: PiGains) {
     let robot = Robot::table1().with_cg_offset(d);
     let phys = run(
-        &mut PhysicsPlant::new(robot.clone(), Pose::default()).with_wheel_contact(WheelContact::NoSlip),
+        &mut PhysicsPlant::new(robot.clone(), Pose::default())
+            .with_wheel_contact(WheelContact::NoSlip),
         &robot,
         gains,
     );

@@ -89,7 +89,8 @@ fn drive_into_wall(contact: WheelContact) {
         }
         WheelContact::Coulomb => {
             let weight = robot.total_mass() * GRAVITY;
-            let n_wheel = 0.5 * (weight - weight * robot.com_offset() / (0.5 * robot.chassis_length));
+            let n_wheel =
+                0.5 * (weight - weight * robot.com_offset() / (0.5 * robot.chassis_length));
             let grip = robot.contact.friction_coefficient * n_wheel;
             let f = plant.contact_forces().expect("forces");
             let tel = plant.slip_telemetry().expect("telemetry");
@@ -98,7 +99,10 @@ fn drive_into_wall(contact: WheelContact) {
             for fx in f.longitudinal {
                 assert!((fx / grip - 1.0).abs() < 1e-9, "{fx} vs {grip}");
             }
-            assert!(tel.wheel_slip[0] > 0.1 && tel.wheel_slip[1] > 0.1, "{tel:?}");
+            assert!(
+                tel.wheel_slip[0] > 0.1 && tel.wheel_slip[1] > 0.1,
+                "{tel:?}"
+            );
         }
     }
 }

@@ -111,8 +111,8 @@ mod wheels;
 
 pub use friction::MAX_SWEEPS;
 pub use walls::{CONTACT_DISTANCE, WALL_SOLVER_ITERATIONS};
-pub use wheels::WheelContact;
 use wheels::WheelConstraints;
+pub use wheels::WheelContact;
 
 use super::{ContactForces, Measurement, Plant, PlantEvent};
 use crate::model::{normal_loads, NormalLoads, Pose, SlipTelemetry};
