@@ -5,7 +5,7 @@
 
 use diffdrive::control::{Discretization, PiController, PiGains};
 use diffdrive::model::{steady_turn_forces, steady_turn_slide_speed, Pose, GRAVITY};
-use diffdrive::plant::{PhysicsPlant, Plant, WheelContact, MAX_SWEEPS};
+use diffdrive::plant::{measured_slide_onset, PhysicsPlant, Plant, WheelContact, MAX_SWEEPS};
 use diffdrive::robot::Robot;
 
 const DT: f64 = 1e-3;
@@ -77,28 +77,17 @@ fn steady_turn_slides_at_the_closed_form_onset() {
 
 /// The inner loop (D-I, body feedback) drives a slow ramp v_c = 0.2 t on a circle of radius
 /// R = 0.5 m (omega_c = v_c / R); the speed at the first tick with a wheel on its cone is the
-/// measured onset. The ramp adds a longitudinal force m 0.2 N, about 1 % of the wheels' grip at
-/// mu = 0.5, so the measured onset lies within 3 % of the closed form (and not above it by more
-/// than 1 %). Then holding 0.9 v* for 2 s keeps the lateral slip at zero, holding 1.1 v* slides.
+/// measured onset (`measured_slide_onset`). The ramp is not a steady turn: its accelerations
+/// (0.2 m/s^2 and 0.4 rad/s^2) add forces of a few per cent of the grip, and the inner loop lags
+/// the command, so the measured onset may differ from the closed form; the test allows 3 %
+/// below and 1 % above it. Then holding 0.9 v* for 2 s keeps the lateral slip at zero, holding
+/// 1.1 v* slides.
 #[test]
 fn closed_loop_ramp_onset_matches_closed_form() {
     let radius = 0.5;
     for robot in onset_robots() {
         let v_star = steady_turn_slide_speed(&robot, radius);
-        let mut plant = PhysicsPlant::new(robot.clone(), Pose::default());
-        let mut pi = PiController::new(&robot, PiGains::D1, DT, Discretization::Tustin);
-        let mut onset = None;
-        for k in 0..((1.5 * v_star / 0.2) / DT) as usize {
-            let v_c = 0.2 * k as f64 * DT;
-            let m = plant.measurement();
-            let (er, el) = pi.voltages(m.v, m.omega, v_c, v_c / radius);
-            plant.step(er, el, DT);
-            let tel = plant.slip_telemetry().expect("telemetry");
-            if tel.on_cone[0] || tel.on_cone[1] {
-                onset = Some(plant.measurement().v);
-                break;
-            }
-        }
+        let onset = measured_slide_onset(&robot, radius, PiGains::D1, 0.2, 1.5 * v_star);
         let onset = onset.expect("the ramp slid");
         println!(
             "d = {:+}: measured onset {onset:.4} m/s, closed form {v_star:.4} m/s ({:+.2} %)",

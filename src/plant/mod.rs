@@ -15,7 +15,8 @@ pub use factory::build_plant;
 pub use lpv::LpvModelPlant;
 pub use nonlinear::NonlinearPlant;
 pub use physics::{
-    PhysicsPlant, WheelContact, CONTACT_DISTANCE, MAX_SWEEPS, WALL_SOLVER_ITERATIONS,
+    measured_slide_onset, PhysicsPlant, WheelContact, CONTACT_DISTANCE, MAX_SWEEPS,
+    WALL_SOLVER_ITERATIONS,
 };
 
 /// What a plant exposes to the controllers and to the record.
