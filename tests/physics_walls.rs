@@ -11,12 +11,13 @@
 //! The robots have a 12 V supply: without a clamp the PI integrator winds up against the wall
 //! and pushes with kilonewtons, which no bumper (and no soft contact) withstands.
 
+use diffdrive::control::{Command, ScriptedCommands};
 use diffdrive::control::{Discretization, PiController, PiGains};
 use diffdrive::model::Pose;
 use diffdrive::model::GRAVITY;
 use diffdrive::plant::{PhysicsPlant, Plant, PlantEvent, WheelContact};
 use diffdrive::robot::Robot;
-use diffdrive::sim::{simulate, Command, Outcome, ScriptedCommands, SimConfig};
+use diffdrive::sim::{simulate, Outcome, SimConfig};
 
 const WALL_X: f64 = 1.5;
 
@@ -47,7 +48,7 @@ fn drive_into_wall(contact: WheelContact) {
         t_final: 4.0,
         ..Default::default()
     };
-    let rec = simulate(&mut plant, &mut pi, &mut outer, &cfg, |_| {});
+    let rec = simulate(&mut plant, &mut pi, &mut outer, &cfg, &mut ());
     assert_eq!(rec.outcome, Some(Outcome::Completed));
     println!("events: {:?}", rec.events);
     let Some(PlantEvent::Collision { t, x, y }) = rec.events.first().cloned() else {
@@ -124,7 +125,7 @@ fn turning_along_a_wall_keeps_the_chassis_inside() {
         t_final: 8.0,
         ..Default::default()
     };
-    let rec = simulate(&mut plant, &mut pi, &mut outer, &cfg, |_| {});
+    let rec = simulate(&mut plant, &mut pi, &mut outer, &cfg, &mut ());
     assert_eq!(rec.outcome, Some(Outcome::Completed));
     println!("events: {:?}", rec.events);
     assert!(!rec.events.is_empty());

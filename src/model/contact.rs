@@ -27,8 +27,22 @@
 //! gyroscopic moments are neglected. A contact that would carry a negative load carries zero,
 //! the others take the whole weight, and the contact is flagged as lifted.
 
-use crate::plant::ContactForces;
 use crate::robot::Robot;
+
+/// The forces each wheel contact carries, in the body frame, and how much of the available
+/// friction they use. [`contact_forces`] uses the static normal loads; the physics plant reports
+/// its own (moment balance with load transfer, [`normal_loads`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct ContactForces {
+    /// Longitudinal (forward) force at the right and left contacts, N.
+    pub longitudinal: [f64; 2],
+    /// Lateral (leftward) force at the right and left contacts, N.
+    pub lateral: [f64; 2],
+    /// Normal load on the right and left wheels, N.
+    pub normal: [f64; 2],
+    /// |F| / (mu N) for the right and left wheels: above 1 a real robot would slip.
+    pub friction_use: [f64; 2],
+}
 
 /// Gravitational acceleration, m/s^2 (the value [`Robot::static_normal_loads`] uses).
 pub const GRAVITY: f64 = 9.81;
@@ -200,7 +214,7 @@ pub fn steady_turn_slide_speed(robot: &Robot, radius: f64) -> f64 {
     f64::INFINITY
 }
 
-/// What the physics plant's wheel contacts did over one [`crate::plant::Plant::step`].
+/// What the physics plant's wheel contacts did over one `Plant::step` (see `crate::plant`).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct SlipTelemetry {
     /// Lateral velocity of the axle centre in the body frame at the end of the step, m/s.
