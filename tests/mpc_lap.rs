@@ -48,6 +48,7 @@ fn run_lap(robot_file: &str, gains: PiGains, horizon: usize) -> LapResult {
         t_final: 120.0,
         stop_on_collision: false,
         task_ends_at_t_final: false,
+        ..SimConfig::default()
     };
     let start = Instant::now();
     let rec = simulate(&mut plant, &mut inner, &mut mpc, &sim, &mut ());

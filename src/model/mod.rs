@@ -9,8 +9,8 @@ pub mod motor;
 pub mod nonlinear;
 
 pub use contact::{
-    contact_forces, normal_loads, ContactForces, steady_turn_forces, steady_turn_grips, steady_turn_slide_speed,
-    NormalLoads, SlipTelemetry, SteadyTurnForces, GRAVITY,
+    contact_forces, normal_loads, steady_turn_forces, steady_turn_grips, steady_turn_slide_speed,
+    ContactForces, NormalLoads, SlipTelemetry, SteadyTurnForces, GRAVITY,
 };
 pub use dynamics::{accelerations, mechanical_eigenvalues, LinearDynamics};
 pub use kinematics::{unicycle_rhs, LpvKinematics, Pose};

@@ -20,6 +20,10 @@ pub fn build_plant(
             settings.lpv_relinearize_period,
         )),
         PlantKind::Nonlinear => Box::new(NonlinearPlant::new(robot.clone(), pose)),
-        PlantKind::Physics => Box::new(PhysicsPlant::new(robot.clone(), pose).with_walls(walls)),
+        PlantKind::Physics => Box::new(
+            PhysicsPlant::new(robot.clone(), pose)
+                .with_walls(walls)
+                .with_wheel_contact(settings.wheel_contact),
+        ),
     }
 }

@@ -21,7 +21,7 @@ pub use physics::{
     measured_slide_onset, PhysicsPlant, WheelContact, CONTACT_DISTANCE, MAX_SWEEPS,
     WALL_SOLVER_ITERATIONS,
 };
-pub use settings::{PlantKind, PlantSettings};
+pub use settings::{Feedback, PlantKind, PlantSettings};
 
 /// What a plant exposes to the controllers and to the record.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]

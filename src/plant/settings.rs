@@ -1,6 +1,18 @@
 //! Which plant a run uses, and the settings of the plants.
 
+use super::WheelContact;
 use serde::{Deserialize, Serialize};
+
+/// Where the inner loop's speed and yaw rate come from.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Feedback {
+    /// The wheel encoders, v = r (w_r + w_l)/2, omega = r (w_r - w_l)/d_w ([`super::Plant::encoder_motion`]):
+    /// a spinning or sliding wheel fools the inner loop as on a real robot.
+    #[default]
+    Encoders,
+    /// The true body motion of the axle centre ([`super::Plant::measurement`]).
+    Body,
+}
 
 /// Which plant.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
@@ -40,6 +52,14 @@ pub struct PlantSettings {
     /// The LPV plant's re-linearisation period, s (default 1/15, the paper's outer rate).
     #[serde(default = "default_relin")]
     pub lpv_relinearize_period: f64,
+    /// The physics plant's wheel contact (default Coulomb; the model plants cannot slip and
+    /// ignore it).
+    #[serde(default)]
+    pub wheel_contact: WheelContact,
+    /// What the inner loop measures (default the wheel encoders; identical to the body motion
+    /// on the plants whose wheels cannot slip).
+    #[serde(default)]
+    pub feedback: Feedback,
 }
 
 fn default_plant() -> PlantKind {
@@ -58,6 +78,8 @@ impl Default for PlantSettings {
             default: default_plant(),
             substeps: default_substeps(),
             lpv_relinearize_period: default_relin(),
+            wheel_contact: WheelContact::default(),
+            feedback: Feedback::default(),
         }
     }
 }

@@ -57,6 +57,18 @@ pub fn write_run(r: &RunView, dir: &Path) -> Result<Vec<PathBuf>, ReportError> {
     table.push_column("i_r", rec.i_r.clone());
     table.push_column("i_l", rec.i_l.clone());
     table.push_column("friction_use", rec.friction_use.clone());
+    for (name, col) in [
+        ("v_meas", &rec.v_meas),
+        ("omega_meas", &rec.omega_meas),
+        ("lateral_slip", &rec.lateral_slip),
+        ("wheel_slip_r", &rec.wheel_slip_r),
+        ("wheel_slip_l", &rec.wheel_slip_l),
+        ("normal_load_r", &rec.normal_load_r),
+        ("normal_load_l", &rec.normal_load_l),
+        ("normal_load_caster", &rec.normal_load_caster),
+    ] {
+        table.push_column(name, col.clone());
+    }
     table.push_column(
         "outer_tick",
         rec.outer_tick

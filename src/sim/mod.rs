@@ -12,7 +12,7 @@ pub use outcome::Outcome;
 pub use record::Record;
 
 use crate::control::{Command, OuterLoop, PiController};
-use crate::plant::{Measurement, Plant, PlantEvent};
+use crate::plant::{Feedback, Measurement, Plant, PlantEvent};
 
 /// Rates and duration of a run.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -32,6 +32,8 @@ pub struct SimConfig {
     /// sequence, a reference path: the run is [`Outcome::Completed`]); `false` when the task has
     /// its own end (laps: the run is [`Outcome::TimedOut`]).
     pub task_ends_at_t_final: bool,
+    /// What the inner loop measures (default the wheel encoders).
+    pub feedback: Feedback,
 }
 
 impl Default for SimConfig {
@@ -43,6 +45,7 @@ impl Default for SimConfig {
             t_final: 10.0,
             stop_on_collision: false,
             task_ends_at_t_final: true,
+            feedback: Feedback::Encoders,
         }
     }
 }
@@ -167,12 +170,17 @@ where
         if k == n_steps {
             break;
         }
-        let (e_r, e_l) = inner.voltages(m.v, m.omega, cmd.v_c, cmd.omega_c);
+        let (v_meas, omega_meas) = match cfg.feedback {
+            Feedback::Encoders => plant.encoder_motion(),
+            Feedback::Body => (m.v, m.omega),
+        };
+        let (e_r, e_l) = inner.voltages(v_meas, omega_meas, cmd.v_c, cmd.omega_c);
         observer.on_inner_tick(&m, &cmd);
         let fu = plant
             .contact_forces()
             .map_or(f64::NAN, |c| c.friction_use[0].max(c.friction_use[1]));
         rec.push(&m, cmd, (e_r, e_l), fu, inner.saturated);
+        rec.push_contact((v_meas, omega_meas), plant.slip_telemetry());
         rec.outer_tick.push(tick);
         rec.push_telemetry(&telemetry);
         for _ in 0..substeps {

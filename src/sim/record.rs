@@ -2,6 +2,7 @@
 
 use super::Outcome;
 use crate::control::Command;
+use crate::model::SlipTelemetry;
 use crate::plant::{Measurement, PlantEvent};
 
 /// Time series at the inner-loop rate, plus events and the outcome.
@@ -33,6 +34,28 @@ pub struct Record {
     pub i_l: Vec<f64>,
     /// Larger friction use of the two wheels (NaN when the plant cannot tell).
     pub friction_use: Vec<f64>,
+    /// Speed the inner loop was fed (the wheel encoders' or the body's, per the feedback), m/s.
+    pub v_meas: Vec<f64>,
+    /// Yaw rate the inner loop was fed, rad/s.
+    pub omega_meas: Vec<f64>,
+    /// Lateral velocity of the axle centre in the body frame after the last contact solve of
+    /// the previous plant step, m/s (0 on the plants whose wheels cannot slip).
+    pub lateral_slip: Vec<f64>,
+    /// Right wheel: r omega_w minus its contact point's forward speed, m/s (0 where it cannot
+    /// slip).
+    pub wheel_slip_r: Vec<f64>,
+    /// Left wheel: r omega_w minus its contact point's forward speed, m/s.
+    pub wheel_slip_l: Vec<f64>,
+    /// Normal load on the right wheel, N (NaN when the plant does not compute it).
+    pub normal_load_r: Vec<f64>,
+    /// Normal load on the left wheel, N.
+    pub normal_load_l: Vec<f64>,
+    /// Normal load on the caster, N.
+    pub normal_load_caster: Vec<f64>,
+    /// True where a wheel's force lay on its friction cone in the previous plant step.
+    pub sliding: Vec<bool>,
+    /// True where a driven wheel's balance asked for a negative load in the previous plant step.
+    pub wheel_lift: Vec<bool>,
     /// True where the inner loop's output was clamped by the supply.
     pub saturated: Vec<bool>,
     /// Outer-loop telemetry columns (name, values), held between outer ticks.
@@ -85,6 +108,34 @@ impl Record {
                 }
             }
         }
+    }
+
+    /// The inner loop's inputs and the plant's slip telemetry of the step that led to this sample.
+    pub(crate) fn push_contact(&mut self, meas: (f64, f64), tel: Option<SlipTelemetry>) {
+        self.v_meas.push(meas.0);
+        self.omega_meas.push(meas.1);
+        let nan = f64::NAN;
+        let (lat, sr, sl, nr, nl, nc, sliding, lift) = match tel {
+            Some(t) => (
+                t.lateral_slip,
+                t.wheel_slip[0],
+                t.wheel_slip[1],
+                t.loads.right,
+                t.loads.left,
+                t.loads.caster,
+                t.on_cone[0] || t.on_cone[1],
+                t.lifted[0] || t.lifted[1],
+            ),
+            None => (0.0, 0.0, 0.0, nan, nan, nan, false, false),
+        };
+        self.lateral_slip.push(lat);
+        self.wheel_slip_r.push(sr);
+        self.wheel_slip_l.push(sl);
+        self.normal_load_r.push(nr);
+        self.normal_load_l.push(nl);
+        self.normal_load_caster.push(nc);
+        self.sliding.push(sliding);
+        self.wheel_lift.push(lift);
     }
 
     pub(crate) fn push(

@@ -27,6 +27,13 @@ pub fn common_metrics(r: &Record) -> CommonMetrics {
         } else {
             sat as f64 / r.len() as f64
         },
+        max_lateral_slip: max_abs(&r.lateral_slip),
+        max_wheel_slip: max_abs(&r.wheel_slip_r).max(max_abs(&r.wheel_slip_l)),
+        sliding_fraction: if r.is_empty() {
+            0.0
+        } else {
+            r.sliding.iter().filter(|&&s| s).count() as f64 / r.len() as f64
+        },
         duration_s: r.t.last().copied().unwrap_or(0.0),
     }
 }

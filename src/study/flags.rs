@@ -10,8 +10,13 @@ use serde::Serialize;
 pub struct Flags {
     /// The supply clamped the inner loop's output.
     pub saturation: Option<f64>,
-    /// A wheel's friction use exceeded 1: a real robot would slip there.
+    /// The physics plant's wheels actually slid (a wheel's force on its friction cone).
     pub slip: Option<f64>,
+    /// A wheel's friction demand |F| / (mu N) exceeded 1 on a plant that holds its wheels
+    /// whatever the force (lpv, nonlinear, physics with NoSlip): a real robot would slip there.
+    pub grip_exceeded: Option<f64>,
+    /// A driven wheel would have lifted (its load balance went negative).
+    pub wheel_lift: Option<f64>,
 }
 
 impl Flags {
@@ -20,11 +25,14 @@ impl Flags {
         let first = |hit: &dyn Fn(usize) -> bool| (0..r.len()).find(|&i| hit(i)).map(|i| r.t[i]);
         Flags {
             saturation: first(&|i| r.saturated[i]),
-            slip: first(&|i| r.friction_use[i].abs() > SLIP_THRESHOLD),
+            slip: first(&|i| r.sliding[i]),
+            grip_exceeded: first(&|i| r.friction_use[i].abs() > SLIP_THRESHOLD),
+            wheel_lift: first(&|i| r.wheel_lift[i]),
         }
     }
 
-    /// `+saturation`, `+slip`, in that order, for the flags that are set.
+    /// `+saturation`, `+slip`, `+grip_exceeded`, `+wheel_lift`, in that order, for the flags
+    /// that are set.
     pub fn suffix(&self) -> String {
         let mut s = String::new();
         if self.saturation.is_some() {
@@ -32,6 +40,12 @@ impl Flags {
         }
         if self.slip.is_some() {
             s.push_str("+slip");
+        }
+        if self.grip_exceeded.is_some() {
+            s.push_str("+grip_exceeded");
+        }
+        if self.wheel_lift.is_some() {
+            s.push_str("+wheel_lift");
         }
         s
     }

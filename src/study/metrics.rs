@@ -14,6 +14,13 @@ pub struct CommonMetrics {
     pub max_friction_use: f64,
     /// Share of inner samples at which the supply clamped the inner loop's output (0 to 1).
     pub saturated_fraction: f64,
+    /// Largest |lateral slip| of the axle centre, m/s (0 on the plants that cannot slip).
+    pub max_lateral_slip: f64,
+    /// Largest |wheel slip| of either wheel, m/s (0 on the plants that cannot slip).
+    pub max_wheel_slip: f64,
+    /// Share of inner samples after a plant step in which a wheel was on its friction cone
+    /// (0 to 1).
+    pub sliding_fraction: f64,
     /// Simulated time at the last recorded sample, s.
     pub duration_s: f64,
 }

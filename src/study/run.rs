@@ -179,6 +179,7 @@ pub fn build(scene: &Scene, case: usize, plant: PlantKind) -> Setup {
         t_final: scene.duration(),
         stop_on_collision: matches!(scene.task, SceneTask::Racing { .. }),
         task_ends_at_t_final: !matches!(scene.task, SceneTask::Racing { .. }),
+        feedback: spec.plant.feedback,
     };
     Setup {
         plant: p,
