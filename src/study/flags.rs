@@ -26,7 +26,9 @@ impl Flags {
         Flags {
             saturation: first(&|i| r.saturated[i]),
             slip: first(&|i| r.sliding[i]),
-            grip_exceeded: first(&|i| r.friction_use[i].abs() > SLIP_THRESHOLD),
+            // A Coulomb wheel on its cone sits at a friction use of 1 to rounding: only a
+            // demand beyond 1 by more than rounding counts.
+            grip_exceeded: first(&|i| r.friction_use[i].abs() > SLIP_THRESHOLD * (1.0 + 1e-9)),
             wheel_lift: first(&|i| r.wheel_lift[i]),
         }
     }
