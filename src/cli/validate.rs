@@ -4,6 +4,7 @@ use super::CliError;
 use crate::plant::PlantKind;
 use crate::report::{finite_or_null, write_json_value, Figure, Panel};
 use crate::scene::{load_scene, SceneTask};
+use crate::study::grip_map::{grip_map, GripPoint, ONSET_RAMP};
 use crate::study::validate::{departure_study, signal, validate};
 use std::path::PathBuf;
 
@@ -90,6 +91,7 @@ pub fn run(a: ValidateArgs) -> Result<(), CliError> {
         );
     }
     Figure::single(dep_panel).save(&out, "departure")?;
+    let grip = grip_map_figure(&scene, &out)?;
     let obj = serde_json::json!({
         "comparisons": cmp.iter().map(|c| serde_json::json!({
             "a": c.a.name(), "b": c.b.name(), "robot": c.robot, "signal": c.signal,
@@ -98,6 +100,11 @@ pub fn run(a: ValidateArgs) -> Result<(), CliError> {
         })).collect::<Vec<_>>(),
         "outcomes": runs.iter().map(|r| serde_json::json!({
             "robot": r.robot, "plant": r.plant.name(), "outcome": r.label(),
+        })).collect::<Vec<_>>(),
+        "grip_map": grip.iter().map(|g| serde_json::json!({
+            "cg_offset": g.cg_offset, "radius": g.radius,
+            "closed_form": finite_or_null(g.closed_form),
+            "measured": g.measured.map(finite_or_null),
         })).collect::<Vec<_>>(),
         "departure": dep.iter().map(|d| serde_json::json!({
             "robot": d.robot, "a": "lpv-frozen", "b": "physics", "omega_step": d.amplitude,
@@ -133,6 +140,18 @@ pub fn run(a: ValidateArgs) -> Result<(), CliError> {
             d.robot, d.amplitude, d.max_abs_omega, d.max_abs_v
         );
     }
+    println!("\nGrip map ({}): steady-turn slide speed, closed form and physics onset (ramp {ONSET_RAMP} m/s^2):", scene.robots[0].0.name);
+    for g in grip.iter().filter(|g| g.measured.is_some()) {
+        let m = g.measured.unwrap_or(f64::NAN);
+        println!(
+            "  d = {:+.3} m, R = {:.1} m: closed form {:.4} m/s, physics {:.4} m/s ({:+.2} %)",
+            g.cg_offset,
+            g.radius,
+            g.closed_form,
+            m,
+            100.0 * (m / g.closed_form - 1.0)
+        );
+    }
     for r in &runs {
         if !r.outcome.is_completed() {
             println!("{} on {}: {}", r.robot, r.plant.name(), r.label());
@@ -140,4 +159,76 @@ pub fn run(a: ValidateArgs) -> Result<(), CliError> {
     }
     println!("wrote {}", out.display());
     Ok(())
+}
+
+/// c.g. offsets of the grip map's closed form, m (every 0.01 m from -0.10 to 0.10).
+fn grip_offsets() -> Vec<f64> {
+    (-10..=10).map(|k| f64::from(k) * 0.01).collect()
+}
+
+/// Turn radii of the grip map, m.
+pub const GRIP_RADII: [f64; 3] = [0.5, 1.0, 2.0];
+
+/// The offsets at which the physics plant's onset is measured, in hundredths of a metre.
+const MEASURED_CM: [i32; 5] = [-8, -4, 0, 4, 8];
+
+/// The grip map of the scene's first robot (its friction coefficient, c.g. height and gains):
+/// one panel per radius, the closed form as a line over the c.g. offset and the physics plant's
+/// measured onsets as points; saved as `grip-map`.
+fn grip_map_figure(
+    scene: &crate::scene::Scene,
+    out: &std::path::Path,
+) -> Result<Vec<GripPoint>, CliError> {
+    let (case, robot) = &scene.robots[0];
+    let measure = |d: f64, _r: f64| {
+        MEASURED_CM
+            .iter()
+            .any(|&c| (f64::from(c) * 0.01 - d).abs() < 1e-9)
+    };
+    let grip = grip_map(
+        robot,
+        case.gains.gains(),
+        &grip_offsets(),
+        &GRIP_RADII,
+        measure,
+    );
+    let panels = GRIP_RADII
+        .iter()
+        .map(|&r| {
+            let row: Vec<&GripPoint> = grip.iter().filter(|g| g.radius == r).collect();
+            let got: Vec<&GripPoint> = row
+                .iter()
+                .copied()
+                .filter(|g| g.measured.is_some())
+                .collect();
+            Panel::new(
+                format!("turn radius {r} m"),
+                "c.g. offset d (m)",
+                "slide speed (m/s)",
+            )
+            .line(
+                "closed form",
+                row.iter().map(|g| g.cg_offset).collect::<Vec<_>>(),
+                row.iter().map(|g| g.closed_form).collect::<Vec<_>>(),
+            )
+            .points(
+                "physics onset",
+                got.iter().map(|g| g.cg_offset).collect::<Vec<_>>(),
+                got.iter()
+                    .map(|g| g.measured.unwrap_or(f64::NAN))
+                    .collect::<Vec<_>>(),
+            )
+        })
+        .collect();
+    Figure::grid(
+        format!(
+            "{}: steady-turn slide speed (mu = {}, c.g. height {} m)",
+            case.name, robot.contact.friction_coefficient, robot.contact.cg_height
+        ),
+        panels,
+        3,
+    )
+    .with_size(1500, 500)
+    .save(out, "grip-map")?;
+    Ok(grip)
 }
