@@ -92,6 +92,7 @@ pub fn run(a: ValidateArgs) -> Result<(), CliError> {
     }
     Figure::single(dep_panel).save(&out, "departure")?;
     let grip = grip_map_figure(&scene, &out)?;
+    let coulomb = coulomb_against_nonlinear(&scene, &runs);
     let obj = serde_json::json!({
         "comparisons": cmp.iter().map(|c| serde_json::json!({
             "a": c.a.name(), "b": c.b.name(), "robot": c.robot, "signal": c.signal,
@@ -100,6 +101,11 @@ pub fn run(a: ValidateArgs) -> Result<(), CliError> {
         })).collect::<Vec<_>>(),
         "outcomes": runs.iter().map(|r| serde_json::json!({
             "robot": r.robot, "plant": r.plant.name(), "outcome": r.label(),
+        })).collect::<Vec<_>>(),
+        "coulomb": coulomb.iter().map(|c| serde_json::json!({
+            "robot": c.robot, "mu": c.mu, "signal": c.signal, "outcome": c.label,
+            "max_abs": finite_or_null(c.max_abs), "rms": finite_or_null(c.rms),
+            "range": finite_or_null(c.range),
         })).collect::<Vec<_>>(),
         "grip_map": grip.iter().map(|g| serde_json::json!({
             "cg_offset": g.cg_offset, "radius": g.radius,
@@ -138,6 +144,19 @@ pub fn run(a: ValidateArgs) -> Result<(), CliError> {
         println!(
             "  {} a = {:<5} max |d omega| = {:.4e} rad/s, max |d v| = {:.4e} m/s",
             d.robot, d.amplitude, d.max_abs_omega, d.max_abs_v
+        );
+    }
+    println!("\nCoulomb physics (feedback as the scene says) against nonlinear, same commands:");
+    for c in &coulomb {
+        println!(
+            "  {} mu = {:<4} {:<6} max |d| = {:>10.3e} ({:>8.3}% of range), rms {:>10.3e}  [{}]",
+            c.robot,
+            c.mu,
+            c.signal,
+            c.max_abs,
+            100.0 * c.max_abs / c.range,
+            c.rms,
+            c.label
         );
     }
     println!("\nGrip map ({}): steady-turn slide speed, closed form and physics onset (ramp {ONSET_RAMP} m/s^2):", scene.robots[0].0.name);
@@ -231,4 +250,59 @@ fn grip_map_figure(
     .with_size(1500, 500)
     .save(out, "grip-map")?;
     Ok(grip)
+}
+
+/// Friction coefficients at which `validate` runs the Coulomb physics plant: the default
+/// rubber-on-floor value and a slippery floor.
+pub const COULOMB_MU: [f64; 2] = [0.8, 0.3];
+
+/// One signal of a Coulomb physics run against the nonlinear run.
+struct CoulombComparison {
+    robot: String,
+    mu: f64,
+    signal: &'static str,
+    label: String,
+    max_abs: f64,
+    rms: f64,
+    range: f64,
+}
+
+/// Every robot of the scene on the physics plant with Coulomb wheels at each of
+/// [`COULOMB_MU`], compared per signal with its nonlinear run in `runs`.
+fn coulomb_against_nonlinear(
+    scene: &crate::scene::Scene,
+    runs: &[crate::study::RunResult],
+) -> Vec<CoulombComparison> {
+    use crate::study::validate::{difference, SIGNALS};
+    let mut out = Vec::new();
+    for (i, (case, _)) in scene.robots.iter().enumerate() {
+        let Some(nl) = runs
+            .iter()
+            .find(|r| r.robot == case.name && r.plant == PlantKind::Nonlinear)
+        else {
+            continue;
+        };
+        for mu in COULOMB_MU {
+            let mut s = scene.clone();
+            s.spec.plant.wheel_contact = crate::plant::WheelContact::Coulomb;
+            s.robots[i].1.contact.friction_coefficient = mu;
+            let r = crate::study::run_case(&s, i, PlantKind::Physics, |_| {});
+            for sig in SIGNALS {
+                let (max_abs, rms) = difference(signal(&r.record, sig), signal(&nl.record, sig));
+                let b = signal(&nl.record, sig);
+                let lo = b.iter().copied().fold(f64::INFINITY, f64::min);
+                let hi = b.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+                out.push(CoulombComparison {
+                    robot: case.name.clone(),
+                    mu,
+                    signal: sig,
+                    label: r.label(),
+                    max_abs,
+                    rms,
+                    range: hi - lo,
+                });
+            }
+        }
+    }
+    out
 }
