@@ -1,0 +1,176 @@
+//! One plant step's pieces: the motor and contact steps, the caster's rolling resistance, and
+//! the step's contact forces and telemetry (module docs of [`super`], steps 1 and 2).
+
+use super::wheels::Vector5;
+use super::{PhysicsPlant, WheelConstraints, WheelContact};
+use crate::model::{normal_loads, SlipTelemetry};
+use crate::plant::ContactForces;
+
+impl PhysicsPlant {
+    /// Clears the impulse sums and the telemetry at the start of a step.
+    pub(super) fn begin_step(&mut self) {
+        self.impulse_sum = [0.0; 4];
+        self.telemetry = SlipTelemetry::default();
+    }
+
+    /// Step 2 of the module docs over a contact step of `h` seconds, after the wheel spins
+    /// took their motor (or applied-torque) update: the caster's rolling resistance, then the
+    /// wheel contact impulses (with the motors' implicit damping in the wheel inertia when
+    /// `motor`), accumulating impulses and telemetry.
+    pub(super) fn contact_step(&mut self, q: &mut Vector5, motor: bool, h: f64) {
+        if self.diverged {
+            return;
+        }
+        self.loads = normal_loads(&self.robot, self.last_accel.0, self.last_accel.1);
+        let caster = self.caster_resistance(q, h);
+        let wheels = match (&self.wheels_motor, motor) {
+            (Some((_, w)), true) => w,
+            _ => &self.wheels_free,
+        };
+        let imp = match self.wheel_contact {
+            WheelContact::NoSlip => wheels.project_no_slip(q),
+            WheelContact::Coulomb => {
+                let mu_h = self.robot.contact.friction_coefficient * h;
+                let cones = [mu_h * self.loads.right, mu_h * self.loads.left];
+                wheels.project_coulomb(q, cones, self.warm)
+            }
+        };
+        if !(q.iter().all(|x| x.is_finite()) && imp.p.iter().all(|x| x.is_finite())) {
+            self.diverged = true;
+            return;
+        }
+        self.warm = (imp.sweeps > 0).then_some(imp.p);
+        for (s, p) in self.impulse_sum.iter_mut().zip(imp.p) {
+            *s += p;
+        }
+        let m = self.robot.total_mass();
+        self.last_accel = (
+            (imp.p[0] + imp.p[2] + caster.0) / (m * h),
+            (imp.p[1] + imp.p[3] + caster.1) / (m * h),
+        );
+        let (r, half) = (self.robot.wheel_radius, 0.5 * self.robot.wheel_separation);
+        let tel = &mut self.telemetry;
+        for k in 0..2 {
+            tel.on_cone[k] |= imp.on_cone[k];
+        }
+        for k in 0..3 {
+            tel.lifted[k] |= self.loads.lifted[k];
+        }
+        tel.friction_work += imp.work;
+        tel.solver_sweeps = tel.solver_sweeps.max(imp.sweeps);
+        tel.lateral_slip = q[1] - self.robot.com_offset() * q[2];
+        tel.wheel_slip = [
+            r * q[3] - (q[0] + half * q[2]),
+            r * q[4] - (q[0] - half * q[2]),
+        ];
+    }
+
+    /// Applies the caster's rolling resistance impulse to q (module docs, step 1) and returns
+    /// it (body frame, N s). The impulse c_rr N_c h acts against the velocity of the caster
+    /// point p = (x_c - x_g, 0) from the centre of mass, capped at the impulse that stops that
+    /// point (effective inverse mass 1/m + (p x n)^2 / I_cm along the unit direction n).
+    pub(super) fn caster_resistance(&self, q: &mut Vector5, h: f64) -> (f64, f64) {
+        let crr = self.robot.contact.caster_rolling_resistance;
+        if crr <= 0.0 {
+            return (0.0, 0.0);
+        }
+        let m = self.robot.total_mass();
+        let xg = self.robot.com_offset();
+        let i_cm = self.robot.yaw_inertia - m * xg * xg;
+        let arm = self.robot.caster_x() - xg;
+        let (vx, vy) = (q[0], q[1] + q[2] * arm);
+        let speed = vx.hypot(vy);
+        if speed <= 0.0 {
+            return (0.0, 0.0);
+        }
+        let (nx, ny) = (vx / speed, vy / speed);
+        let w_eff = 1.0 / m + (arm * ny).powi(2) / i_cm;
+        let p = (crr * self.loads.caster * h).min(speed / w_eff);
+        q[0] -= p * nx / m;
+        q[1] -= p * ny / m;
+        q[2] -= p * arm * ny / i_cm;
+        (-p * nx, -p * ny)
+    }
+
+    /// Contact forces and telemetry from the impulses summed over the step; the time is set to
+    /// the exact sum.
+    pub(super) fn finish_step(&mut self, dt: f64) {
+        if self.diverged {
+            self.last_contact = None;
+            return;
+        }
+        let s = self.impulse_sum;
+        let fx = [s[0] / dt, s[2] / dt];
+        let fy = [s[1] / dt, s[3] / dt];
+        let n = [self.loads.right, self.loads.left];
+        let mu = self.robot.contact.friction_coefficient;
+        let use_of = |i: usize| fx[i].hypot(fy[i]) / (mu * n[i]);
+        self.last_contact = Some(ContactForces {
+            longitudinal: fx,
+            lateral: fy,
+            normal: n,
+            friction_use: [use_of(0), use_of(1)],
+        });
+        self.telemetry.loads = self.loads;
+    }
+
+    /// The contact pieces with the motors' implicit damping for motor steps of `hm` seconds
+    /// (rebuilt when `hm` changes), and D, N m s.
+    pub(super) fn prepare_motor_wheels(&mut self, hm: f64, mean_gap: f64) -> f64 {
+        let mot = &self.robot.motor;
+        let kt = mot.torque_constant * mot.gear_ratio;
+        let kb = mot.back_emf_constant * mot.gear_ratio;
+        let beta = mot.damping * mot.gear_ratio * mot.gear_ratio;
+        let d = kt * kb * (1.0 - mean_gap) / mot.resistance + beta;
+        if !matches!(self.wheels_motor, Some((h, _)) if h == hm) {
+            let iw = self.robot.wheel_inertia + d * hm;
+            self.wheels_motor = Some((hm, WheelConstraints::new(&self.robot, iw)));
+        }
+        d
+    }
+
+    /// Step 1 of the module docs over one motor step of `hm` seconds, then the contact step:
+    /// with the wheel speed held at its END value w' over the step, the mean wheel torque is
+    /// affine in it, tau = A - D w' with A = k_t k_g ((e/r_a)(1 - g) + i g) and
+    /// D = k_t k_g k_b k_g (1 - g)/r_a + beta k_g^2 (g the mean fraction of the current's initial
+    /// gap, `mean_gap`), so the wheel spin takes (I_w + D hm) w_free = I_w w + A hm and the
+    /// contact solve uses the inertia I_w + D hm; afterwards each current advances exactly with
+    /// w' held.
+    pub(super) fn motor_contact_step(
+        &mut self,
+        e: [f64; 2],
+        q: &mut Vector5,
+        hm: f64,
+        mean_gap: f64,
+    ) {
+        let d = self.prepare_motor_wheels(hm, mean_gap);
+        let mot = &self.robot.motor;
+        let kt = mot.torque_constant * mot.gear_ratio;
+        let iw = self.robot.wheel_inertia;
+        let mut a = [0.0; 2];
+        for k in 0..2 {
+            let i = self.current[k];
+            a[k] = kt * ((e[k] / mot.resistance) * (1.0 - mean_gap) + i * mean_gap);
+            q[3 + k] = (iw * q[3 + k] + a[k] * hm) / (iw + d * hm);
+        }
+        self.contact_step(q, true, hm);
+        let mot = &self.robot.motor;
+        for k in 0..2 {
+            let w = q[3 + k];
+            self.current[k] = mot.advance_current(e[k], self.current[k], w, hm);
+            self.last_torque[k] = a[k] - d * w;
+        }
+    }
+}
+
+/// Re-expresses the body-frame velocity (u_f, u_l) of q in the body frame turned by `angle`
+/// (rad, counter-clockwise): u' = R(-angle) u.
+pub(super) fn turn_frame(q: &mut Vector5, angle: f64) {
+    if angle == 0.0 {
+        return;
+    }
+    let (s, c) = angle.sin_cos();
+    let (uf, ul) = (q[0], q[1]);
+    q[0] = c * uf + s * ul;
+    q[1] = -s * uf + c * ul;
+}
