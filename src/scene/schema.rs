@@ -13,7 +13,6 @@
 //! )
 //! ```
 
-use crate::control::mpc::{Formulation, MpcConfig};
 use crate::control::tracking::{TrackingDesign, TrackingGains};
 use crate::control::{Discretization, PiGains};
 use crate::plant::PlantSettings;
@@ -36,6 +35,22 @@ pub struct SceneSpec {
     pub plant: PlantSettings,
     /// What to do.
     pub task: Task,
+    /// How the robot starts (default: `Rest` for a command sequence, `AtSpeed` for tracking and
+    /// racing).
+    #[serde(default)]
+    pub start: Option<Start>,
+}
+
+/// How a run starts.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Start {
+    /// At rest at the task's start pose, the inner loop's integrators empty.
+    Rest,
+    /// At the task's speed (tracking: the reference speed; racing: the MPC's v_max) on a
+    /// straight line at the start pose, in the equilibrium of eq. (3) for that speed, with the
+    /// inner loop's integrators holding the equilibrium voltages (a bumpless start). So a race
+    /// is not dominated by its launch from standstill.
+    AtSpeed,
 }
 
 /// One robot of a scene.
@@ -123,10 +138,11 @@ pub enum Task {
     Racing {
         /// The track file, relative to the scene file.
         track: String,
-        /// Scale factor applied to the track's coordinates (the bundled tracks were made for
-        /// 6 cm cars: 5.0 suits our 28 x 25 cm robot).
-        #[serde(default = "default_scale")]
-        scale: f64,
+        /// Scale factor applied to the track's coordinates (default: the track file's
+        /// `intended_scale`; the bundled tracks were made for 1:43 cars and say 5.0, which suits
+        /// our 28 x 25 cm robot).
+        #[serde(default)]
+        scale: Option<f64>,
         /// Laps to drive (default 1).
         #[serde(default = "default_laps")]
         laps: usize,
@@ -139,9 +155,6 @@ pub enum Task {
     },
 }
 
-fn default_scale() -> f64 {
-    1.0
-}
 fn default_laps() -> usize {
     1
 }
@@ -149,96 +162,10 @@ fn default_max_time() -> f64 {
     120.0
 }
 
-/// The racing MPC's settings; every default is the paper's.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, rename = "Mpc")]
-pub struct MpcSpec {
-    /// Prediction horizon H_p (default 15).
-    #[serde(default = "default_horizon")]
-    pub horizon: usize,
-    /// Rate f_c, Hz (default 15).
-    #[serde(default = "default_outer_rate")]
-    pub rate_hz: f64,
-    /// Slack weight q_rho (default 1e6).
-    #[serde(default = "default_q_rho")]
-    pub q_rho: f64,
-    /// Weight R on dU, both inputs (default 1.5).
-    #[serde(default = "default_r")]
-    pub r: f64,
-    /// Trust region L, m (default 1.5).
-    #[serde(default = "default_trust")]
-    pub trust_region: f64,
-    /// Speed v held by (26c), m/s (default 2).
-    #[serde(default = "default_vmax")]
-    pub v_max: f64,
-    /// QP form: `Condensed` (default, measured faster) or `Sparse`.
-    #[serde(default)]
-    pub formulation: FormulationSpec,
-}
+pub use super::mpc_spec::MpcSpec;
 
-/// The QP form of the MPC.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
-pub enum FormulationSpec {
-    /// dU as the only variables (eqs. 17-26).
-    #[default]
-    Condensed,
-    /// States and inputs as variables, dynamics as equalities.
-    Sparse,
-}
-
-fn default_horizon() -> usize {
-    15
-}
-fn default_q_rho() -> f64 {
-    1e6
-}
-fn default_r() -> f64 {
-    1.5
-}
-fn default_trust() -> f64 {
-    1.5
-}
-fn default_vmax() -> f64 {
-    2.0
-}
-
-impl Default for MpcSpec {
-    fn default() -> Self {
-        MpcSpec {
-            horizon: default_horizon(),
-            rate_hz: default_outer_rate(),
-            q_rho: default_q_rho(),
-            r: default_r(),
-            trust_region: default_trust(),
-            v_max: default_vmax(),
-            formulation: FormulationSpec::Condensed,
-        }
-    }
-}
-
-impl MpcSpec {
-    /// The controller's settings for driving `laps` laps; the settings this file does not name
-    /// keep [`MpcConfig::default`].
-    pub fn to_config(&self, laps: usize) -> MpcConfig {
-        MpcConfig {
-            horizon: self.horizon,
-            rate_hz: self.rate_hz,
-            q_rho: self.q_rho,
-            r: (self.r, self.r),
-            trust_region: self.trust_region,
-            v_max: self.v_max,
-            formulation: match self.formulation {
-                FormulationSpec::Condensed => Formulation::Condensed,
-                FormulationSpec::Sparse => Formulation::Sparse,
-            },
-            laps,
-            ..MpcConfig::default()
-        }
-    }
-}
-
-/// Largest accepted horizon (a QP of ~13 x 200 variables; beyond this a step takes seconds).
-pub const MAX_HORIZON: usize = 200;
+/// Largest accepted horizon (the MPC's own limit).
+pub const MAX_HORIZON: usize = crate::control::mpc::MAX_HORIZON;
 
 fn default_outer_rate() -> f64 {
     15.0
