@@ -46,8 +46,10 @@ pub fn common_metrics(r: &Record) -> CommonMetrics {
         } else {
             sat as f64 / r.len() as f64
         },
-        max_lateral_slip: max_abs(&r.lateral_slip),
-        max_wheel_slip: max_abs(&r.wheel_slip_r).max(max_abs(&r.wheel_slip_l)),
+        max_lateral_slip: peak(&r.lateral_slip, &r.t).0,
+        max_wheel_slip: peak(&r.wheel_slip_r, &r.t)
+            .0
+            .max(peak(&r.wheel_slip_l, &r.t).0),
         sliding_fraction: if r.is_empty() {
             0.0
         } else {
