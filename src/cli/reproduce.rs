@@ -5,12 +5,15 @@
 use super::study::bundled;
 use super::CliError;
 use crate::plant::PlantKind;
+use crate::report::doc::{Block, Doc};
+use crate::report::reproduce_doc::{
+    caption, claims_table, racing_table, racing_timings, table2_table,
+};
 use crate::report::write_json_value;
 use crate::robot::Robot;
 use crate::scene::load_robot;
 use crate::study::claims::{model_claims, Claim};
 use crate::study::tracking::{run_tracking_study, verdicts};
-use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 /// Arguments of `reproduce`.
@@ -22,6 +25,11 @@ pub struct ReproduceArgs {
     /// Plants for the simulated claims: lpv, physics or all (default all = lpv and physics).
     #[arg(long)]
     pub plant: Option<String>,
+    /// Keep every inner-loop sample (1 kHz) in the run CSVs and each run's SVG figures (1 kHz
+    /// polylines, up to about 1 MB each); by default the run CSVs hold the rows of the outer
+    /// ticks only and the run figures are written as PNG only.
+    #[arg(long)]
+    pub full_rate_csv: bool,
 }
 
 /// The two worlds the study runs in.
@@ -108,6 +116,132 @@ fn table2_claim(robot: &Robot) -> Claim {
     }
 }
 
+/// Poses at the outer ticks of a racing run and its captured horizons, as an animated lap.
+fn lap_block(
+    r: &crate::study::racing::RacingRow,
+    variant: &str,
+    out: &Path,
+) -> Result<Option<Block>, CliError> {
+    use crate::report::lap_svg::{lap_svg, LapAnimation};
+    let file = crate::study::racing::RACE_SCENES
+        .iter()
+        .find(|(n, _)| *n == r.robot)
+        .map_or("p1-d1-orca.ron", |(_, f)| f);
+    let scene = crate::scene::load_scene(&bundled("racing").join(file))?;
+    let footprint = scene.robots.first().map_or((0.28, 0.25), |(_, rb)| {
+        (rb.chassis_length, rb.chassis_width)
+    });
+    let rec = &r.result.record;
+    let ticks: Vec<usize> = (0..rec.t.len())
+        .filter(|&i| rec.outer_tick.get(i) == Some(&true))
+        .collect();
+    let pick = |v: &[f64]| ticks.iter().map(|&i| v[i]).collect::<Vec<f64>>();
+    let (t, x, y, th) = (pick(&rec.t), pick(&rec.x), pick(&rec.y), pick(&rec.theta));
+    let every = crate::study::observers::HORIZON_EVERY;
+    let horizons: Vec<(f64, Vec<(f64, f64)>)> = r
+        .result
+        .horizons
+        .iter()
+        .enumerate()
+        .filter_map(|(k, h)| t.get(k * every).map(|&tk| (tk, h.clone())))
+        .collect();
+    let title = format!(
+        "{} — {}, H_p = {}, {} plant: {}",
+        r.result.scene,
+        r.robot,
+        r.horizon,
+        r.result.plant.name(),
+        r.result.label()
+    );
+    let Some(svg) = lap_svg(&LapAnimation {
+        borders: &r.result.borders,
+        t: &t,
+        x: &x,
+        y: &y,
+        theta: &th,
+        horizons: &horizons,
+        footprint,
+        title: &title,
+    }) else {
+        return Ok(None);
+    };
+    let rel = format!(
+        "{variant}/racing/lap-{}-h{}-{}.svg",
+        r.robot,
+        r.horizon,
+        r.result.plant.name()
+    );
+    write_text(&out.join(&rel), &svg)?;
+    Ok(Some(Block::InlineSvg {
+        svg,
+        file: rel,
+        caption: format!(
+            "Animated lap ({title}), in simulated time: the green rectangle is the chassis \
+             footprint centred on the recorded (x, y) at each outer tick, the black tick its \
+             heading, the red line the MPC's predicted horizon captured every {every} outer steps."
+        ),
+    }))
+}
+
+fn write_text(path: &Path, text: &str) -> Result<(), CliError> {
+    if let Some(d) = path.parent() {
+        std::fs::create_dir_all(d)
+            .map_err(|e| CliError::Runtime(format!("cannot create {}: {e}", d.display())))?;
+    }
+    std::fs::write(path, text)
+        .map_err(|e| CliError::Runtime(format!("cannot write {}: {e}", path.display())))
+}
+
+/// Writes a run's report into `dir`; unless `full_rate`, its CSV keeps only the rows of the
+/// outer ticks (the `outer_tick` column is 1), the rate at which the controller acts, and the
+/// SVG copies of its figures are removed (the PNGs stay); returns the files left.
+fn write_run_csv(
+    r: &crate::study::RunResult,
+    dir: &Path,
+    full_rate: bool,
+) -> Result<Vec<PathBuf>, CliError> {
+    let files = crate::report::run_report::write_run(&super::view(r), dir)?;
+    if !full_rate {
+        for f in files
+            .iter()
+            .filter(|f| f.extension().is_some_and(|e| e == "csv"))
+        {
+            let text = std::fs::read_to_string(f)
+                .map_err(|e| CliError::Runtime(format!("cannot read {}: {e}", f.display())))?;
+            write_text(f, &outer_rate_rows(&text))?;
+        }
+        for f in files
+            .iter()
+            .filter(|f| f.extension().is_some_and(|e| e == "svg"))
+        {
+            std::fs::remove_file(f)
+                .map_err(|e| CliError::Runtime(format!("cannot remove {}: {e}", f.display())))?;
+        }
+        return Ok(files
+            .into_iter()
+            .filter(|f| f.extension().is_none_or(|e| e != "svg"))
+            .collect());
+    }
+    Ok(files)
+}
+
+/// The header and the rows whose `outer_tick` field is `1` (all rows without that column).
+fn outer_rate_rows(csv: &str) -> String {
+    let mut lines = csv.lines();
+    let Some(header) = lines.next() else {
+        return String::new();
+    };
+    let Some(col) = header.split(',').position(|h| h == "outer_tick") else {
+        return csv.to_string();
+    };
+    let mut out = format!("{header}\n");
+    for l in lines.filter(|l| l.split(',').nth(col) == Some("1")) {
+        out.push_str(l);
+        out.push('\n');
+    }
+    out
+}
+
 /// Runs the command.
 pub fn run(a: ReproduceArgs) -> Result<(), CliError> {
     let t0 = std::time::Instant::now();
@@ -127,30 +261,47 @@ pub fn run(a: ReproduceArgs) -> Result<(), CliError> {
         .unwrap_or_else(|| PathBuf::from("out/reproduce"));
     std::fs::create_dir_all(&out)
         .map_err(|e| CliError::Runtime(format!("cannot create {}: {e}", out.display())))?;
-    let mut md = String::new();
-    let _ = writeln!(md, "# diffdrive: the paper's claims, reproduced\n");
-    let _ = writeln!(
-        md,
+    let mut doc = Doc::new("diffdrive: the paper's claims, reproduced");
+    doc.para(
         "Generated by `diffdrive reproduce`. Each claim lists the paper's statement, our value \
          and a verdict per plant. Claims about the linear model are checked on it; the \
-         simulated claims (tracking, racing) are run on each plant.\n"
+         simulated claims (tracking, racing) are run on each plant. Wall-clock timings of this \
+         machine are in timings.json, not here, so that two runs write identical reports.",
     );
     let mut all_json = Vec::new();
+    let mut timings = Vec::new();
     for (variant, label) in VARIANTS {
         let robot = variant_robot(variant)?;
         let dir = out.join(variant);
-        let _ = writeln!(md, "## {label}\n");
-        let mut figs = Vec::new();
+        doc.heading(1, label);
+        let rel = |f: &PathBuf| {
+            f.strip_prefix(&out)
+                .unwrap_or(f)
+                .to_string_lossy()
+                .replace('\\', "/")
+        };
+        let figure_blocks = |files: &[PathBuf]| -> Vec<Block> {
+            files
+                .iter()
+                .filter(|f| f.extension().is_some_and(|e| e == "png"))
+                .map(|f| Block::Figure {
+                    src: rel(f),
+                    caption: caption(&rel(f)),
+                })
+                .collect()
+        };
+        let mut model_figs = Vec::new();
         for map in ["stability", "dc-gain", "sigma"] {
-            figs.extend(super::analyze::write_map(&robot, map, &dir)?);
+            model_figs.extend(super::analyze::write_map(&robot, map, &dir)?);
         }
         // Figure 5 and Table II of our loop (P1 with D-I, at (2, 1.2)).
+        let mut inner_figs = Vec::new();
         {
             let p1 = robot.clone().with_cg_offset(0.04);
             if let Ok(la) =
                 crate::control::LoopAnalysis::for_robot(&p1, 2.0, 1.2, &crate::control::PiGains::D1)
             {
-                figs.extend(super::inner::write_inner_outputs(&dir, &p1, 2.0, 1.2, &la)?);
+                inner_figs.extend(super::inner::write_inner_outputs(&dir, &p1, 2.0, 1.2, &la)?);
             }
         }
         let mut claims: Vec<Claim> = model_claims(&robot, None);
@@ -161,11 +312,12 @@ pub fn run(a: ReproduceArgs) -> Result<(), CliError> {
             pb.inc(1)
         })?;
         pb.finish_and_clear();
+        let mut tracking_figs = Vec::new();
         for (_, r) in &rows {
             for row in r {
                 let sub = dir.join("tracking").join(&row.result.scene);
-                let files = crate::report::run_report::write_run(&super::view(&row.result), &sub)?;
-                figs.extend(files.into_iter().filter(|f| {
+                let files = write_run_csv(&row.result, &sub, a.full_rate_csv)?;
+                tracking_figs.extend(files.into_iter().filter(|f| {
                     let n = f.to_string_lossy();
                     n.contains("pi3")
                         && (n.ends_with("-errors.png") || n.ends_with("-voltages.png"))
@@ -207,40 +359,25 @@ pub fn run(a: ReproduceArgs) -> Result<(), CliError> {
         )?;
         pb.finish_and_clear();
         // Figures 9 and 10: paths on the track at H_p = 15 and 25, voltages, lap time vs H_p.
+        let mut racing_figs = Vec::new();
+        let mut laps = Vec::new();
         for (p, rows) in &racing {
             for r in rows.iter().filter(|r| r.horizon == 15 || r.horizon == 25) {
                 let sub = dir
                     .join("racing")
                     .join(format!("{}-h{}", r.result.scene, r.horizon));
-                let files = crate::report::run_report::write_run(&super::view(&r.result), &sub)?;
-                figs.extend(files.into_iter().filter(|f| {
+                let files = write_run_csv(&r.result, &sub, a.full_rate_csv)?;
+                racing_figs.extend(files.into_iter().filter(|f| {
                     let n = f.to_string_lossy();
                     n.ends_with("-path.png") || (r.horizon == 15 && n.ends_with("-voltages.png"))
                 }));
+                if r.horizon == 15 && *p == plants[0] {
+                    laps.extend(lap_block(r, variant, &out)?);
+                }
             }
-            let mut panel = crate::report::Panel::new(
-                format!("Lap time against horizon ({} plant)", p.name()),
-                "prediction horizon H_p",
-                "lap time (s)",
-            );
-            for robot_name in ["P1", "P2"] {
-                let (x, y): (Vec<f64>, Vec<f64>) = horizons
-                    .iter()
-                    .map(|&h| {
-                        let lap = rows
-                            .iter()
-                            .find(|r| r.robot == robot_name && r.horizon == h)
-                            .and_then(|r| r.result.metrics.racing().map(|m| m.lap_time_s))
-                            .unwrap_or(f64::NAN);
-                        (h as f64, lap)
-                    })
-                    .unzip();
-                panel = panel.line(robot_name, x, y);
-            }
-            figs.extend(
-                crate::report::Figure::single(panel)
-                    .save(&dir, &format!("lap-time-vs-horizon-{}", p.name()))?,
-            );
+            racing_figs.extend(crate::report::lap_time_figure::lap_time_figure(
+                *p, rows, &horizons, &dir,
+            )?);
         }
         for id in ["C14", "C15"] {
             let mut per_plant = Vec::new();
@@ -269,53 +406,71 @@ pub fn run(a: ReproduceArgs) -> Result<(), CliError> {
             });
         }
         claims.sort_by_key(|c| c.id[1..].parse::<u32>().unwrap_or(99));
-        let _ = writeln!(md, "| claim | paper | plant | verdict | value |");
-        let _ = writeln!(md, "|---|---|---|---|---|");
-        for c in &claims {
-            for (p, value, v, _) in &c.plants {
-                let _ = writeln!(
-                    md,
-                    "| {} | {} | {} | **{}** | `{}` |",
-                    c.id,
-                    c.paper,
-                    p,
-                    v.label(),
-                    value.to_string().replace('|', "/")
-                );
-            }
+        doc.heading(
+            2,
+            "II. Modelling: the linear model, eq. (2)-(3) (claims C1-C9)",
+        );
+        doc.blocks.extend(figure_blocks(&model_figs));
+        doc.heading(
+            2,
+            "III. Inner loop: Table II and Figure 5 (claims C10, C16)",
+        );
+        if let Some(c10) = claims.iter().find(|c| c.id == "C10") {
+            doc.push(table2_table(&c10.plants[0].1));
         }
-        let _ = writeln!(md);
-        for f in figs
-            .iter()
-            .filter(|f| f.extension().is_some_and(|e| e == "png"))
-        {
-            let rel = f.strip_prefix(&out).unwrap_or(f);
-            let _ = writeln!(md, "![{}]({})\n", rel.display(), rel.display());
-        }
+        doc.blocks.extend(figure_blocks(&inner_figs));
+        doc.heading(
+            2,
+            "IV-A. Outer loop: trajectory tracking, Figure 6 (claims C11-C13)",
+        );
+        doc.blocks.extend(figure_blocks(&tracking_figs));
+        doc.heading(
+            2,
+            "IV-B. Outer loop: racing with MPC, Figures 9-10 (claims C14, C15)",
+        );
+        doc.push(racing_table(&racing));
+        doc.blocks.extend(laps);
+        doc.blocks.extend(figure_blocks(&racing_figs));
+        doc.heading(2, "Claims C1-C16");
+        doc.push(claims_table(&claims));
+        timings.push(serde_json::json!({"variant": variant, "racing": racing_timings(&racing)}));
         all_json.push(serde_json::json!({
             "variant": variant,
             "description": label,
             "claims": claims.iter().map(Claim::to_json).collect::<Vec<_>>(),
         }));
     }
-    let _ = writeln!(
-        md,
-        "\nWall time: {:.1} s on this machine.",
-        t0.elapsed().as_secs_f64()
-    );
     let claims_json = serde_json::json!({
         "claims": all_json[0]["claims"].clone(),
         "variants": all_json,
     });
     write_json_value(&out.join("claims.json"), &claims_json)?;
-    std::fs::write(out.join("report.md"), &md)
-        .map_err(|e| CliError::Runtime(format!("cannot write report.md: {e}")))?;
+    write_text(&out.join("report.md"), &doc.to_markdown())?;
+    write_text(&out.join("report.html"), &doc.to_html())?;
+    let wall = t0.elapsed().as_secs_f64();
+    write_json_value(
+        &out.join("timings.json"),
+        &serde_json::json!({"wall_time_s": wall, "variants": timings}),
+    )?;
     println!(
-        "wrote {} and {} in {:.1} s",
+        "wrote {}, {}, {} and {} in {wall:.1} s",
+        out.join("report.html").display(),
         out.join("report.md").display(),
         out.join("claims.json").display(),
-        t0.elapsed().as_secs_f64()
+        out.join("timings.json").display(),
     );
-    let _ = Path::new(".");
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn outer_rate_keeps_the_header_and_the_outer_tick_rows() {
+        let csv = "t,x,outer_tick\n0,1,1\n0.001,2,0\n0.002,3,1\n";
+        assert_eq!(
+            super::outer_rate_rows(csv),
+            "t,x,outer_tick\n0,1,1\n0.002,3,1\n"
+        );
+        assert_eq!(super::outer_rate_rows("t,x\n0,1\n"), "t,x\n0,1\n");
+    }
 }

@@ -9,13 +9,18 @@ mod font;
 mod output;
 mod render;
 
+pub mod claim_text;
 pub mod csv;
+pub mod doc;
 pub mod error;
 pub mod figure;
 pub mod heatmap;
 pub mod json;
+pub mod lap_svg;
+pub mod lap_time_figure;
 pub mod palette;
 pub mod range;
+pub mod reproduce_doc;
 pub mod run_report;
 
 pub use csv::{format_value, write_rows, CsvTable};

@@ -1,0 +1,235 @@
+//! The pieces of the `reproduce` report: figure captions, the claims table, the Table II
+//! comparison, the racing table and the timings kept out of the report.
+
+use super::claim_text::{number_text, value_text};
+use super::doc::Block;
+use crate::plant::PlantKind;
+use crate::study::claims::Claim;
+use crate::study::racing::RacingRow;
+use serde_json::{json, Value};
+
+/// What a figure written by `reproduce` shows and what to look for, from its file name.
+pub fn caption(file: &str) -> String {
+    let name = file.rsplit('/').next().unwrap_or(file);
+    let text = if name.starts_with("stability") {
+        "Stability map of the linear model, eq. (3), over the c.g. offset d and the speed v_eq \
+         (Figure 2). Look for the unstable region at d < 0 above about 1.35 m/s (claims C3, C4)."
+    } else if name.starts_with("dc_gain_lines") {
+        "DC gain of delta_e -> omega against d, one line per v_eq (Figure 3). Look for the gain \
+         growing as d decreases towards marginal stability (C5, C6)."
+    } else if name.starts_with("dc_gain") {
+        "DC gain map of delta_e -> omega over d and v_eq (Figure 3); unstable points left blank."
+    } else if name.starts_with("sigma") {
+        "Open-loop singular values of P1 and P2 against frequency (Figure 4); sigma_min dashed. \
+         Look for sigma_min near -20 dB and P2's sigma_max about 20 dB above P1's (C9)."
+    } else if name.starts_with("figure5") {
+        "Closed-loop singular values with D-I / D-II (Figure 5) and the -3 dB line: where each \
+         curve crosses it is the bandwidth compared with Table II (C10)."
+    } else if name.starts_with("inner-sensitivities") {
+        "sigma_max of the inner loop's closed-loop transfers S_e, T_e, S_c, T_c, KS_e, PS_c \
+         against frequency; their peaks are the |S_e|, |T_e| entries of Table II (C10). Series \
+         with equal values draw on top of each other."
+    } else if name.starts_with("inner-steps") {
+        "Step responses of v and omega with the inner PI loop: overshoot, rise and settling \
+         time are the Table II entries."
+    } else if name.starts_with("lap-time-vs-horizon") {
+        "Lap time against the prediction horizon H_p for P1 and P2 (Figure 10). Look for the \
+         lap time falling with H_p and P2 below P1 (C14); a missing point is a run that did \
+         not finish a lap (see the racing table)."
+    } else if name.ends_with("-path.png") {
+        "Driven path on the track with the MPC's predicted horizons every 15 outer steps \
+         (Figure 9). Look for the line staying inside the borders."
+    } else if name.ends_with("-errors.png") {
+        "Tracking errors x_e, y_e and theta_e against time (Figure 6). Compare D-I and D-II: \
+         the paper expects smaller |y_e| and |theta_e| for D-II (C12)."
+    } else if name.ends_with("-voltages.png") {
+        "Motor voltages and their difference delta_e against time (Figures 6 and 10). Look for \
+         delta_e while cornering: the paper expects it smaller for D-II / P2 (C13, C15)."
+    } else {
+        "Figure written by reproduce."
+    };
+    text.into()
+}
+
+/// The claims as a table: id, the paper's words, plant, verdict, our value (with units), note.
+pub fn claims_table(claims: &[Claim]) -> Block {
+    let mut rows = Vec::new();
+    for c in claims {
+        for (p, value, v, note) in &c.plants {
+            rows.push(vec![
+                c.id.to_string(),
+                c.paper.to_string(),
+                p.to_string(),
+                v.label().to_string(),
+                value_text(value),
+                note.clone(),
+            ]);
+        }
+    }
+    Block::Table {
+        header: [
+            "claim",
+            "paper",
+            "plant",
+            "verdict",
+            "our value",
+            "how measured",
+        ]
+        .map(String::from)
+        .to_vec(),
+        rows,
+    }
+}
+
+/// Table II against ours, from the value of claim C10 (`{"D-I": {"B_v": {"ours", "paper"}}}`).
+pub fn table2_table(c10: &Value) -> Block {
+    let mut rows = Vec::new();
+    if let Value::Object(designs) = c10 {
+        for (design, entries) in designs {
+            let Value::Object(entries) = entries else {
+                rows.push(vec![
+                    design.clone(),
+                    value_text(entries),
+                    String::new(),
+                    String::new(),
+                    String::new(),
+                ]);
+                continue;
+            };
+            for (k, e) in entries {
+                let (ours, paper) = (e["ours"].as_f64(), e["paper"].as_f64());
+                let within = match (ours, paper) {
+                    (Some(o), Some(p)) => {
+                        if (o - p).abs() <= 0.1 * p.abs() {
+                            "yes"
+                        } else {
+                            "no"
+                        }
+                    }
+                    _ => "n/a",
+                };
+                let unit = super::claim_text::unit_of(k);
+                rows.push(vec![
+                    design.clone(),
+                    if unit.is_empty() {
+                        k.clone()
+                    } else {
+                        format!("{k} ({unit})")
+                    },
+                    number_text(&e["paper"]),
+                    number_text(&e["ours"]),
+                    within.into(),
+                ]);
+            }
+        }
+    }
+    Block::Table {
+        header: ["design", "entry", "paper", "ours", "within 10 %"]
+            .map(String::from)
+            .to_vec(),
+        rows,
+    }
+}
+
+/// One row per racing run: robot, H_p, plant, lap time, outcome and the counts. MPC step
+/// times are wall-clock measurements of this machine and go to `timings.json` instead.
+pub fn racing_table(racing: &[(PlantKind, Vec<RacingRow>)]) -> Block {
+    let mut rows = Vec::new();
+    for (p, runs) in racing {
+        for r in runs {
+            let m = r.result.metrics.racing();
+            let count = |f: fn(&crate::study::metrics::RacingMetrics) -> usize| {
+                m.map_or("n/a".to_string(), |m| f(m).to_string())
+            };
+            rows.push(vec![
+                r.robot.to_string(),
+                r.horizon.to_string(),
+                p.name().to_string(),
+                m.map_or("n/a".into(), |m| match number_text(&json!(m.lap_time_s)) {
+                    t if t == "n/a" => t,
+                    t => format!("{t} s"),
+                }),
+                r.result.label(),
+                count(|m| m.track_violations),
+                m.map_or("n/a".into(), |m| {
+                    format!("{} m", number_text(&json!(m.max_violation_m)))
+                }),
+                count(|m| m.qp_failures),
+                "timings.json".into(),
+            ]);
+        }
+    }
+    Block::Table {
+        header: [
+            "robot",
+            "H_p",
+            "plant",
+            "lap time",
+            "outcome",
+            "track violations",
+            "max violation",
+            "QP failures",
+            "MPC step times",
+        ]
+        .map(String::from)
+        .to_vec(),
+        rows,
+    }
+}
+
+/// The MPC step times (ms: median, p99, max) of every racing run, keyed by variant, plant,
+/// robot and horizon, for `timings.json`.
+pub fn racing_timings(racing: &[(PlantKind, Vec<RacingRow>)]) -> Value {
+    let mut out = Vec::new();
+    for (p, runs) in racing {
+        for r in runs {
+            if let Some(m) = r.result.metrics.racing() {
+                out.push(json!({
+                    "plant": p.name(), "robot": r.robot, "horizon": r.horizon,
+                    "mpc_step_ms_median": super::finite_or_null(m.mpc_step_ms_median),
+                    "mpc_step_ms_p99": super::finite_or_null(m.mpc_step_ms_p99),
+                    "mpc_step_ms_max": super::finite_or_null(m.mpc_step_ms_max),
+                }));
+            }
+        }
+    }
+    Value::Array(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn table2_rows_compare_each_entry_within_ten_percent() {
+        // 9.5 is within 10 % of 9.02 (|0.48| <= 0.902); 21 is not within 10 % of 18.26.
+        let v = json!({"D-I": {"B_v": {"ours": 9.5, "paper": 9.02}, "B_omega": {"ours": 21.0, "paper": 18.26}}});
+        let Block::Table { rows, .. } = table2_table(&v) else {
+            panic!()
+        };
+        assert_eq!(rows[0], ["D-I", "B_omega (rad/s)", "18.26", "21", "no"]);
+        assert_eq!(rows[1], ["D-I", "B_v (rad/s)", "9.020", "9.500", "yes"]);
+    }
+
+    #[test]
+    fn every_reproduce_figure_kind_has_its_own_caption() {
+        let names = [
+            "stability.png",
+            "dc_gain.png",
+            "dc_gain_lines.png",
+            "sigma.png",
+            "figure5.png",
+            "inner-sensitivities.png",
+            "inner-steps.png",
+            "lap-time-vs-horizon-lpv.png",
+            "P1-lpv-path.png",
+            "P1-lpv-errors.png",
+            "P1-lpv-voltages.png",
+        ];
+        let caps: Vec<String> = names.iter().map(|n| caption(n)).collect();
+        for (i, c) in caps.iter().enumerate() {
+            assert_ne!(c, "Figure written by reproduce.", "{}", names[i]);
+            assert_eq!(caps.iter().filter(|d| *d == c).count(), 1, "{}", names[i]);
+        }
+    }
+}
