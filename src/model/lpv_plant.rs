@@ -3,7 +3,7 @@
 //!
 //! x_p = (v, omega, i_r, i_l), u_p = (e_bar, delta_e), y_p = (v, omega):
 //! x_p' = A_p x_p + B_p u_p + E_p, y_p = C_p x_p. Entries are derived from the physics (see
-//! `paper-notes.md` for the printed defects this corrects: the (2,2) damping term has r^2, the
+//! `docs/paper-notes.md` for the printed defects this corrects: the (2,2) damping term has r^2, the
 //! affine term is f(x_eq) - A x_eq).
 
 use super::dynamics::LinearDynamics;

@@ -6,7 +6,7 @@
 //!     name: "tracking-p1-d1-pi5",
 //!     robots: [ RobotCase(name: "p1", file: "../robots/p1.ron", gains: D1) ],
 //!     inner: Inner(rate_hz: 1000.0, discretization: Tustin),   // optional, these are defaults
-//!     plant: PlantSettings(default: Physics, physics_substeps: 1, lpv_relinearize_period: 0.0666667),
+//!     plant: PlantSettings(default: Physics, substeps: 1, lpv_relinearize_period: 0.0666667),
 //!     task: Tracking(rate_hz: 15.0, gains: Design(zeta_1: 0.7071, omega_n1: 1.27, zeta_2: 0.7071,
 //!                    omega_n2: 3.8, v_r: 2.0, omega_r: 2.0),
 //!                    reference: Reference(speed: 2.0, segments: [Line(length: 4.0), ...])),

@@ -1,4 +1,4 @@
-//! Claims C1-C16 of the paper (see `paper-notes.md` in the project's reference material), each
+//! Claims C1-C16 of the paper (see `docs/paper-notes.md`), each
 //! computed from our models and runs, with a verdict per plant.
 
 use super::maps::{dc_gain, max_real_pole, plant_sigma};

@@ -58,7 +58,7 @@ pub fn run_tracking_study(
             let path: PathBuf = dir.join(format!("{prefix}-{tag}.ron"));
             let mut scene = load_scene(&path)?;
             if no_back_emf {
-                // The variant under which the paper's stability numbers hold (paper-notes.md).
+                // The variant under which the paper's stability numbers hold (docs/paper-notes.md).
                 for (_, robot) in &mut scene.robots {
                     robot.motor.back_emf_constant = 0.0;
                 }
