@@ -4,6 +4,7 @@ use super::CliError;
 use crate::plant::PlantKind;
 use crate::report::{finite_or_null, write_json_value, Figure, Panel};
 use crate::scene::{load_scene, SceneTask};
+use crate::study::grip_map::{grip_map, GripPoint, ONSET_RAMP};
 use crate::study::validate::{departure_study, signal, validate};
 use std::path::PathBuf;
 
@@ -90,6 +91,8 @@ pub fn run(a: ValidateArgs) -> Result<(), CliError> {
         );
     }
     Figure::single(dep_panel).save(&out, "departure")?;
+    let grip = grip_map_figure(&scene, &out)?;
+    let coulomb = coulomb_against_nonlinear(&scene, &runs);
     let obj = serde_json::json!({
         "comparisons": cmp.iter().map(|c| serde_json::json!({
             "a": c.a.name(), "b": c.b.name(), "robot": c.robot, "signal": c.signal,
@@ -98,6 +101,16 @@ pub fn run(a: ValidateArgs) -> Result<(), CliError> {
         })).collect::<Vec<_>>(),
         "outcomes": runs.iter().map(|r| serde_json::json!({
             "robot": r.robot, "plant": r.plant.name(), "outcome": r.label(),
+        })).collect::<Vec<_>>(),
+        "coulomb": coulomb.iter().map(|c| serde_json::json!({
+            "robot": c.robot, "mu": c.mu, "signal": c.signal, "outcome": c.label,
+            "max_abs": finite_or_null(c.max_abs), "rms": finite_or_null(c.rms),
+            "range": finite_or_null(c.range),
+        })).collect::<Vec<_>>(),
+        "grip_map": grip.iter().map(|g| serde_json::json!({
+            "cg_offset": g.cg_offset, "radius": g.radius,
+            "closed_form": finite_or_null(g.closed_form),
+            "measured": g.measured.map(finite_or_null),
         })).collect::<Vec<_>>(),
         "departure": dep.iter().map(|d| serde_json::json!({
             "robot": d.robot, "a": "lpv-frozen", "b": "physics", "omega_step": d.amplitude,
@@ -133,6 +146,31 @@ pub fn run(a: ValidateArgs) -> Result<(), CliError> {
             d.robot, d.amplitude, d.max_abs_omega, d.max_abs_v
         );
     }
+    println!("\nCoulomb physics (feedback as the scene says) against nonlinear, same commands:");
+    for c in &coulomb {
+        println!(
+            "  {} mu = {:<4} {:<6} max |d| = {:>10.3e} ({:>8.3}% of range), rms {:>10.3e}  [{}]",
+            c.robot,
+            c.mu,
+            c.signal,
+            c.max_abs,
+            100.0 * c.max_abs / c.range,
+            c.rms,
+            c.label
+        );
+    }
+    println!("\nGrip map ({}): steady-turn slide speed, closed form and physics onset (ramp {ONSET_RAMP} m/s^2):", scene.robots[0].0.name);
+    for g in grip.iter().filter(|g| g.measured.is_some()) {
+        let m = g.measured.unwrap_or(f64::NAN);
+        println!(
+            "  d = {:+.3} m, R = {:.1} m: closed form {:.4} m/s, physics {:.4} m/s ({:+.2} %)",
+            g.cg_offset,
+            g.radius,
+            g.closed_form,
+            m,
+            100.0 * (m / g.closed_form - 1.0)
+        );
+    }
     for r in &runs {
         if !r.outcome.is_completed() {
             println!("{} on {}: {}", r.robot, r.plant.name(), r.label());
@@ -140,4 +178,131 @@ pub fn run(a: ValidateArgs) -> Result<(), CliError> {
     }
     println!("wrote {}", out.display());
     Ok(())
+}
+
+/// c.g. offsets of the grip map's closed form, m (every 0.01 m from -0.10 to 0.10).
+fn grip_offsets() -> Vec<f64> {
+    (-10..=10).map(|k| f64::from(k) * 0.01).collect()
+}
+
+/// Turn radii of the grip map, m.
+pub const GRIP_RADII: [f64; 3] = [0.5, 1.0, 2.0];
+
+/// The offsets at which the physics plant's onset is measured, in hundredths of a metre.
+const MEASURED_CM: [i32; 5] = [-8, -4, 0, 4, 8];
+
+/// The grip map of the scene's first robot (its friction coefficient, c.g. height and gains):
+/// one panel per radius, the closed form as a line over the c.g. offset and the physics plant's
+/// measured onsets as points; saved as `grip-map`.
+fn grip_map_figure(
+    scene: &crate::scene::Scene,
+    out: &std::path::Path,
+) -> Result<Vec<GripPoint>, CliError> {
+    let (case, robot) = &scene.robots[0];
+    let measure = |d: f64, _r: f64| {
+        MEASURED_CM
+            .iter()
+            .any(|&c| (f64::from(c) * 0.01 - d).abs() < 1e-9)
+    };
+    let grip = grip_map(
+        robot,
+        case.gains.gains(),
+        &grip_offsets(),
+        &GRIP_RADII,
+        measure,
+    );
+    let panels = GRIP_RADII
+        .iter()
+        .map(|&r| {
+            let row: Vec<&GripPoint> = grip.iter().filter(|g| g.radius == r).collect();
+            let got: Vec<&GripPoint> = row
+                .iter()
+                .copied()
+                .filter(|g| g.measured.is_some())
+                .collect();
+            Panel::new(
+                format!("turn radius {r} m"),
+                "c.g. offset d (m)",
+                "slide speed (m/s)",
+            )
+            .line(
+                "closed form",
+                row.iter().map(|g| g.cg_offset).collect::<Vec<_>>(),
+                row.iter().map(|g| g.closed_form).collect::<Vec<_>>(),
+            )
+            .points(
+                "physics onset",
+                got.iter().map(|g| g.cg_offset).collect::<Vec<_>>(),
+                got.iter()
+                    .map(|g| g.measured.unwrap_or(f64::NAN))
+                    .collect::<Vec<_>>(),
+            )
+        })
+        .collect();
+    Figure::grid(
+        format!(
+            "{}: steady-turn slide speed (mu = {}, c.g. height {} m)",
+            case.name, robot.contact.friction_coefficient, robot.contact.cg_height
+        ),
+        panels,
+        3,
+    )
+    .with_size(1500, 500)
+    .save(out, "grip-map")?;
+    Ok(grip)
+}
+
+/// Friction coefficients at which `validate` runs the Coulomb physics plant: the default
+/// rubber-on-floor value and a slippery floor.
+pub const COULOMB_MU: [f64; 2] = [0.8, 0.3];
+
+/// One signal of a Coulomb physics run against the nonlinear run.
+struct CoulombComparison {
+    robot: String,
+    mu: f64,
+    signal: &'static str,
+    label: String,
+    max_abs: f64,
+    rms: f64,
+    range: f64,
+}
+
+/// Every robot of the scene on the physics plant with Coulomb wheels at each of
+/// [`COULOMB_MU`], compared per signal with its nonlinear run in `runs`.
+fn coulomb_against_nonlinear(
+    scene: &crate::scene::Scene,
+    runs: &[crate::study::RunResult],
+) -> Vec<CoulombComparison> {
+    use crate::study::validate::{difference, SIGNALS};
+    let mut out = Vec::new();
+    for (i, (case, _)) in scene.robots.iter().enumerate() {
+        let Some(nl) = runs
+            .iter()
+            .find(|r| r.robot == case.name && r.plant == PlantKind::Nonlinear)
+        else {
+            continue;
+        };
+        for mu in COULOMB_MU {
+            let mut s = scene.clone();
+            s.spec.plant.wheel_contact = crate::plant::WheelContact::Coulomb;
+            s.robots[i].1.contact.friction_coefficient = mu;
+            let r = crate::study::run_case(&s, i, PlantKind::Physics, |_| {});
+            for sig in SIGNALS {
+                let (max_abs, rms) = difference(signal(&r.record, sig), signal(&nl.record, sig));
+                let b = signal(&nl.record, sig);
+                let lo = b.iter().copied().fold(f64::INFINITY, f64::min);
+                let hi = b.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+                out.push(CoulombComparison {
+                    robot: case.name.clone(),
+                    mu,
+                    signal: sig,
+                    label: r.label(),
+                    max_abs,
+                    rms,
+                    range: hi - lo,
+                });
+            }
+        }
+    }
+    out
 }
