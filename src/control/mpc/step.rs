@@ -261,6 +261,14 @@ impl RacingMpc {
                 omega_c: 0.0,
             };
         }
+        if self.stats.ticks == 0 && self.cache.plan.is_none() {
+            // The command "before" the first tick is the motion the robot already has: zero
+            // from rest, (v, omega) for a start in motion, where the inner loop was preloaded to
+            // hold exactly that. Otherwise the dU weight R would hold the first command near
+            // zero and brake a robot that starts at speed, and the PI-state reconstruction would
+            // see a 2 m/s error that is not there.
+            self.cache.last_command = Vector2::new(m.v, m.omega);
+        }
         let x0 = self.estimate_state(m);
         if !x0.iter().all(|v| v.is_finite()) {
             self.mark_diverged(m.t, "the measured state is not finite".into());
