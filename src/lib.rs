@@ -12,6 +12,7 @@
 //! - [`model`]: the paper's equations (kinematics, offset-c.g. dynamics, DC motors, LPV plant).
 //! - [`report`]: figures, CSV and JSON output.
 //! - [`scene`]: RON input files and their error reporting.
+//! - [`sweep`]: design sweeps over scene and robot fields, sharded and resumable.
 
 pub mod cli;
 pub mod control;
@@ -24,4 +25,5 @@ pub mod robot;
 pub mod scene;
 pub mod sim;
 pub mod study;
+pub mod sweep;
 pub mod track;

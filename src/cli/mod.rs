@@ -9,6 +9,7 @@ pub mod inner;
 mod reproduce;
 mod run;
 mod study;
+mod sweep;
 pub mod tune;
 mod validate;
 
@@ -60,6 +61,8 @@ pub enum Command {
     Validate(validate::ValidateArgs),
     /// Analyse the inner (v, omega) loop against Table II; write Figure 5.
     Inner(inner::InnerArgs),
+    /// Design sweeps: run a sweep file (`sweep SWEEP.ron --out DIR`), `merge` or `compare` results.
+    Sweep(sweep::SweepArgs),
     /// Tune the PI inner loop by fixed-structure H-infinity synthesis (eq. 4).
     Tune(tune::TuneArgs),
 }
@@ -85,6 +88,7 @@ pub fn main() -> ExitCode {
         Command::Validate(a) => validate::run(a),
         Command::Inner(a) => inner::run(a),
         Command::Tune(a) => tune::run(a),
+        Command::Sweep(a) => sweep::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -17,6 +17,7 @@ pub mod json;
 pub mod palette;
 pub mod range;
 pub mod run_report;
+pub mod sweep_figures;
 
 pub use csv::{format_value, write_rows, CsvTable};
 pub use error::ReportError;

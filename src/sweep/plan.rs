@@ -1,0 +1,179 @@
+//! Reading a sweep file into a checked plan: every field path, every axis value and every
+//! sample's scene is validated before anything runs; an error names the sweep file's
+//! line:column and field.
+
+use super::case::{build_scene, check_path, load_base, target, Base, Target};
+use super::results::fnv1a;
+use super::sample::{grid, sobol_indices, SOBOL_MAX_DIM};
+use super::spec::{Samples, SweepSpec, Values, KNOWN_KEYS};
+use crate::scene::schema::PlantKind;
+use crate::scene::{locate_field, locate_item_field, parse_ron, Scene, SceneError};
+use serde_json::Value;
+use std::path::{Path, PathBuf};
+
+/// A checked sweep.
+#[derive(Clone, Debug)]
+pub struct Plan {
+    /// The sweep file.
+    pub path: PathBuf,
+    /// Its contents.
+    pub spec: SweepSpec,
+    /// The base scene.
+    pub base: Base,
+    /// Where each axis points.
+    pub targets: Vec<Target>,
+    /// Each axis's values.
+    pub values: Vec<Vec<Value>>,
+    /// Each sample's value index per axis.
+    pub samples: Vec<Vec<usize>>,
+    /// See [`super::results::Manifest::hash`].
+    pub hash: String,
+}
+
+/// One case: a sample on a plant.
+#[derive(Clone, Debug)]
+pub struct Case {
+    /// `sample * plants + plant`.
+    pub index: usize,
+    /// The sample.
+    pub sample: usize,
+    /// The plant.
+    pub plant: PlantKind,
+}
+
+impl Plan {
+    /// Number of cases: samples times plants.
+    pub fn case_count(&self) -> usize {
+        self.samples.len() * self.spec.plants.len()
+    }
+
+    /// Case `index`.
+    pub fn case(&self, index: usize) -> Case {
+        let n = self.spec.plants.len();
+        Case {
+            index,
+            sample: index / n,
+            plant: self.spec.plants[index % n],
+        }
+    }
+
+    /// The values of sample `s`, axis by axis.
+    pub fn sample_values(&self, s: usize) -> Vec<Value> {
+        self.samples[s]
+            .iter()
+            .zip(&self.values)
+            .map(|(&i, v)| v[i].clone())
+            .collect()
+    }
+
+    /// The scene of sample `s`.
+    pub fn scene(&self, s: usize) -> Result<Scene, String> {
+        build_scene(&self.base, &self.targets, &self.sample_values(s))
+    }
+}
+
+/// Reads and checks a sweep file.
+pub fn load_plan(path: &Path) -> Result<Plan, SceneError> {
+    let src = std::fs::read_to_string(path).map_err(|e| SceneError {
+        file: path.to_path_buf(),
+        line: 0,
+        column: 0,
+        field: None,
+        message: format!("cannot read the file: {e}"),
+    })?;
+    let spec: SweepSpec = parse_ron(path, &src)?;
+    let err = |f: &str, m: String| SceneError::field(path, &src, f, m);
+    let axis_err = |i: usize, f: &str, m: String| {
+        let pos = locate_item_field(&src, "axes", i, f).unwrap_or((1, 1));
+        SceneError::at(path, pos, Some(format!("axes[{i}].{f}")), m)
+    };
+    if spec.axes.is_empty() {
+        return Err(err("axes", "a sweep needs at least one axis".into()));
+    }
+    if spec.plants.is_empty() {
+        return Err(err("plants", "a sweep needs at least one plant".into()));
+    }
+    if !spec.stability_omega.is_finite() {
+        return Err(err("stability_omega", "must be finite".into()));
+    }
+    for o in &spec.objectives {
+        if !KNOWN_KEYS.contains(&o.key()) {
+            return Err(err(
+                "objectives",
+                format!("unknown objective `{}` (known: {})", o.key(), KNOWN_KEYS.join(", ")),
+            ));
+        }
+    }
+    let dir = path.parent().unwrap_or(Path::new("."));
+    let base = load_base(&dir.join(&spec.base)).map_err(|e| {
+        if e.line == 0 {
+            err("base", e.to_string())
+        } else {
+            e
+        }
+    })?;
+    let mut targets = Vec::new();
+    let mut values = Vec::new();
+    for (i, axis) in spec.axes.iter().enumerate() {
+        let t = target(&axis.field).map_err(|m| axis_err(i, "field", m))?;
+        let vals = axis.values.expand();
+        if let Values::Range { from, to, steps } = axis.values {
+            if !from.is_finite() || !to.is_finite() {
+                return Err(axis_err(i, "values", "the range's ends must be finite".into()));
+            }
+            if steps == 0 {
+                return Err(axis_err(i, "values", "the range has no steps".into()));
+            }
+        }
+        if vals.is_empty() {
+            return Err(axis_err(i, "values", "the axis has no values".into()));
+        }
+        if spec.axes[..i].iter().any(|a| a.field == axis.field) {
+            return Err(axis_err(i, "field", format!("`{}` is swept twice", axis.field)));
+        }
+        check_path(&base, &t).map_err(|m| axis_err(i, "field", m))?;
+        for v in &vals {
+            build_scene(&base, std::slice::from_ref(&t), std::slice::from_ref(v))
+                .map_err(|m| axis_err(i, "values", format!("`{}` = {v}: {m}", axis.field)))?;
+        }
+        targets.push(t);
+        values.push(vals);
+    }
+    let sizes: Vec<usize> = values.iter().map(Vec::len).collect();
+    let samples = match spec.samples {
+        Samples::Grid => grid(&sizes),
+        Samples::Sobol { count, seed } => {
+            if count == 0 {
+                return Err(err("samples", "a Sobol sample needs count >= 1".into()));
+            }
+            if sizes.len() > SOBOL_MAX_DIM {
+                return Err(err(
+                    "samples",
+                    format!("Sobol samples take at most {SOBOL_MAX_DIM} axes"),
+                ));
+            }
+            sobol_indices(&sizes, count, seed)
+        }
+    };
+    let mut texts = vec![src.clone().into_bytes()];
+    for f in &base.files {
+        texts.push(std::fs::read(f).map_err(|e| err("base", format!("{}: {e}", f.display())))?);
+    }
+    let parts: Vec<&[u8]> = texts.iter().map(Vec::as_slice).collect();
+    let plan = Plan {
+        path: path.to_path_buf(),
+        hash: fnv1a(&parts),
+        spec,
+        base,
+        targets,
+        values,
+        samples,
+    };
+    for s in 0..plan.samples.len() {
+        plan.scene(s).map_err(|m| {
+            let pos = locate_field(&src, "axes").unwrap_or((1, 1));
+            SceneError::at(path, pos, Some("axes".into()), format!("sample {s}: {m}"))
+        })?;
+    }
+    Ok(plan)
+}

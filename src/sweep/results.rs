@@ -1,0 +1,156 @@
+//! `results.jsonl`: one JSON object per finished case, appended as it finishes; and
+//! `sweep.json`, the manifest that ties a results folder to its sweep and input files.
+
+use super::stability::Stability;
+use super::spec::SweepSpec;
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+use std::io::Write;
+use std::path::Path;
+
+/// One case's result (one line of `results.jsonl`).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct CaseResult {
+    /// The sweep's hash (see [`Manifest::hash`]).
+    pub hash: String,
+    /// Case index: `sample * plants + plant`.
+    pub index: usize,
+    /// Sample index.
+    pub sample: usize,
+    /// Plant name (`lpv`, `nonlinear`, `physics`).
+    pub plant: String,
+    /// The swept fields' values, by field path.
+    pub params: BTreeMap<String, serde_json::Value>,
+    /// The run's outcome.
+    pub outcome: String,
+    /// The run's notes.
+    pub notes: Vec<String>,
+    /// Deterministic metrics (non-finite values are `null`).
+    pub metrics: BTreeMap<String, Option<f64>>,
+    /// The model's stability facts at the case's operating point.
+    pub stability: Stability,
+    /// Wall-clock measurements (ms, and `case_s` in s); ignored by comparisons.
+    pub timings: BTreeMap<String, f64>,
+}
+
+impl CaseResult {
+    /// A metric or stability key's value (NaN when absent or null): `stability_margin`,
+    /// `max_real_pole`, `boundary_speed` (NaN when none), or any metric name.
+    pub fn value(&self, key: &str) -> f64 {
+        match key {
+            "stability_margin" => self.stability.stability_margin,
+            "max_real_pole" => self.stability.max_real_pole,
+            "boundary_speed" => self.stability.boundary_speed.unwrap_or(f64::NAN),
+            k => self.metrics.get(k).copied().flatten().unwrap_or(f64::NAN),
+        }
+    }
+
+    /// The result without its timings (what must be equal between two runs of a case).
+    pub fn without_timings(&self) -> CaseResult {
+        CaseResult {
+            timings: BTreeMap::new(),
+            ..self.clone()
+        }
+    }
+
+    /// One JSON line (with the newline).
+    pub fn to_line(&self) -> String {
+        let mut s = serde_json::to_string(self).unwrap_or_default();
+        s.push('\n');
+        s
+    }
+}
+
+/// The manifest `sweep.json` of a results folder.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Manifest {
+    /// FNV-1a 64-bit hash (hex) of the sweep file and every file the base scene reads (scene,
+    /// robots, track): a change in any of them changes it. A change detector, not a
+    /// cryptographic digest.
+    pub hash: String,
+    /// The sweep.
+    pub spec: SweepSpec,
+    /// Number of cases of the whole sweep.
+    pub cases: usize,
+    /// The shard `(K, N)` this folder holds, `None` for all cases.
+    pub shard: Option<(usize, usize)>,
+}
+
+/// FNV-1a, 64 bits, over the given byte strings with their lengths.
+pub fn fnv1a(parts: &[&[u8]]) -> String {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    let mut eat = |b: u8| {
+        h ^= u64::from(b);
+        h = h.wrapping_mul(0x0000_0100_0000_01b3);
+    };
+    for p in parts {
+        for b in (p.len() as u64).to_le_bytes() {
+            eat(b);
+        }
+        for &b in *p {
+            eat(b);
+        }
+    }
+    format!("{h:016x}")
+}
+
+/// A result with the exact line it was read from (lines are copied, never re-serialised, so
+/// merging and sorting keep every number's text).
+pub type Line = (CaseResult, String);
+
+/// Reads `results.jsonl`. A last line without its newline (a run killed while writing) is
+/// dropped and cut from the file; any other line that does not parse is an error.
+pub fn read_results(path: &Path) -> Result<Vec<Line>, String> {
+    let text = match std::fs::read_to_string(path) {
+        Ok(t) => t,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(Vec::new()),
+        Err(e) => return Err(format!("{}: cannot read: {e}", path.display())),
+    };
+    let complete = text.rfind('\n').map_or(0, |i| i + 1);
+    if complete < text.len() {
+        std::fs::write(path, &text[..complete])
+            .map_err(|e| format!("{}: cannot cut the partial line: {e}", path.display()))?;
+    }
+    text[..complete]
+        .lines()
+        .enumerate()
+        .filter(|(_, l)| !l.trim().is_empty())
+        .map(|(i, l)| {
+            serde_json::from_str(l)
+                .map(|r| (r, format!("{l}\n")))
+                .map_err(|e| format!("{}:{}: not a case result: {e}", path.display(), i + 1))
+        })
+        .collect()
+}
+
+/// Writes the results sorted by case index (to a temporary file, then renamed over `path`).
+pub fn write_sorted(path: &Path, results: &mut [Line]) -> Result<(), String> {
+    results.sort_by_key(|r| r.0.index);
+    let tmp = path.with_extension("jsonl.tmp");
+    let mut f = std::fs::File::create(&tmp).map_err(|e| format!("{}: {e}", tmp.display()))?;
+    for r in results.iter() {
+        f.write_all(r.1.as_bytes())
+            .map_err(|e| format!("{}: {e}", tmp.display()))?;
+    }
+    f.sync_all().map_err(|e| format!("{}: {e}", tmp.display()))?;
+    std::fs::rename(&tmp, path).map_err(|e| format!("{}: {e}", path.display()))
+}
+
+/// Reads `dir/sweep.json`, `None` when absent.
+pub fn read_manifest(dir: &Path) -> Result<Option<Manifest>, String> {
+    let path = dir.join("sweep.json");
+    match std::fs::read_to_string(&path) {
+        Ok(t) => serde_json::from_str(&t)
+            .map(Some)
+            .map_err(|e| format!("{}: not a sweep manifest: {e}", path.display())),
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(None),
+        Err(e) => Err(format!("{}: {e}", path.display())),
+    }
+}
+
+/// Writes `dir/sweep.json`.
+pub fn write_manifest(dir: &Path, m: &Manifest) -> Result<(), String> {
+    let path = dir.join("sweep.json");
+    let text = serde_json::to_string_pretty(m).unwrap_or_default();
+    std::fs::write(&path, text + "\n").map_err(|e| format!("{}: {e}", path.display()))
+}
