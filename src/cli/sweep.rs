@@ -99,14 +99,14 @@ fn run_sweep(a: SweepArgs) -> Result<(), CliError> {
         jobs,
         |s| {
             pb.set_length(s.ran as u64);
-            if s.already_done > 0 {
-                pb.println(format!(
+            if s.already_done > 0 && !a.quiet {
+                eprintln!(
                     "{} of {} cases already in {}; running the other {}",
                     s.already_done,
                     s.in_shard,
                     out.display(),
                     s.ran
-                ));
+                );
             }
         },
         || pb.inc(1),

@@ -18,6 +18,10 @@ pub fn read_dir(dir: &Path) -> Result<(Manifest, Vec<Line>), String> {
             m.hash
         ));
     }
+    let mut seen = std::collections::BTreeSet::new();
+    if let Some((r, _)) = results.iter().find(|(r, _)| !seen.insert(r.index)) {
+        return Err(format!("{}: case {} appears twice", dir.display(), r.index));
+    }
     Ok((m, results))
 }
 
