@@ -1,20 +1,27 @@
 //! The one place a sweep touches the run pipeline: run one case, return its [`CaseOutcome`].
 
-use crate::scene::schema::PlantKind;
+use crate::plant::PlantKind;
 use crate::scene::Scene;
 use crate::study::run::run_case;
+use serde_json::Value;
 use std::collections::BTreeMap;
 
-/// What a run gives a sweep.
+/// What a run gives a sweep, as JSON of the pipeline's typed values.
 #[derive(Clone, Debug, PartialEq)]
 pub struct CaseOutcome {
-    /// `completed`, `diverged`, `aborted`, with `+saturation` / `+slip` when they happened.
-    pub outcome: String,
-    /// The run's notes (divergence time, guideline warnings).
+    /// The typed [`crate::sim::Outcome`]: `{"kind": "completed"}`, `{"kind": "diverged", "t",
+    /// "why"}`, ...
+    pub outcome: Value,
+    /// The typed [`crate::study::flags::Flags`]: when saturation and slip first happened, s.
+    pub flags: Value,
+    /// The outcome and flags as one label (`completed+slip`).
+    pub label: String,
+    /// The run's notes (guideline warnings, how a bad end happened).
     pub notes: Vec<String>,
-    /// Deterministic metrics (SI units).
-    pub metrics: BTreeMap<String, f64>,
-    /// Wall-clock measurements (ms), which differ between runs and are left out of comparisons.
+    /// The typed [`crate::study::Metrics`] as a JSON object, without its wall-clock fields.
+    pub metrics: BTreeMap<String, Value>,
+    /// The metrics' wall-clock fields (ms), which differ between runs and are left out of
+    /// comparisons.
     pub timings: BTreeMap<String, f64>,
 }
 
@@ -26,9 +33,21 @@ fn is_timing(name: &str) -> bool {
 /// Runs robot 0 of `scene` on `plant`.
 pub fn run_one(scene: &Scene, plant: PlantKind) -> CaseOutcome {
     let r = run_case(scene, 0, plant, |_| {});
-    let (timings, metrics) = r.metrics.into_iter().partition(|(k, _)| is_timing(k));
+    let mut metrics = BTreeMap::new();
+    let mut timings = BTreeMap::new();
+    for (k, v) in r.metrics.to_json() {
+        if is_timing(&k) {
+            if let Some(t) = v.as_f64() {
+                timings.insert(k, t);
+            }
+        } else {
+            metrics.insert(k, v);
+        }
+    }
     CaseOutcome {
-        outcome: r.outcome,
+        outcome: serde_json::to_value(&r.outcome).unwrap_or(Value::Null),
+        flags: serde_json::to_value(r.flags).unwrap_or(Value::Null),
+        label: r.label(),
         notes: r.notes,
         metrics,
         timings,

@@ -6,7 +6,7 @@ use super::case::{build_scene, check_path, load_base, target, Base, Target};
 use super::results::fnv1a;
 use super::sample::{grid, sobol_indices, SOBOL_MAX_DIM};
 use super::spec::{Samples, SweepSpec, Values, KNOWN_KEYS};
-use crate::scene::schema::PlantKind;
+use crate::plant::PlantKind;
 use crate::scene::{locate_field, locate_item_field, parse_ron, Scene, SceneError};
 use serde_json::Value;
 use std::path::{Path, PathBuf};

@@ -21,12 +21,18 @@ pub struct CaseResult {
     pub plant: String,
     /// The swept fields' values, by field path.
     pub params: BTreeMap<String, serde_json::Value>,
-    /// The run's outcome.
-    pub outcome: String,
+    /// The outcome and flags as one label (`completed+slip`, `timed_out`, ...).
+    pub label: String,
+    /// How the run ended (the typed outcome: `{"kind": "completed"}`, `{"kind": "diverged",
+    /// "t": .., "why": ..}`, ...).
+    pub outcome: serde_json::Value,
+    /// When saturation and slip first happened, s (`null`: never).
+    pub flags: serde_json::Value,
     /// The run's notes.
     pub notes: Vec<String>,
-    /// Deterministic metrics (non-finite values are `null`).
-    pub metrics: BTreeMap<String, Option<f64>>,
+    /// The typed metrics of the run's task, without wall-clock fields (non-finite values are
+    /// `null`, counts are integers).
+    pub metrics: BTreeMap<String, serde_json::Value>,
     /// The model's stability facts at the case's operating point.
     pub stability: Stability,
     /// Wall-clock measurements (ms, and `case_s` in s); ignored by comparisons.
@@ -41,7 +47,11 @@ impl CaseResult {
             "stability_margin" => self.stability.stability_margin,
             "max_real_pole" => self.stability.max_real_pole,
             "boundary_speed" => self.stability.boundary_speed.unwrap_or(f64::NAN),
-            k => self.metrics.get(k).copied().flatten().unwrap_or(f64::NAN),
+            k => self
+                .metrics
+                .get(k)
+                .and_then(serde_json::Value::as_f64)
+                .unwrap_or(f64::NAN),
         }
     }
 

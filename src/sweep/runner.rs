@@ -89,13 +89,11 @@ pub fn run_case(plan: &Plan, index: usize) -> Result<CaseResult, String> {
         sample: case.sample,
         plant: case.plant.name().to_string(),
         params,
+        label: out.label,
         outcome: out.outcome,
+        flags: out.flags,
         notes: out.notes,
-        metrics: out
-            .metrics
-            .into_iter()
-            .map(|(k, v)| (k, v.is_finite().then_some(v)))
-            .collect(),
+        metrics: out.metrics,
         stability: stability_facts(&scene, plan.spec.stability_omega),
         timings,
     })

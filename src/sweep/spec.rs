@@ -14,7 +14,7 @@
 //! )
 //! ```
 
-use crate::scene::schema::PlantKind;
+use crate::plant::PlantKind;
 use serde::{Deserialize, Serialize};
 
 /// A whole sweep file.

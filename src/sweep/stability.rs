@@ -3,8 +3,8 @@
 //! first turns unstable.
 
 use crate::robot::Robot;
-use crate::scene::schema::{CommandPiece, Task};
-use crate::scene::Scene;
+use crate::scene::schema::CommandPiece;
+use crate::scene::{Scene, SceneTask};
 use crate::study::maps::max_real_pole;
 use serde::{Deserialize, Serialize};
 
@@ -38,10 +38,10 @@ pub struct Stability {
 
 /// The operating speed of a scene's task, m/s.
 pub fn operating_speed(scene: &Scene) -> f64 {
-    match &scene.spec.task {
-        Task::Racing { mpc, .. } => mpc.v_max,
-        Task::Tracking { reference, .. } => reference.speed,
-        Task::Commands { sequence } => sequence
+    match &scene.task {
+        SceneTask::Racing { mpc, .. } => mpc.v_max,
+        SceneTask::Tracking { reference, .. } => reference.speed,
+        SceneTask::Commands { sequence } => sequence
             .iter()
             .map(|p| match p {
                 CommandPiece::Hold { v_c, .. } | CommandPiece::Sweep { v_c, .. } => v_c.abs(),

@@ -27,7 +27,7 @@ pub fn summary_csv(spec: &SweepSpec, results: &[CaseResult]) -> String {
     for a in &spec.axes {
         let _ = write!(s, ",{}", a.field);
     }
-    s.push_str(",outcome,cg_offset,v_eq,omega_eq,stable,max_real_pole,stability_margin,boundary_speed");
+    s.push_str(",label,cg_offset,v_eq,omega_eq,stable,max_real_pole,stability_margin,boundary_speed");
     for m in &metrics {
         let _ = write!(s, ",{m}");
     }
@@ -41,7 +41,7 @@ pub fn summary_csv(spec: &SweepSpec, results: &[CaseResult]) -> String {
         let _ = write!(
             s,
             ",{},{},{},{},{},{},{},{}",
-            r.outcome,
+            r.label,
             format_value(st.cg_offset),
             format_value(st.v_eq),
             format_value(st.omega_eq),
@@ -51,7 +51,7 @@ pub fn summary_csv(spec: &SweepSpec, results: &[CaseResult]) -> String {
             st.boundary_speed.map_or("none".into(), format_value)
         );
         for m in &metrics {
-            let v = r.metrics.get(*m).copied().flatten().unwrap_or(f64::NAN);
+            let v = r.value(m);
             let _ = write!(s, ",{}", format_value(v));
         }
         let _ = writeln!(s, ",{f}");
