@@ -48,7 +48,15 @@ fn full() -> &'static PathBuf {
     static FULL: OnceLock<PathBuf> = OnceLock::new();
     FULL.get_or_init(|| {
         let d = scratch("full");
-        ok(&run(&["sweep", s(&quick()), "--out", s(&d), "--jobs", "2", "--quiet"]));
+        ok(&run(&[
+            "sweep",
+            s(&quick()),
+            "--out",
+            s(&d),
+            "--jobs",
+            "2",
+            "--quiet",
+        ]));
         d
     })
 }
@@ -80,7 +88,14 @@ fn the_full_run_has_every_case_once_in_order_with_outputs() {
     assert_eq!(v["params"]["robots[0].cg_offset"], -0.02);
     assert_eq!(v["params"]["task.mpc.horizon"], 15);
     assert_eq!(v["stability"]["cg_offset"], -0.02);
-    for f in ["summary.csv", "pareto.svg", "pareto.png", "axis-0.svg", "axis-1.png", "sweep.json"] {
+    for f in [
+        "summary.csv",
+        "pareto-lpv.svg",
+        "pareto-lpv.png",
+        "axis-0.svg",
+        "axis-1.png",
+        "sweep.json",
+    ] {
         assert!(d.join(f).exists(), "{f}");
     }
     let csv = std::fs::read_to_string(d.join("summary.csv")).unwrap();
@@ -91,17 +106,38 @@ fn the_full_run_has_every_case_once_in_order_with_outputs() {
 fn shards_0_and_1_of_2_merged_equal_the_full_run() {
     let (a, b, m) = (scratch("shard0"), scratch("shard1"), scratch("merged"));
     for (k, d) in [("0/2", &a), ("1/2", &b)] {
-        ok(&run(&["sweep", s(&quick()), "--out", s(d), "--shard", k, "--jobs", "1", "--quiet"]));
+        ok(&run(&[
+            "sweep",
+            s(&quick()),
+            "--out",
+            s(d),
+            "--shard",
+            k,
+            "--jobs",
+            "1",
+            "--quiet",
+        ]));
     }
     assert_eq!(lines(&a).len(), 4);
     for l in lines(&a) {
         let v: serde_json::Value = serde_json::from_str(&l).unwrap();
-        assert_eq!(v["index"].as_u64().unwrap() % 2, 0, "shard 0/2 holds the even cases");
+        assert_eq!(
+            v["index"].as_u64().unwrap() % 2,
+            0,
+            "shard 0/2 holds the even cases"
+        );
     }
     ok(&run(&["sweep", "merge", s(&a), s(&b), "--out", s(&m)]));
     ok(&compare(full(), &m));
     // Merge refuses a case present twice.
-    let dup = run(&["sweep", "merge", s(&a), s(full()), "--out", s(&scratch("dup"))]);
+    let dup = run(&[
+        "sweep",
+        "merge",
+        s(&a),
+        s(full()),
+        "--out",
+        s(&scratch("dup")),
+    ]);
     assert_eq!(dup.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&dup.stderr).contains("duplicate"));
 }
@@ -164,7 +200,14 @@ fn merge_refuses_folders_of_different_sweeps() {
     let out = dir.join("out");
     ok(&run(&["sweep", s(&sweep), "--out", s(&out), "--quiet"]));
     assert_eq!(lines(&out).len(), 1);
-    let m = run(&["sweep", "merge", s(full()), s(&out), "--out", s(&dir.join("m"))]);
+    let m = run(&[
+        "sweep",
+        "merge",
+        s(full()),
+        s(&out),
+        "--out",
+        s(&dir.join("m")),
+    ]);
     assert_eq!(m.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&m.stderr).contains("different sweeps"));
     // Compare notices the difference too (exit 1).

@@ -4,7 +4,8 @@ use std::path::PathBuf;
 use std::process::Command;
 
 fn check(name: &str, body: &str, want_pos: &str, want_field: &str, want_msg: &str) {
-    let dir = std::env::temp_dir().join(format!("diffdrive-sweep-err-{}-{name}", std::process::id()));
+    let dir =
+        std::env::temp_dir().join(format!("diffdrive-sweep-err-{}-{name}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
     let base = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("scenes/racing/p2-d2-orca.ron");
@@ -13,15 +14,26 @@ fn check(name: &str, body: &str, want_pos: &str, want_field: &str, want_msg: &st
     std::fs::write(&file, text).unwrap();
     let out_dir = dir.join("out");
     let out = Command::new(env!("CARGO_BIN_EXE_diffdrive"))
-        .args(["sweep", file.to_str().unwrap(), "--out", out_dir.to_str().unwrap()])
+        .args([
+            "sweep",
+            file.to_str().unwrap(),
+            "--out",
+            out_dir.to_str().unwrap(),
+        ])
         .output()
         .unwrap();
     let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(2), "{name}: {err}");
     let at = format!("{}:{want_pos}", file.display());
     assert!(err.contains(&at), "{name}: expected {at} in {err}");
-    assert!(err.contains(&format!("field `{want_field}`")), "{name}: {err}");
-    assert!(err.contains(want_msg), "{name}: expected {want_msg:?} in {err}");
+    assert!(
+        err.contains(&format!("field `{want_field}`")),
+        "{name}: {err}"
+    );
+    assert!(
+        err.contains(want_msg),
+        "{name}: expected {want_msg:?} in {err}"
+    );
     assert!(!err.contains("panicked"), "{name}: {err}");
     assert!(!out_dir.exists(), "{name}: nothing may run or be written");
 }
@@ -93,7 +105,13 @@ fn empty_axes_and_unknown_keys_are_located() {
         "axes[0].values",
         "no steps",
     );
-    check("noaxes", "Sweep(\n  name: \"x\",\n  base: BASE,\n  axes: [],\n)\n", "4:3", "axes", "at least one axis");
+    check(
+        "noaxes",
+        "Sweep(\n  name: \"x\",\n  base: BASE,\n  axes: [],\n)\n",
+        "4:3",
+        "axes",
+        "at least one axis",
+    );
     check(
         "unknown",
         "Sweep(\n  name: \"x\",\n  base: BASE,\n  axes: [Axis(field: \"task.mpc.r\", values: List([1.0]))],\n  jobs: 3,\n)\n",

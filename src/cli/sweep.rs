@@ -2,7 +2,7 @@
 //! `diffdrive sweep merge DIR... --out DIR` and `diffdrive sweep compare A B`.
 
 use super::CliError;
-use crate::report::sweep_figures::{axis_figures, pareto_figure};
+use crate::report::sweep_figures::{axis_figures, pareto_figures};
 use crate::sweep::merge::{compare, merge, read_dir};
 use crate::sweep::runner::RunError;
 use crate::sweep::summary::summary_csv;
@@ -54,21 +54,23 @@ pub enum SweepAction {
     },
 }
 
-/// Writes `summary.csv`, `pareto.*` and `axis-*.*` for the results in `dir`.
+/// Writes `summary.csv`, `pareto-<plant>.*` and `axis-*.*` for the results in `dir`.
 fn finish(dir: &Path) -> Result<(), CliError> {
     let (m, lines) = read_dir(dir).map_err(CliError::Runtime)?;
     let results: Vec<_> = lines.into_iter().map(|(r, _)| r).collect();
     let csv = dir.join("summary.csv");
     std::fs::write(&csv, summary_csv(&m.spec, &results))
         .map_err(|e| CliError::Runtime(format!("{}: {e}", csv.display())))?;
-    pareto_figure(dir, &m.spec, &results)?;
+    pareto_figures(dir, &m.spec, &results)?;
     axis_figures(dir, &m.spec, &results)?;
     Ok(())
 }
 
 fn run_sweep(a: SweepArgs) -> Result<(), CliError> {
     let (Some(sweep), Some(out)) = (a.sweep, a.out) else {
-        return Err(CliError::Input("sweep: give SWEEP.ron and --out DIR".into()));
+        return Err(CliError::Input(
+            "sweep: give SWEEP.ron and --out DIR".into(),
+        ));
     };
     let shard = match &a.shard {
         Some(s) => Shard::parse(s).map_err(CliError::Input)?,
@@ -150,7 +152,11 @@ pub fn run(a: SweepArgs) -> Result<(), CliError> {
         Some(SweepAction::Compare { a, b }) => {
             let diffs = compare(&a, &b).map_err(CliError::Input)?;
             if diffs.is_empty() {
-                println!("{} and {}: equal (timings ignored)", a.display(), b.display());
+                println!(
+                    "{} and {}: equal (timings ignored)",
+                    a.display(),
+                    b.display()
+                );
                 Ok(())
             } else {
                 for d in &diffs {

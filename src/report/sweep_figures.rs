@@ -1,4 +1,4 @@
-//! Sweep figures: the Pareto front of the sweep's objectives (one panel per pair of
+//! Sweep figures: per plant, the Pareto front of the sweep's objectives (one panel per pair of
 //! objectives) and one figure per axis (each objective against the axis's value).
 
 use super::error::ReportError;
@@ -22,11 +22,47 @@ const PAPER_CG: [(f64, &str, usize); 2] = [
     (-0.04, "c.g. of P2 (d = -4 cm)", P2_COLOR),
 ];
 
+/// An axis label with the key's unit.
 fn label(o: &Objective) -> String {
+    let k = o.key();
+    let unit = match k {
+        "stability_margin" | "max_real_pole" => " [1/s]",
+        "boundary_speed" => " [m/s]",
+        "max_violation_m" | "max_abs_x_error" | "max_abs_y_error" | "rms_y_error" => " [m]",
+        "max_abs_heading_error" => " [rad]",
+        "omega_overshoot" => " [%]",
+        _ if k.ends_with("_s") => " [s]",
+        _ if k.ends_with("voltage") => " [V]",
+        _ => "",
+    };
     match o {
-        Objective::Minimize(k) => format!("{k} (lower is better)"),
-        Objective::Maximize(k) => format!("{k} (higher is better)"),
+        Objective::Minimize(_) => format!("{k}{unit}, lower is better"),
+        Objective::Maximize(_) => format!("{k}{unit}, higher is better"),
     }
+}
+
+/// The finite range of `v` widened by 5 % on each side (by 1 when it is a single value);
+/// `None` without finite values.
+fn padded(v: impl Iterator<Item = f64>) -> Option<(f64, f64)> {
+    let (lo, hi) = v
+        .filter(|x| x.is_finite())
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| {
+            (a.min(x), b.max(x))
+        });
+    if lo > hi {
+        return None;
+    }
+    let pad = if hi > lo { 0.05 * (hi - lo) } else { 1.0 };
+    Some((lo - pad, hi + pad))
+}
+
+/// Fixes the panel's ranges to its series' data, padded so no marker sits on an axis.
+fn pad_panel(mut p: Panel) -> Panel {
+    let x = padded(p.series.iter().flat_map(|s| s.x.clone()));
+    let y = padded(p.series.iter().flat_map(|s| s.y.clone()));
+    p.x_range = x;
+    p.y_range = y;
+    p
 }
 
 fn numeric(v: &serde_json::Value) -> f64 {
@@ -35,7 +71,13 @@ fn numeric(v: &serde_json::Value) -> f64 {
         .unwrap_or(f64::NAN)
 }
 
-fn pareto_panel(spec: &SweepSpec, results: &[CaseResult], on: &[bool], a: usize, b: usize) -> Panel {
+fn pareto_panel(
+    spec: &SweepSpec,
+    results: &[CaseResult],
+    on: &[bool],
+    a: usize,
+    b: usize,
+) -> Panel {
     let (oa, ob) = (&spec.objectives[a], &spec.objectives[b]);
     let xy = |sel: &dyn Fn(usize, &CaseResult) -> bool| -> (Vec<f64>, Vec<f64>) {
         results
@@ -45,7 +87,11 @@ fn pareto_panel(spec: &SweepSpec, results: &[CaseResult], on: &[bool], a: usize,
             .map(|(_, r)| (r.value(oa.key()), r.value(ob.key())))
             .unzip()
     };
-    let mut p = Panel::new(format!("{} vs {}", ob.key(), oa.key()), label(oa), label(ob));
+    let mut p = Panel::new(
+        format!("{} vs {}", ob.key(), oa.key()),
+        label(oa),
+        label(ob),
+    );
     let (x, y) = xy(&|i, _| !on[i]);
     p = p.series(Series::new("dominated", x, y, SeriesStyle::Points).with_color(GREY));
     let field = &spec.axes[0].field;
@@ -57,7 +103,12 @@ fn pareto_panel(spec: &SweepSpec, results: &[CaseResult], on: &[bool], a: usize,
     vals.dedup();
     for (rank, v) in vals.iter().enumerate() {
         let (x, y) = xy(&|i, r| {
-            on[i] && r.params.get(field).map_or(f64::NAN, numeric).total_cmp(v).is_eq()
+            on[i]
+                && r.params
+                    .get(field)
+                    .map_or(f64::NAN, numeric)
+                    .total_cmp(v)
+                    .is_eq()
         });
         if x.is_empty() {
             continue;
@@ -71,14 +122,32 @@ fn pareto_panel(spec: &SweepSpec, results: &[CaseResult], on: &[bool], a: usize,
             p = p.series(Series::new(name, x, y, SeriesStyle::Points).with_color(color));
         }
     }
-    p
+    pad_panel(p)
 }
 
-/// Writes `pareto.svg`/`.png` into `dir`; `None` when the sweep has fewer than two objectives.
-pub fn pareto_figure(
+/// Writes `pareto-<plant>.svg`/`.png` into `dir` for every plant of the results (the front of
+/// each plant's cases); nothing when the sweep has fewer than two objectives.
+pub fn pareto_figures(
     dir: &Path,
     spec: &SweepSpec,
     results: &[CaseResult],
+) -> Result<Vec<PathBuf>, ReportError> {
+    let mut plants: Vec<&str> = results.iter().map(|r| r.plant.as_str()).collect();
+    plants.sort_unstable();
+    plants.dedup();
+    let mut files = Vec::new();
+    for p in plants {
+        let rs: Vec<CaseResult> = results.iter().filter(|r| r.plant == p).cloned().collect();
+        files.extend(pareto_figure(dir, spec, &rs, p)?);
+    }
+    Ok(files)
+}
+
+fn pareto_figure(
+    dir: &Path,
+    spec: &SweepSpec,
+    results: &[CaseResult],
+    plant: &str,
 ) -> Result<Vec<PathBuf>, ReportError> {
     let n = spec.objectives.len();
     if n < 2 {
@@ -91,14 +160,14 @@ pub fn pareto_figure(
         .collect();
     let count = panels.len();
     let title = format!(
-        "{}: Pareto front of {} cases ({} on the front)",
+        "{}, {plant} plant: Pareto front of {} cases ({} on the front)",
         spec.name,
         results.len(),
         on.iter().filter(|&&f| f).count()
     );
     Figure::grid(title, panels, count.min(3))
         .with_size(700 * count.min(3) as u32, 600)
-        .save(dir, "pareto")
+        .save(dir, &format!("pareto-{plant}"))
 }
 
 /// Writes `axis-<k>.svg`/`.png` for every numeric axis k: each objective against the axis's
@@ -137,10 +206,15 @@ pub fn axis_figures(
                     })
                     .map(|c| o.cost(c))
                     .collect();
-                p = p.series(Series::new(format!("{plant}, cases"), x, y, SeriesStyle::Points).with_color(c));
-                p = p.series(Series::new(format!("{plant}, best"), xs, best, SeriesStyle::Line).with_color(c));
+                p = p.series(
+                    Series::new(format!("{plant}, cases"), x, y, SeriesStyle::Points).with_color(c),
+                );
+                p = p.series(
+                    Series::new(format!("{plant}, best"), xs, best, SeriesStyle::Line)
+                        .with_color(c),
+                );
             }
-            panels.push(p);
+            panels.push(pad_panel(p));
         }
         let n = panels.len();
         let title = format!("{}: objectives against {}", spec.name, axis.field);

@@ -22,10 +22,13 @@ pub enum Target {
 /// Splits a field path into its target: `robots[i].robot.<rest>` is `<rest>` in robot file i.
 pub fn target(path: &str) -> Result<Target, String> {
     let segs = parse_path(path)?;
-    if segs.len() > 2 && segs[0].name == "robots" && segs[0].index.len() == 1 {
-        if segs[1].name == "robot" && segs[1].index.is_empty() {
-            return Ok(Target::Robot(segs[0].index[0], segs[2..].to_vec()));
-        }
+    if segs.len() > 2
+        && segs[0].name == "robots"
+        && segs[0].index.len() == 1
+        && segs[1].name == "robot"
+        && segs[1].index.is_empty()
+    {
+        return Ok(Target::Robot(segs[0].index[0], segs[2..].to_vec()));
     }
     Ok(Target::Scene(segs))
 }
@@ -143,7 +146,10 @@ pub fn check_path(base: &Base, t: &Target) -> Result<(), String> {
         Target::Scene(p) => super::path::slot(&mut base.scene.clone(), p).map(|_| ()),
         Target::Robot(i, p) => {
             let mut tree = base.robots.get(*i).cloned().ok_or_else(|| {
-                format!("the scene has {} robots, so no robots[{i}]", base.robots.len())
+                format!(
+                    "the scene has {} robots, so no robots[{i}]",
+                    base.robots.len()
+                )
             })?;
             super::path::slot(&mut tree, p).map(|_| ())
         }

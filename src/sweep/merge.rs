@@ -6,8 +6,12 @@ use std::path::{Path, PathBuf};
 
 /// Reads a results folder: its manifest and results.
 pub fn read_dir(dir: &Path) -> Result<(Manifest, Vec<Line>), String> {
-    let m = read_manifest(dir)?
-        .ok_or_else(|| format!("{}: no sweep.json, not a sweep results folder", dir.display()))?;
+    let m = read_manifest(dir)?.ok_or_else(|| {
+        format!(
+            "{}: no sweep.json, not a sweep results folder",
+            dir.display()
+        )
+    })?;
     let results = read_results(&dir.join("results.jsonl"))?;
     if let Some((r, _)) = results.iter().find(|(r, _)| r.hash != m.hash) {
         return Err(format!(
@@ -59,7 +63,9 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<(Manifest, Vec<usize>), Str
     }
     let (_, mut manifest) = first.ok_or("no folders to merge")?;
     manifest.shard = None;
-    let missing: Vec<usize> = (0..manifest.cases).filter(|i| !all.contains_key(i)).collect();
+    let missing: Vec<usize> = (0..manifest.cases)
+        .filter(|i| !all.contains_key(i))
+        .collect();
     std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
     write_manifest(out, &manifest)?;
     let mut lines: Vec<Line> = all.into_values().map(|(_, l)| l).collect();

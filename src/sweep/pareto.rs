@@ -5,7 +5,10 @@ use super::spec::Objective;
 
 /// The objectives' costs of a case (to minimise), `None` if any is not finite.
 pub fn costs(r: &CaseResult, objectives: &[Objective]) -> Option<Vec<f64>> {
-    let c: Vec<f64> = objectives.iter().map(|o| o.cost(r.value(o.key()))).collect();
+    let c: Vec<f64> = objectives
+        .iter()
+        .map(|o| o.cost(r.value(o.key())))
+        .collect();
     c.iter().all(|v| v.is_finite()).then_some(c)
 }
 
@@ -24,6 +27,25 @@ pub fn front(results: &[CaseResult], objectives: &[Objective]) -> Vec<bool> {
             Some(a) => !c.iter().flatten().any(|b| dominates(b, a)),
         })
         .collect()
+}
+
+/// [`front`] within each plant: a case is on the front when no case of its own plant dominates
+/// it (runs on different plants are not alternatives to each other).
+pub fn front_by_plant(results: &[CaseResult], objectives: &[Objective]) -> Vec<bool> {
+    let mut on = vec![false; results.len()];
+    let mut plants: Vec<&str> = results.iter().map(|r| r.plant.as_str()).collect();
+    plants.sort_unstable();
+    plants.dedup();
+    for p in plants {
+        let idx: Vec<usize> = (0..results.len())
+            .filter(|&i| results[i].plant == p)
+            .collect();
+        let sub: Vec<CaseResult> = idx.iter().map(|&i| results[i].clone()).collect();
+        for (&i, f) in idx.iter().zip(front(&sub, objectives)) {
+            on[i] = f;
+        }
+    }
+    on
 }
 
 #[cfg(test)]

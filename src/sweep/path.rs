@@ -21,7 +21,9 @@ pub fn parse_path(path: &str) -> Result<Vec<Segment>, String> {
     if path.is_empty() {
         return Err("the field path is empty".into());
     }
-    path.split('.').map(|part| parse_segment(part, path)).collect()
+    path.split('.')
+        .map(|part| parse_segment(part, path))
+        .collect()
 }
 
 fn parse_segment(part: &str, path: &str) -> Result<Segment, String> {
@@ -120,7 +122,10 @@ pub fn set(tree: &mut Value, path: &[Segment], value: &Value) -> Result<(), Stri
         (Value::Bool(_), Value::Bool(_)) | (Value::String(_), Value::String(_)) => value.clone(),
         (Value::Null, Value::Number(_) | Value::Bool(_) | Value::String(_)) => value.clone(),
         (Value::Object(_) | Value::Array(_), _) => {
-            return Err("the field is a structure or a list; an axis sets one number, boolean or string".into())
+            return Err(
+                "the field is a structure or a list; an axis sets one number, boolean or string"
+                    .into(),
+            )
         }
         (old, new) => {
             return Err(format!(
@@ -165,14 +170,34 @@ mod tests {
     fn set_steps_through_variants_and_checks_kinds() {
         let mut t = json!({"task": {"Racing": {"mpc": {"horizon": 15, "r": 1.5}}},
                            "robots": [{"cg_offset": null}]});
-        set(&mut t, &parse_path("task.mpc.horizon").unwrap(), &json!(25.0)).unwrap();
+        set(
+            &mut t,
+            &parse_path("task.mpc.horizon").unwrap(),
+            &json!(25.0),
+        )
+        .unwrap();
         assert_eq!(t["task"]["Racing"]["mpc"]["horizon"], json!(25));
-        assert!(set(&mut t, &parse_path("task.mpc.horizon").unwrap(), &json!(2.5)).is_err());
+        assert!(set(
+            &mut t,
+            &parse_path("task.mpc.horizon").unwrap(),
+            &json!(2.5)
+        )
+        .is_err());
         assert!(set(&mut t, &parse_path("task.mpc.r").unwrap(), &json!("x")).is_err());
         assert!(set(&mut t, &parse_path("task.mpc").unwrap(), &json!(1)).is_err());
         assert!(set(&mut t, &parse_path("task.mpc.nope").unwrap(), &json!(1)).is_err());
-        assert!(set(&mut t, &parse_path("robots[1].cg_offset").unwrap(), &json!(1)).is_err());
-        set(&mut t, &parse_path("robots[0].cg_offset").unwrap(), &json!(0.02)).unwrap();
+        assert!(set(
+            &mut t,
+            &parse_path("robots[1].cg_offset").unwrap(),
+            &json!(1)
+        )
+        .is_err());
+        set(
+            &mut t,
+            &parse_path("robots[0].cg_offset").unwrap(),
+            &json!(0.02),
+        )
+        .unwrap();
         assert_eq!(t["robots"][0]["cg_offset"], json!(0.02));
     }
 }

@@ -100,7 +100,11 @@ pub fn load_plan(path: &Path) -> Result<Plan, SceneError> {
         if !KNOWN_KEYS.contains(&o.key()) {
             return Err(err(
                 "objectives",
-                format!("unknown objective `{}` (known: {})", o.key(), KNOWN_KEYS.join(", ")),
+                format!(
+                    "unknown objective `{}` (known: {})",
+                    o.key(),
+                    KNOWN_KEYS.join(", ")
+                ),
             ));
         }
     }
@@ -119,7 +123,11 @@ pub fn load_plan(path: &Path) -> Result<Plan, SceneError> {
         let vals = axis.values.expand();
         if let Values::Range { from, to, steps } = axis.values {
             if !from.is_finite() || !to.is_finite() {
-                return Err(axis_err(i, "values", "the range's ends must be finite".into()));
+                return Err(axis_err(
+                    i,
+                    "values",
+                    "the range's ends must be finite".into(),
+                ));
             }
             if steps == 0 {
                 return Err(axis_err(i, "values", "the range has no steps".into()));
@@ -129,7 +137,11 @@ pub fn load_plan(path: &Path) -> Result<Plan, SceneError> {
             return Err(axis_err(i, "values", "the axis has no values".into()));
         }
         if spec.axes[..i].iter().any(|a| a.field == axis.field) {
-            return Err(axis_err(i, "field", format!("`{}` is swept twice", axis.field)));
+            return Err(axis_err(
+                i,
+                "field",
+                format!("`{}` is swept twice", axis.field),
+            ));
         }
         check_path(&base, &t).map_err(|m| axis_err(i, "field", m))?;
         for v in &vals {

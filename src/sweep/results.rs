@@ -1,8 +1,8 @@
 //! `results.jsonl`: one JSON object per finished case, appended as it finishes; and
 //! `sweep.json`, the manifest that ties a results folder to its sweep and input files.
 
-use super::stability::Stability;
 use super::spec::SweepSpec;
+use super::stability::Stability;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::io::Write;
@@ -142,7 +142,8 @@ pub fn write_sorted(path: &Path, results: &mut [Line]) -> Result<(), String> {
         f.write_all(r.1.as_bytes())
             .map_err(|e| format!("{}: {e}", tmp.display()))?;
     }
-    f.sync_all().map_err(|e| format!("{}: {e}", tmp.display()))?;
+    f.sync_all()
+        .map_err(|e| format!("{}: {e}", tmp.display()))?;
     std::fs::rename(&tmp, path).map_err(|e| format!("{}: {e}", path.display()))
 }
 

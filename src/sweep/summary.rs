@@ -1,7 +1,7 @@
 //! `summary.csv`: one row per case, the swept values, the outcome, the stability facts, every
-//! metric and whether the case is on the Pareto front.
+//! metric and whether the case is on the Pareto front of its plant.
 
-use super::pareto::front;
+use super::pareto::front_by_plant;
 use super::results::CaseResult;
 use super::spec::SweepSpec;
 use crate::report::format_value;
@@ -22,12 +22,14 @@ pub fn summary_csv(spec: &SweepSpec, results: &[CaseResult]) -> String {
         .iter()
         .flat_map(|r| r.metrics.keys().map(String::as_str))
         .collect();
-    let on_front = front(results, &spec.objectives);
+    let on_front = front_by_plant(results, &spec.objectives);
     let mut s = String::from("index,sample,plant");
     for a in &spec.axes {
         let _ = write!(s, ",{}", a.field);
     }
-    s.push_str(",label,cg_offset,v_eq,omega_eq,stable,max_real_pole,stability_margin,boundary_speed");
+    s.push_str(
+        ",label,cg_offset,v_eq,omega_eq,stable,max_real_pole,stability_margin,boundary_speed",
+    );
     for m in &metrics {
         let _ = write!(s, ",{m}");
     }
