@@ -113,7 +113,14 @@ fn pareto_panel(
         if x.is_empty() {
             continue;
         }
-        let s = Series::new(format!("front, {field} = {v}"), x, y, SeriesStyle::Points);
+        // Labels round to 1e-9 (a Range's values carry float noise such as -0.04999999999999999).
+        let shown = (v * 1e9).round() / 1e9;
+        let s = Series::new(
+            format!("front, {field} = {shown}"),
+            x,
+            y,
+            SeriesStyle::Points,
+        );
         p = p.series(s.with_color(FRONT[rank % FRONT.len()]));
     }
     for (d, name, color) in PAPER_CG {
