@@ -30,11 +30,18 @@ tmp=$(mktemp -d /tmp/diffdrive-slurm-selftest.XXXXXX)
 munged_pid=""
 cleanup() {
     status=$?
+    pids=""
     for f in "$tmp/slurmd.pid" "$tmp/slurmctld.pid"; do
-        if [ -s "$f" ]; then kill "$(cat "$f")" 2>/dev/null || true; fi
+        if [ -s "$f" ]; then pids="$pids $(cat "$f")"; fi
     done
-    if [ -n "$munged_pid" ]; then kill "$munged_pid" 2>/dev/null || true; fi
-    sleep 1
+    pids="$pids $munged_pid"
+    for p in $pids; do kill "$p" 2>/dev/null || true; done
+    # Wait (up to 20 s) until the daemons we started have exited.
+    for p in $pids; do
+        n=0
+        while kill -0 "$p" 2>/dev/null && [ $n -lt 100 ]; do sleep 0.2; n=$((n + 1)); done
+        if kill -0 "$p" 2>/dev/null; then echo "selftest: pid $p still running" >&2; fi
+    done
     if [ "$status" -ne 0 ]; then
         echo "selftest: FAILED (status $status); logs kept in $tmp" >&2
     else
