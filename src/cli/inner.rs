@@ -5,6 +5,8 @@
 //! d >= 0, D-II for d < 0). An unstable closed loop is reported (with its poles) and the command
 //! then exits with status 2: the gains are not a usable inner loop.
 
+pub use super::flags::check_gains;
+use super::flags::operating_point_error;
 use super::CliError;
 use crate::control::{LoopAnalysis, PaperTable2, PiGains};
 use crate::linear::{logspace, sigma, step_response, StateSpace};
@@ -22,13 +24,13 @@ pub struct PlantArgs {
     /// The robot file (RON).
     pub robot: PathBuf,
     /// Override the robot's c.g. offset d, m (negative: behind the axle).
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true)]
     pub cg_offset: Option<f64>,
     /// Operating speed v_eq, m/s (>= 0).
-    #[arg(long, default_value_t = 2.0, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = 2.0, allow_hyphen_values = true)]
     pub v: f64,
     /// Operating yaw rate omega_eq, rad/s.
-    #[arg(long, default_value_t = 1.2, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = 1.2, allow_hyphen_values = true)]
     pub omega: f64,
 }
 
@@ -48,7 +50,7 @@ impl PlantArgs {
         if !self.v.is_finite() || self.v < 0.0 {
             return Err(CliError::Input(format!(
                 "--v: the operating speed must be finite and >= 0, got {}",
-                self.v
+                crate::robot::short(self.v)
             )));
         }
         if !self.omega.is_finite() {
@@ -57,6 +59,7 @@ impl PlantArgs {
                 self.omega
             )));
         }
+        operating_point_error(&self.robot, &robot, self.v, self.omega, true)?;
         Ok(robot)
     }
 
@@ -79,7 +82,7 @@ pub struct InnerArgs {
     #[arg(long, allow_hyphen_values = true)]
     pub gains: Option<String>,
     /// Roll-off pole p of p/(s + p), rad/s (default 100, the paper's).
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true)]
     pub rolloff: Option<f64>,
     /// Write the Figure 5 singular-value plot, step responses and the analysis as JSON here.
     #[arg(long)]
@@ -94,13 +97,18 @@ pub fn parse_gains(text: &str) -> Result<PiGains, CliError> {
     let parts: Vec<&str> = text.split(',').map(str::trim).collect();
     if parts.len() != 4 {
         return Err(CliError::Input(format!(
-            "--gains: expected four numbers g1,z1,g2,z2, got `{text}`"
+            "--gains: expected four numbers g1,z1,g2,z2, got `{}`",
+            super::flags::clip(text)
         )));
     }
     let mut v = [0.0; 4];
     for (k, p) in parts.iter().enumerate() {
         v[k] = p.parse::<f64>().map_err(|_| {
-            CliError::Input(format!("--gains: `{p}` is not a number (in `{text}`)"))
+            CliError::Input(format!(
+                "--gains: `{}` is not a number (in `{}`)",
+                super::flags::clip(p),
+                super::flags::clip(text)
+            ))
         })?;
     }
     Ok(PiGains {
@@ -121,14 +129,6 @@ pub fn paper_design_for(d: f64) -> PiGains {
     }
 }
 
-/// Checks gains (finite, positive, including the roll-off) for the CLI.
-pub fn check_gains(gains: &PiGains, what: &str) -> Result<(), CliError> {
-    match gains.validate().into_iter().next() {
-        None => Ok(()),
-        Some((field, reason)) => Err(CliError::Input(format!("{what}: {field} {reason}"))),
-    }
-}
-
 fn resolve_gains(a: &InnerArgs, d: f64) -> Result<PiGains, CliError> {
     let mut gains = match (&a.design, &a.gains) {
         (Some(name), _) => match name.to_ascii_lowercase().as_str() {
@@ -144,6 +144,14 @@ fn resolve_gains(a: &InnerArgs, d: f64) -> Result<PiGains, CliError> {
         (None, None) => paper_design_for(d),
     };
     if let Some(p) = a.rolloff {
+        let max = crate::model::conditioning::MAX_RATE;
+        if !(p.is_finite() && p > 0.0 && p <= max) {
+            return Err(CliError::Input(format!(
+                "--rolloff: the roll-off pole must be finite, > 0 and at most {max:e} rad/s, \
+                 got {}",
+                crate::robot::short(p)
+            )));
+        }
         gains.rolloff = p;
     }
     check_gains(
@@ -154,9 +162,6 @@ fn resolve_gains(a: &InnerArgs, d: f64) -> Result<PiGains, CliError> {
             "gains"
         },
     )?;
-    if a.rolloff.is_some() {
-        check_gains(&gains, "--rolloff")?;
-    }
     Ok(gains)
 }
 

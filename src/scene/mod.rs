@@ -4,7 +4,9 @@
 mod error;
 mod load;
 pub mod mpc_spec;
+pub mod names;
 mod robot_file;
+pub mod run_size;
 mod scene_file;
 pub mod schema;
 mod task;
@@ -14,7 +16,7 @@ mod weights_file;
 pub use error::{field_before, line_col, locate_field, SceneError};
 pub use load::{load_ron, parse_ron, Loaded};
 pub use robot_file::{check_robot, load_robot, parse_robot};
-pub use scene_file::{load_scene, locate_item_field, Scene, SceneTask};
+pub use scene_file::{load_scene, load_scene_with, locate_item_field, Scene, SceneTask};
 pub use schema::{CommandPiece, GainsSpec, RobotCase, SceneSpec, Start, Task};
 pub use track_file::{load_track, load_track_scaled, parse_track, parse_track_scaled, TrackFile};
 pub use weights_file::load_weights;
