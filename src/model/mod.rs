@@ -10,7 +10,10 @@ pub mod motor;
 pub mod nonlinear;
 
 pub use conditioning::{check_operating_point, check_plant, Blame};
-pub use contact::{contact_forces, ContactForces};
+pub use contact::{
+    contact_forces, normal_loads, steady_turn_forces, steady_turn_grips, steady_turn_slide_speed,
+    ContactForces, NormalLoads, SlipTelemetry, SteadyTurnForces, GRAVITY,
+};
 pub use dynamics::{accelerations, mechanical_eigenvalues, LinearDynamics};
 pub use kinematics::{unicycle_rhs, LpvKinematics, Pose};
 pub use lpv_plant::{input_map, LpvPlant};
