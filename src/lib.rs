@@ -21,8 +21,11 @@
 //! 7. [`sim`]: the multi-rate loop on an exact clock, its observers, record and outcomes.
 //! 8. [`scene`]: RON input files (robots, scenes, tracks, weights) with located errors.
 //! 9. [`study`]: building, running and evaluating runs; maps, validation, studies, claims.
-//! 10. [`report`]: figures, CSV and JSON (from records, not from study results).
-//! 11. [`cli`]: the command line.
+//! 10. [`sweep`]: design sweeps over scene and robot fields (grid or Sobol), sharded, resumable
+//!     and mergeable, with the model's stability facts and Pareto fronts.
+//! 11. [`report`]: figures, CSV and JSON (from records, not from study results; the sweep figures
+//!     from sweep results).
+//! 12. [`cli`]: the command line.
 
 #![deny(missing_docs)]
 
@@ -37,4 +40,5 @@ pub mod robot;
 pub mod scene;
 pub mod sim;
 pub mod study;
+pub mod sweep;
 pub mod track;

@@ -22,6 +22,7 @@ pub mod palette;
 pub mod range;
 pub mod reproduce_doc;
 pub mod run_report;
+pub mod sweep_figures;
 
 pub use csv::{format_value, write_rows, CsvTable};
 pub use error::ReportError;
