@@ -13,16 +13,21 @@ pub struct Loaded<T> {
     pub source: String,
 }
 
-/// Reads and parses a RON file. Unknown fields are rejected by the types
-/// (`#[serde(deny_unknown_fields)]`), missing ones reported by name.
-pub fn load_ron<T: DeserializeOwned>(path: &Path) -> Result<Loaded<T>, SceneError> {
-    let source = std::fs::read_to_string(path).map_err(|e| SceneError {
+/// Reads an input file's text; a missing or unreadable file is an error at line 0 of `path`.
+pub fn read_source(path: &Path) -> Result<String, SceneError> {
+    std::fs::read_to_string(path).map_err(|e| SceneError {
         file: path.to_path_buf(),
         line: 0,
         column: 0,
         field: None,
         message: format!("cannot read the file: {e}"),
-    })?;
+    })
+}
+
+/// Reads and parses a RON file. Unknown fields are rejected by the types
+/// (`#[serde(deny_unknown_fields)]`), missing ones reported by name.
+pub fn load_ron<T: DeserializeOwned>(path: &Path) -> Result<Loaded<T>, SceneError> {
+    let source = read_source(path)?;
     let value = parse_ron(path, &source)?;
     Ok(Loaded { value, source })
 }

@@ -71,13 +71,7 @@ pub fn load_track(path: &Path, scale: f64) -> Result<Track, SceneError> {
 /// Loads a track file scaled by the scene's factor, or by the file's `intended_scale` when the
 /// scene names none.
 pub fn load_track_scaled(path: &Path, scale: Option<f64>) -> Result<Track, SceneError> {
-    let source = std::fs::read_to_string(path).map_err(|e| SceneError {
-        file: path.to_path_buf(),
-        line: 0,
-        column: 0,
-        field: None,
-        message: format!("cannot read the file: {e}"),
-    })?;
+    let source = crate::scene::read_source(path)?;
     parse_track_scaled(path, &source, scale)
 }
 

@@ -74,13 +74,7 @@ impl Plan {
 
 /// Reads and checks a sweep file.
 pub fn load_plan(path: &Path) -> Result<Plan, SceneError> {
-    let src = std::fs::read_to_string(path).map_err(|e| SceneError {
-        file: path.to_path_buf(),
-        line: 0,
-        column: 0,
-        field: None,
-        message: format!("cannot read the file: {e}"),
-    })?;
+    let src = crate::scene::read_source(path)?;
     let spec: SweepSpec = parse_ron(path, &src)?;
     let err = |f: &str, m: String| SceneError::field(path, &src, f, m);
     let axis_err = |i: usize, f: &str, m: String| {
