@@ -143,6 +143,8 @@ pub fn view(r: &crate::study::RunResult) -> crate::report::run_report::RunView<'
         record: &r.record,
         borders: &r.borders,
         horizons: &r.horizons,
+        outcome: r.label(),
+        completed: r.outcome.is_completed(),
     }
 }
 

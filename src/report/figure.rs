@@ -16,6 +16,8 @@ pub enum SeriesStyle {
     Dashed,
     /// Filled circular markers at the points, no line.
     Points,
+    /// A thin, translucent solid line: context drawn under the data (predicted horizons).
+    Faint,
 }
 
 /// One data series of a panel.

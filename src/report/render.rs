@@ -257,7 +257,7 @@ fn prepare(panel: &Panel, plan: &Plan) -> (Vec<Prepared>, Window) {
                     .flatten()
                     .filter(|&p| win.contains(p))
                     .collect()],
-                SeriesStyle::Line | SeriesStyle::Dashed => {
+                SeriesStyle::Line | SeriesStyle::Dashed | SeriesStyle::Faint => {
                     runs.iter().flat_map(|r| win.clip_polyline(r)).collect()
                 }
             };
@@ -362,22 +362,29 @@ where
             stroke_width: LINE_WIDTH,
         };
         let filled = s.color.filled();
-        let annotation = match s.style {
-            SeriesStyle::Line => {
-                chart.draw_series(s.pieces.iter().map(|p| PathElement::new(p.clone(), style)))?
-            }
-            SeriesStyle::Dashed => chart.draw_series(
-                s.pieces
-                    .iter()
-                    .flat_map(|p| DashedLineSeries::new(p.clone(), 8, 5, style)),
-            )?,
-            SeriesStyle::Points => chart.draw_series(
-                s.pieces
-                    .iter()
-                    .flatten()
-                    .map(|&p| Circle::new(p, MARKER_RADIUS, filled)),
-            )?,
+        let faint = ShapeStyle {
+            color: s.color.mix(0.35),
+            filled: false,
+            stroke_width: 1,
         };
+        let annotation =
+            match s.style {
+                SeriesStyle::Line => chart
+                    .draw_series(s.pieces.iter().map(|p| PathElement::new(p.clone(), style)))?,
+                SeriesStyle::Faint => chart
+                    .draw_series(s.pieces.iter().map(|p| PathElement::new(p.clone(), faint)))?,
+                SeriesStyle::Dashed => chart.draw_series(
+                    s.pieces
+                        .iter()
+                        .flat_map(|p| DashedLineSeries::new(p.clone(), 8, 5, style)),
+                )?,
+                SeriesStyle::Points => chart.draw_series(
+                    s.pieces
+                        .iter()
+                        .flatten()
+                        .map(|&p| Circle::new(p, MARKER_RADIUS, filled)),
+                )?,
+            };
         if s.label.is_empty() {
             continue;
         }
@@ -385,6 +392,9 @@ where
         match s.style {
             SeriesStyle::Line => {
                 annotation.legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 22, y)], style));
+            }
+            SeriesStyle::Faint => {
+                annotation.legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 22, y)], faint));
             }
             SeriesStyle::Dashed => {
                 annotation.legend(move |(x, y)| {

@@ -7,7 +7,7 @@ use crate::sim::Record;
 use std::path::{Path, PathBuf};
 
 /// What the report of one run shows: its labels, its record and the overlays of its path figure.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Debug)]
 pub struct RunView<'a> {
     /// Scene name.
     pub scene: &'a str,
@@ -21,6 +21,10 @@ pub struct RunView<'a> {
     pub borders: &'a [Vec<(f64, f64)>],
     /// Predicted horizons (polylines, m) to draw on the path, empty without an MPC.
     pub horizons: &'a [Vec<(f64, f64)>],
+    /// How the run ended (`completed`, `aborted+slip`, ...), shown in the titles.
+    pub outcome: String,
+    /// True when the task was done; otherwise the path marks where the run ended.
+    pub completed: bool,
 }
 
 /// Writes `<robot>-<plant>.csv` and `<robot>-<plant>-{path,errors,voltages,velocities}` figures
@@ -86,7 +90,10 @@ pub fn write_run(r: &RunView, dir: &Path) -> Result<Vec<PathBuf>, ReportError> {
     let csv = dir.join(format!("{stem}.csv"));
     table.write(&csv)?;
     let mut files = vec![csv];
-    let title = format!("{} — {} on the {} plant", r.scene, r.robot, r.plant);
+    let title = format!(
+        "{} — {} on the {} plant: {}",
+        r.scene, r.robot, r.plant, r.outcome
+    );
     let t = &rec.t;
     let mut path = Panel::new("Path", "x (m)", "y (m)").equal_aspect();
     for (i, b) in r.borders.iter().enumerate() {
@@ -98,7 +105,6 @@ pub fn write_run(r: &RunView, dir: &Path) -> Result<Vec<PathBuf>, ReportError> {
     if let (Some(xr), Some(yr)) = (rec.extra("x_ref"), rec.extra("y_ref")) {
         path = path.dashed("reference", xr.to_vec(), yr.to_vec());
     }
-    path = path.line("robot", rec.x.clone(), rec.y.clone());
     for (i, h) in r.horizons.iter().enumerate() {
         let label = if i == 0 {
             "MPC predicted horizon (every 1 s)"
@@ -107,7 +113,28 @@ pub fn write_run(r: &RunView, dir: &Path) -> Result<Vec<PathBuf>, ReportError> {
         };
         let (hx, hy): (Vec<f64>, Vec<f64>) = h.iter().copied().unzip();
         path =
-            path.series(super::Series::new(label, hx, hy, super::SeriesStyle::Line).with_color(3));
+            path.series(super::Series::new(label, hx, hy, super::SeriesStyle::Faint).with_color(3));
+    }
+    // The driven path last, on top of the faint predicted horizons.
+    path = path.series(
+        super::Series::new(
+            "robot",
+            rec.x.clone(),
+            rec.y.clone(),
+            super::SeriesStyle::Line,
+        )
+        .with_color(0),
+    );
+    if let (false, Some(&x), Some(&y)) = (r.completed, rec.x.last(), rec.y.last()) {
+        path = path.series(
+            super::Series::new(
+                format!("run ended here ({})", r.outcome),
+                vec![x],
+                vec![y],
+                super::SeriesStyle::Points,
+            )
+            .with_color(3),
+        );
     }
     files.extend(Figure::grid(title.clone(), vec![path], 1).save(dir, &format!("{stem}-path"))?);
     if let (Some(xe), Some(ye), Some(te)) =
