@@ -44,53 +44,7 @@ pub fn run(a: ValidateArgs) -> Result<(), CliError> {
     let (runs, cmp) = validate(&scene);
     let dep = departure_study(&scene, PlantKind::Physics, &AMPLITUDES);
     pb.finish_and_clear();
-    // Overlays per robot.
-    for (case, _) in &scene.robots {
-        let mine: Vec<_> = runs.iter().filter(|r| r.robot == case.name).collect();
-        let mut panels = Vec::new();
-        for (s, unit) in [
-            ("v", "m/s"),
-            ("omega", "rad/s"),
-            ("i_r", "A"),
-            ("theta", "rad"),
-        ] {
-            let mut p = Panel::new(s, "t (s)", format!("{s} ({unit})"));
-            for r in &mine {
-                p = p.line(
-                    r.plant.name(),
-                    r.record.t.clone(),
-                    signal(&r.record, s).to_vec(),
-                );
-            }
-            panels.push(p);
-        }
-        let mut path = Panel::new("path", "x (m)", "y (m)").equal_aspect();
-        for r in &mine {
-            path = path.line(r.plant.name(), r.record.x.clone(), r.record.y.clone());
-        }
-        panels.push(path);
-        Figure::grid(
-            format!("{}: {} on the three plants", scene.spec.name, case.name),
-            panels,
-            2,
-        )
-        .with_size(1200, 1100)
-        .save(&out, &format!("overlay-{}", case.name))?;
-    }
-    let mut dep_panel = Panel::new(
-        "LPV frozen at (2, 1.2) vs physics",
-        "step in omega_c (rad/s)",
-        "max |omega_lpv - omega_physics| (rad/s)",
-    );
-    for (case, _) in &scene.robots {
-        let pts: Vec<_> = dep.iter().filter(|d| d.robot == case.name).collect();
-        dep_panel = dep_panel.line(
-            case.name.clone(),
-            pts.iter().map(|d| d.amplitude).collect::<Vec<_>>(),
-            pts.iter().map(|d| d.max_abs_omega).collect::<Vec<_>>(),
-        );
-    }
-    Figure::single(dep_panel).save(&out, "departure")?;
+    overlay_figures(&scene, &runs, &dep, &out)?;
     let grip = grip_map_figure(&scene, &out)?;
     let coulomb = coulomb_against_nonlinear(&scene, &runs);
     let obj = serde_json::json!({
@@ -123,11 +77,82 @@ pub fn run(a: ValidateArgs) -> Result<(), CliError> {
         println!("{obj}");
         return Ok(());
     }
+    print_text(&scene, &runs, &cmp, &dep, &coulomb, &grip);
+    println!("wrote {}", out.display());
+    Ok(())
+}
+
+/// The overlay figure of each robot on the three plants, and the departure figure.
+fn overlay_figures(
+    scene: &crate::scene::Scene,
+    runs: &[crate::study::RunResult],
+    dep: &[crate::study::validate::Departure],
+    out: &std::path::Path,
+) -> Result<(), CliError> {
+    // Overlays per robot.
+    for (case, _) in &scene.robots {
+        let mine: Vec<_> = runs.iter().filter(|r| r.robot == case.name).collect();
+        let mut panels = Vec::new();
+        for (s, unit) in [
+            ("v", "m/s"),
+            ("omega", "rad/s"),
+            ("i_r", "A"),
+            ("theta", "rad"),
+        ] {
+            let mut p = Panel::new(s, "t (s)", format!("{s} ({unit})"));
+            for r in &mine {
+                p = p.line(
+                    r.plant.name(),
+                    r.record.t.clone(),
+                    signal(&r.record, s).to_vec(),
+                );
+            }
+            panels.push(p);
+        }
+        let mut path = Panel::new("path", "x (m)", "y (m)").equal_aspect();
+        for r in &mine {
+            path = path.line(r.plant.name(), r.record.x.clone(), r.record.y.clone());
+        }
+        panels.push(path);
+        Figure::grid(
+            format!("{}: {} on the three plants", scene.spec.name, case.name),
+            panels,
+            2,
+        )
+        .with_size(1200, 1100)
+        .save(out, &format!("overlay-{}", case.name))?;
+    }
+    let mut dep_panel = Panel::new(
+        "LPV frozen at (2, 1.2) vs physics",
+        "step in omega_c (rad/s)",
+        "max |omega_lpv - omega_physics| (rad/s)",
+    );
+    for (case, _) in &scene.robots {
+        let pts: Vec<_> = dep.iter().filter(|d| d.robot == case.name).collect();
+        dep_panel = dep_panel.line(
+            case.name.clone(),
+            pts.iter().map(|d| d.amplitude).collect::<Vec<_>>(),
+            pts.iter().map(|d| d.max_abs_omega).collect::<Vec<_>>(),
+        );
+    }
+    Figure::single(dep_panel).save(out, "departure")?;
+    Ok(())
+}
+
+/// The text report of `validate`.
+fn print_text(
+    scene: &crate::scene::Scene,
+    runs: &[crate::study::RunResult],
+    cmp: &[crate::study::validate::Comparison],
+    dep: &[crate::study::validate::Departure],
+    coulomb: &[CoulombComparison],
+    grip: &[GripPoint],
+) {
     println!(
         "{:<6} {:<10} {:<10} {:<7} {:>12} {:>12} {:>10}",
         "robot", "a", "b", "signal", "max_abs", "rms", "% range"
     );
-    for c in &cmp {
+    for c in cmp {
         println!(
             "{:<6} {:<10} {:<10} {:<7} {:>12.3e} {:>12.3e} {:>9.3}%",
             c.robot,
@@ -140,14 +165,14 @@ pub fn run(a: ValidateArgs) -> Result<(), CliError> {
         );
     }
     println!("\nLPV frozen at (2 m/s, 1.2 rad/s) against physics, steps of (a/2 m/s, a rad/s):");
-    for d in &dep {
+    for d in dep {
         println!(
             "  {} a = {:<5} max |d omega| = {:.4e} rad/s, max |d v| = {:.4e} m/s",
             d.robot, d.amplitude, d.max_abs_omega, d.max_abs_v
         );
     }
     println!("\nCoulomb physics (feedback as the scene says) against nonlinear, same commands:");
-    for c in &coulomb {
+    for c in coulomb {
         println!(
             "  {} mu = {:<4} {:<6} max |d| = {:>10.3e} ({:>8.3}% of range), rms {:>10.3e}  [{}]",
             c.robot,
@@ -171,13 +196,11 @@ pub fn run(a: ValidateArgs) -> Result<(), CliError> {
             100.0 * (m / g.closed_form - 1.0)
         );
     }
-    for r in &runs {
+    for r in runs {
         if !r.outcome.is_completed() {
             println!("{} on {}: {}", r.robot, r.plant.name(), r.label());
         }
     }
-    println!("wrote {}", out.display());
-    Ok(())
 }
 
 /// c.g. offsets of the grip map's closed form, m (every 0.01 m from -0.10 to 0.10).
