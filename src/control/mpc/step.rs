@@ -252,6 +252,39 @@ impl RacingMpc {
         accepted
     }
 
+    /// After the solves: count an accepted plan's inset crossing, or fall back to the shifted
+    /// previous plan (the rollout `fallback_x`, `rollout_u` on the first tick) and ask for a
+    /// re-initialisation next tick.
+    fn settle_plan(
+        &mut self,
+        accepted: bool,
+        rollout_u: Option<Vec<Vector2<f64>>>,
+        fallback_x: Vec<State>,
+    ) {
+        if accepted {
+            let crossed = self
+                .cache
+                .plan
+                .as_ref()
+                .is_some_and(|p| self.crosses_inset(p));
+            self.stats.inset_crossings += usize::from(crossed);
+        } else {
+            // Fall back to the shifted previous plan (or the rollout on the first tick).
+            let fallback = match (&self.cache.plan, rollout_u) {
+                (Some(p), _) => p.shifted(),
+                (None, u) => Plan {
+                    x: fallback_x,
+                    u: u.unwrap_or_default(),
+                    rho: 0.0,
+                },
+            };
+            self.cache.plan = Some(fallback);
+            // Next tick: linearise along a fresh rollout instead of the shifted fallback, which
+            // would otherwise keep the trust region where the robot can no longer go.
+            self.cache.reinit = true;
+        }
+    }
+
     /// One MPC step from a measurement: returns the command (and keeps the plan).
     pub fn step(&mut self, m: &Measurement) -> Command {
         let start = Instant::now();
@@ -314,28 +347,7 @@ impl RacingMpc {
                 omega_c: 0.0,
             };
         }
-        if accepted {
-            let crossed = self
-                .cache
-                .plan
-                .as_ref()
-                .is_some_and(|p| self.crosses_inset(p));
-            self.stats.inset_crossings += usize::from(crossed);
-        } else {
-            // Fall back to the shifted previous plan (or the rollout on the first tick).
-            let fallback = match (&self.cache.plan, rollout_u) {
-                (Some(p), _) => p.shifted(),
-                (None, u) => Plan {
-                    x: fallback_x,
-                    u: u.unwrap_or_default(),
-                    rho: 0.0,
-                },
-            };
-            self.cache.plan = Some(fallback);
-            // Next tick: linearise along a fresh rollout instead of the shifted fallback, which
-            // would otherwise keep the trust region where the robot can no longer go.
-            self.cache.reinit = true;
-        }
+        self.settle_plan(accepted, rollout_u, fallback_x);
         let u = self
             .cache
             .plan
