@@ -71,10 +71,24 @@ fn lin(a: f64, b: f64, n: usize) -> Vec<f64> {
 /// constants; the c.g. offset is varied as each claim needs). `bandwidths` are our inner-loop
 /// (B_v, B_omega) for D-I and D-II when known (for C16).
 pub fn model_claims(robot: &Robot, bandwidths: Option<[(f64, f64); 2]>) -> Vec<Claim> {
+    let mut out = Vec::new();
+    claim_c1(robot, &mut out);
+    claim_c2(robot, &mut out);
+    claim_c3(robot, &mut out);
+    claim_c4(robot, &mut out);
+    claim_c5_c6(robot, &mut out);
+    claim_c7(robot, &mut out);
+    claim_c8(robot, &mut out);
+    claim_c9(robot, &mut out);
+    claim_c11(robot, &mut out);
+    claim_c16(robot, bandwidths, &mut out);
+    out
+}
+
+/// Claim C1, computed from the models; pushed onto `out`.
+fn claim_c1(robot: &Robot, out: &mut Vec<Claim>) {
     let w = 1.2;
     let at = |d: f64| robot.clone().with_cg_offset(d);
-    let mut out = Vec::new();
-    // C1
     let r0 = at(0.0);
     let a_max = LinearDynamics::new(&r0, 2.0, w).a.amax();
     let g0 = dc_gain(&LpvPlant::new(&r0, 2.0, w)).map(|g| g[(0, 1)].abs().max(g[(1, 0)].abs()));
@@ -86,7 +100,12 @@ pub fn model_claims(robot: &Robot, bandwidths: Option<[(f64, f64); 2]>) -> Vec<C
         Verdict::from_counts((a_max == 0.0) as usize + (cross < 1e-12) as usize, 2),
         "eq. (2) A and the off-diagonal DC gains of eq. (3) at d = 0, (2, 1.2)".into(),
     ));
-    // C2
+}
+
+/// Claim C2, computed from the models; pushed onto `out`.
+fn claim_c2(robot: &Robot, out: &mut Vec<Claim>) {
+    let w = 1.2;
+    let at = |d: f64| robot.clone().with_cg_offset(d);
     let (mut ok, mut total) = (0, 0);
     for &d in &[-0.06, -0.04, -0.02, -0.005, 0.005, 0.02, 0.04, 0.06] {
         for &v in &[0.5, 1.0, 2.0, 3.0, 5.0] {
@@ -104,7 +123,12 @@ pub fn model_claims(robot: &Robot, bandwidths: Option<[(f64, f64); 2]>) -> Vec<C
         Verdict::from_counts(ok, total),
         "closed-form eigenvalues on d in {+-0.5..6 cm} x v in {0.5..5}, omega = 1.2".into(),
     ));
-    // C3
+}
+
+/// Claim C3, computed from the models; pushed onto `out`.
+fn claim_c3(robot: &Robot, out: &mut Vec<Claim>) {
+    let w = 1.2;
+    let at = |d: f64| robot.clone().with_cg_offset(d);
     let vs = lin(0.0, 5.0, 51);
     let ds_pos = lin(0.0, 0.06, 31);
     let (mut st, mut n) = (0, 0);
@@ -125,7 +149,12 @@ pub fn model_claims(robot: &Robot, bandwidths: Option<[(f64, f64); 2]>) -> Vec<C
         },
         "51 x 31 grid".into(),
     ));
-    // C4
+}
+
+/// Claim C4, computed from the models; pushed onto `out`.
+fn claim_c4(robot: &Robot, out: &mut Vec<Claim>) {
+    let w = 1.2;
+    let at = |d: f64| robot.clone().with_cg_offset(d);
     let p2 = at(-0.04);
     let onset = {
         let f = |v: f64| max_real_pole(&p2, v, w);
@@ -170,7 +199,12 @@ pub fn model_claims(robot: &Robot, bandwidths: Option<[(f64, f64); 2]>) -> Vec<C
         Verdict::from_counts(near as usize + shrinks as usize, 2),
         "onset by bisection on v for d = -0.04 m; rho by bisection on d (down to -14 cm, the chassis end)".into(),
     ));
-    // C5 and C6
+}
+
+/// Claim C5 and C6, computed from the models; pushed onto `out`.
+fn claim_c5_c6(robot: &Robot, out: &mut Vec<Claim>) {
+    let w = 1.2;
+    let at = |d: f64| robot.clone().with_cg_offset(d);
     let ds = lin(-0.06, 0.06, 61);
     let (mut mono, mut rows) = (0, 0);
     for &v in &[0.5, 1.0, 2.0, 3.0, 4.0, 5.0] {
@@ -200,7 +234,12 @@ pub fn model_claims(robot: &Robot, bandwidths: Option<[(f64, f64); 2]>) -> Vec<C
         Verdict::from_counts((gp2 < gp1) as usize + (gm2 > gm1) as usize, 2),
         "DC gain at v_eq = 1 and 2 m/s".into(),
     ));
-    // C7
+}
+
+/// Claim C7, computed from the models; pushed onto `out`.
+fn claim_c7(robot: &Robot, out: &mut Vec<Claim>) {
+    let w = 1.2;
+    let at = |d: f64| robot.clone().with_cg_offset(d);
     let gv: Vec<f64> = [-0.04, 0.0, 0.04]
         .iter()
         .flat_map(|&d| [0.5, 2.0, 5.0].map(|v| (d, v)))
@@ -220,7 +259,12 @@ pub fn model_claims(robot: &Robot, bandwidths: Option<[(f64, f64); 2]>) -> Vec<C
         if spread < 0.1 { Verdict::Holds } else { Verdict::DoesNotHold },
         "DC gain of P(e_bar -> v) over d in {-4, 0, 4} cm, v_eq in {0.5, 2, 5} (stable points); holds below 10 % spread".into(),
     ));
-    // C8
+}
+
+/// Claim C8, computed from the models; pushed onto `out`.
+fn claim_c8(robot: &Robot, out: &mut Vec<Claim>) {
+    let w = 1.2;
+    let p2 = robot.clone().with_cg_offset(-0.04);
     let pole = max_real_pole(&p2, 2.0, w);
     out.push(Claim::model(
         "C8",
@@ -235,7 +279,13 @@ pub fn model_claims(robot: &Robot, bandwidths: Option<[(f64, f64); 2]>) -> Vec<C
         },
         "largest real part of the poles of eq. (3) at (2, 1.2), d = -0.04 m; 'partly' when unstable but not within 10 % of 1.15".into(),
     ));
-    // C9
+}
+
+/// Claim C9, computed from the models; pushed onto `out`.
+fn claim_c9(robot: &Robot, out: &mut Vec<Claim>) {
+    let w = 1.2;
+    let at = |d: f64| robot.clone().with_cg_offset(d);
+    let p2 = robot.clone().with_cg_offset(-0.04);
     let db = |x: f64| 20.0 * x.log10();
     let s1 = plant_sigma(&LpvPlant::new(&at(0.04), 2.0, w), 1e-2);
     let s2 = plant_sigma(&LpvPlant::new(&p2, 2.0, w), 1e-2);
@@ -252,7 +302,10 @@ pub fn model_claims(robot: &Robot, bandwidths: Option<[(f64, f64); 2]>) -> Vec<C
         Verdict::from_counts(checks.iter().filter(|&&c| c).count(), checks.len()),
         "singular values at 0.01 rad/s; each part within 3 dB".into(),
     ));
-    // C11
+}
+
+/// Claim C11, computed from the models; pushed onto `out`.
+fn claim_c11(_robot: &Robot, out: &mut Vec<Claim>) {
     let design = |omega_r: f64| {
         TrackingDesign {
             zeta_1: std::f64::consts::FRAC_1_SQRT_2,
@@ -288,7 +341,10 @@ pub fn model_claims(robot: &Robot, bandwidths: Option<[(f64, f64); 2]>) -> Vec<C
             parts, g0.k_y, g.k_y
         ),
     ));
-    // C16
+}
+
+/// Claim C16, computed from the models; pushed onto `out`.
+fn claim_c16(_robot: &Robot, bandwidths: Option<[(f64, f64); 2]>, out: &mut Vec<Claim>) {
     let f = 15.0 * 2.0 * std::f64::consts::PI;
     let paper_b = 19.05f64;
     let mut value = json!({"two_pi_f": f, "paper_max_bandwidth": paper_b,
@@ -307,5 +363,4 @@ pub fn model_claims(robot: &Robot, bandwidths: Option<[(f64, f64); 2]>) -> Vec<C
         Verdict::from_counts(parts.iter().filter(|&&p| p).count(), parts.len()),
         "arithmetic with the paper's Table II bandwidths (and ours when known)".into(),
     ));
-    out
 }
