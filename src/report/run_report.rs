@@ -36,57 +36,8 @@ pub fn write_run(r: &RunView, dir: &Path) -> Result<Vec<PathBuf>, ReportError> {
     })?;
     let rec = r.record;
     let stem = format!("{}-{}", r.robot, r.plant);
+    let table = csv_table(rec);
     let delta: Vec<f64> = rec.e_r.iter().zip(&rec.e_l).map(|(a, b)| a - b).collect();
-    let mut table = CsvTable::new(
-        [
-            "t", "x", "y", "theta", "v", "omega", "v_c", "omega_c", "e_r", "e_l", "delta_e",
-        ]
-        .iter()
-        .map(|s| s.to_string())
-        .collect(),
-        vec![
-            rec.t.clone(),
-            rec.x.clone(),
-            rec.y.clone(),
-            rec.theta.clone(),
-            rec.v.clone(),
-            rec.omega.clone(),
-            rec.v_c.clone(),
-            rec.omega_c.clone(),
-            rec.e_r.clone(),
-            rec.e_l.clone(),
-            delta.clone(),
-        ],
-    );
-    table.push_column("i_r", rec.i_r.clone());
-    table.push_column("i_l", rec.i_l.clone());
-    table.push_column("friction_use", rec.friction_use.clone());
-    for (name, col) in [
-        ("v_meas", &rec.v_meas),
-        ("omega_meas", &rec.omega_meas),
-        ("lateral_slip", &rec.lateral_slip),
-        ("wheel_slip_r", &rec.wheel_slip_r),
-        ("wheel_slip_l", &rec.wheel_slip_l),
-        ("normal_load_r", &rec.normal_load_r),
-        ("normal_load_l", &rec.normal_load_l),
-        ("normal_load_caster", &rec.normal_load_caster),
-    ] {
-        table.push_column(name, col.clone());
-    }
-    table.push_column(
-        "outer_tick",
-        rec.outer_tick
-            .iter()
-            .map(|&b| f64::from(u8::from(b)))
-            .collect(),
-    );
-    for (name, col) in &rec.extra {
-        // Wall-clock timings are measurements of this machine, not of the simulation: they stay
-        // out of the CSV so that the same scene writes the same file bit for bit.
-        if !name.ends_with("_ms") {
-            table.push_column(name.clone(), col.clone());
-        }
-    }
     let csv = dir.join(format!("{stem}.csv"));
     table.write(&csv)?;
     let mut files = vec![csv];
@@ -95,47 +46,7 @@ pub fn write_run(r: &RunView, dir: &Path) -> Result<Vec<PathBuf>, ReportError> {
         r.scene, r.robot, r.plant, r.outcome
     );
     let t = &rec.t;
-    let mut path = Panel::new("Path", "x (m)", "y (m)").equal_aspect();
-    for (i, b) in r.borders.iter().enumerate() {
-        let label = if i == 0 { "track border" } else { "" };
-        let (bx, by): (Vec<f64>, Vec<f64>) = b.iter().copied().unzip();
-        path = path
-            .series(super::Series::new(label, bx, by, super::SeriesStyle::Dashed).with_color(7));
-    }
-    if let (Some(xr), Some(yr)) = (rec.extra("x_ref"), rec.extra("y_ref")) {
-        path = path.dashed("reference", xr.to_vec(), yr.to_vec());
-    }
-    for (i, h) in r.horizons.iter().enumerate() {
-        let label = if i == 0 {
-            "MPC predicted horizon (every 1 s)"
-        } else {
-            ""
-        };
-        let (hx, hy): (Vec<f64>, Vec<f64>) = h.iter().copied().unzip();
-        path =
-            path.series(super::Series::new(label, hx, hy, super::SeriesStyle::Faint).with_color(3));
-    }
-    // The driven path last, on top of the faint predicted horizons.
-    path = path.series(
-        super::Series::new(
-            "robot",
-            rec.x.clone(),
-            rec.y.clone(),
-            super::SeriesStyle::Line,
-        )
-        .with_color(0),
-    );
-    if let (false, Some(&x), Some(&y)) = (r.completed, rec.x.last(), rec.y.last()) {
-        path = path.series(
-            super::Series::new(
-                format!("run ended here ({})", r.outcome),
-                vec![x],
-                vec![y],
-                super::SeriesStyle::Points,
-            )
-            .with_color(3),
-        );
-    }
+    let path = path_panel(r);
     files.extend(Figure::grid(title.clone(), vec![path], 1).save(dir, &format!("{stem}-path"))?);
     if let (Some(xe), Some(ye), Some(te)) =
         (rec.extra("x_e"), rec.extra("y_e"), rec.extra("theta_e"))
@@ -180,4 +91,109 @@ pub fn write_run(r: &RunView, dir: &Path) -> Result<Vec<PathBuf>, ReportError> {
             .save(dir, &format!("{stem}-velocities"))?,
     );
     Ok(files)
+}
+
+/// The record as a table: the signals, the physics plant's slip columns, the outer-tick marks
+/// and the outer loop's telemetry (wall-clock timings left out).
+fn csv_table(rec: &Record) -> CsvTable {
+    let delta: Vec<f64> = rec.e_r.iter().zip(&rec.e_l).map(|(a, b)| a - b).collect();
+    let mut table = CsvTable::new(
+        [
+            "t", "x", "y", "theta", "v", "omega", "v_c", "omega_c", "e_r", "e_l", "delta_e",
+        ]
+        .iter()
+        .map(|s| s.to_string())
+        .collect(),
+        vec![
+            rec.t.clone(),
+            rec.x.clone(),
+            rec.y.clone(),
+            rec.theta.clone(),
+            rec.v.clone(),
+            rec.omega.clone(),
+            rec.v_c.clone(),
+            rec.omega_c.clone(),
+            rec.e_r.clone(),
+            rec.e_l.clone(),
+            delta,
+        ],
+    );
+    table.push_column("i_r", rec.i_r.clone());
+    table.push_column("i_l", rec.i_l.clone());
+    table.push_column("friction_use", rec.friction_use.clone());
+    for (name, col) in [
+        ("v_meas", &rec.v_meas),
+        ("omega_meas", &rec.omega_meas),
+        ("lateral_slip", &rec.lateral_slip),
+        ("wheel_slip_r", &rec.wheel_slip_r),
+        ("wheel_slip_l", &rec.wheel_slip_l),
+        ("normal_load_r", &rec.normal_load_r),
+        ("normal_load_l", &rec.normal_load_l),
+        ("normal_load_caster", &rec.normal_load_caster),
+    ] {
+        table.push_column(name, col.clone());
+    }
+    table.push_column(
+        "outer_tick",
+        rec.outer_tick
+            .iter()
+            .map(|&b| f64::from(u8::from(b)))
+            .collect(),
+    );
+    for (name, col) in &rec.extra {
+        // Wall-clock timings are measurements of this machine, not of the simulation: they stay
+        // out of the CSV so that the same scene writes the same file bit for bit.
+        if !name.ends_with("_ms") {
+            table.push_column(name.clone(), col.clone());
+        }
+    }
+    table
+}
+
+/// The path panel: track borders, reference, faint predicted horizons, the driven path on top,
+/// and a marker where an unfinished run ended.
+fn path_panel(r: &RunView) -> Panel {
+    let rec = r.record;
+    let mut path = Panel::new("Path", "x (m)", "y (m)").equal_aspect();
+    for (i, b) in r.borders.iter().enumerate() {
+        let label = if i == 0 { "track border" } else { "" };
+        let (bx, by): (Vec<f64>, Vec<f64>) = b.iter().copied().unzip();
+        path = path
+            .series(super::Series::new(label, bx, by, super::SeriesStyle::Dashed).with_color(7));
+    }
+    if let (Some(xr), Some(yr)) = (rec.extra("x_ref"), rec.extra("y_ref")) {
+        path = path.dashed("reference", xr.to_vec(), yr.to_vec());
+    }
+    for (i, h) in r.horizons.iter().enumerate() {
+        let label = if i == 0 {
+            "MPC predicted horizon (every 1 s)"
+        } else {
+            ""
+        };
+        let (hx, hy): (Vec<f64>, Vec<f64>) = h.iter().copied().unzip();
+        path =
+            path.series(super::Series::new(label, hx, hy, super::SeriesStyle::Faint).with_color(3));
+    }
+    // The driven path last, on top of the faint predicted horizons.
+    path = path.series(
+        super::Series::new(
+            "robot",
+            rec.x.clone(),
+            rec.y.clone(),
+            super::SeriesStyle::Line,
+        )
+        .with_color(0),
+    );
+    if let (false, Some(&x), Some(&y)) = (r.completed, rec.x.last(), rec.y.last()) {
+        path = path.series(
+            super::Series::new(
+                format!("run ended here ({})", r.outcome),
+                vec![x],
+                vec![y],
+                super::SeriesStyle::Points,
+            )
+            .with_color(3),
+        );
+    }
+    path
 }
