@@ -174,7 +174,9 @@ fn path_panel(r: &RunView) -> Panel {
         path =
             path.series(super::Series::new(label, hx, hy, super::SeriesStyle::Faint).with_color(3));
     }
-    // The driven path last, on top of the faint predicted horizons.
+    // The driven path last, on top of the faint predicted horizons, in orange (tab10 1): apart
+    // from a tracking reference (the first series, so tab10 0, blue), the horizons (red) and
+    // the borders (grey).
     path = path.series(
         super::Series::new(
             "robot",
@@ -182,7 +184,7 @@ fn path_panel(r: &RunView) -> Panel {
             rec.y.clone(),
             super::SeriesStyle::Line,
         )
-        .with_color(0),
+        .with_color(1),
     );
     if let (false, Some(&x), Some(&y)) = (r.completed, rec.x.last(), rec.y.last()) {
         path = path.series(
