@@ -7,7 +7,6 @@
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use diffdrive::control::mpc::{Formulation, MpcConfig, RacingMpc};
 use diffdrive::control::{Discretization, PiController, PiGains};
-use diffdrive::model::Pose;
 use diffdrive::plant::{LpvModelPlant, Plant};
 use diffdrive::robot::Robot;
 use diffdrive::scene::load_track;
@@ -25,12 +24,7 @@ impl Rig {
         let root = Path::new(env!("CARGO_MANIFEST_DIR"));
         let robot = Robot::table1().with_cg_offset(-0.04);
         let track = load_track(&root.join("scenes/tracks/orca.ron"), 5.0).unwrap();
-        let (p0, f0, _) = track.at(track.s_start());
-        let pose = Pose {
-            x: p0.x,
-            y: p0.y,
-            theta: f0.y.atan2(f0.x),
-        };
+        let pose = track.start_pose();
         let cfg = MpcConfig {
             horizon,
             formulation,

@@ -8,7 +8,6 @@ use diffdrive::control::mpc::{
     BorderInset, Formulation, MpcConfig, QpOutcome, QpProblem, QpSolver, RacingMpc, SolverSettings,
 };
 use diffdrive::control::{Discretization, PiController, PiGains};
-use diffdrive::model::Pose;
 use diffdrive::plant::{LpvModelPlant, Plant};
 use diffdrive::robot::Robot;
 use diffdrive::scene::load_track;
@@ -40,12 +39,7 @@ fn problems_with(cfg: MpcConfig) -> (Vec<QpProblem>, RacingMpc) {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let robot = Robot::table1().with_cg_offset(-0.04);
     let track = load_track(&root.join("scenes/tracks/orca.ron"), 5.0).unwrap();
-    let (p0, f0, _) = track.at(track.s_start());
-    let pose = Pose {
-        x: p0.x,
-        y: p0.y,
-        theta: f0.y.atan2(f0.x),
-    };
+    let pose = track.start_pose();
     let mut mpc = RacingMpc::new(track, robot.clone(), PiGains::D2, cfg);
     let mut plant = LpvModelPlant::new(robot.clone(), pose, 1.0 / 15.0);
     let mut inner = PiController::new(&robot, PiGains::D2, 1e-3, Discretization::Tustin);

@@ -4,7 +4,6 @@
 
 use diffdrive::control::mpc::{BorderInset, MpcConfig, RacingMpc};
 use diffdrive::control::{Discretization, PiController, PiGains};
-use diffdrive::model::Pose;
 use diffdrive::plant::{LpvModelPlant, Plant};
 use diffdrive::scene::load_robot;
 use diffdrive::scene::load_track;
@@ -29,12 +28,7 @@ fn run_lap(robot_file: &str, gains: PiGains, horizon: usize) -> LapResult {
     let robot = load_robot(&root.join("scenes/robots").join(robot_file)).unwrap();
     let track = load_track(&root.join("scenes/tracks/orca.ron"), 5.0).unwrap();
     track.validate_for_robot(robot.chassis_width).unwrap();
-    let (p0, f0, _) = track.at(track.s_start());
-    let pose = Pose {
-        x: p0.x,
-        y: p0.y,
-        theta: f0.y.atan2(f0.x),
-    };
+    let pose = track.start_pose();
     let cfg = MpcConfig {
         horizon,
         border_inset: BorderInset::HalfDiagonal,

@@ -17,12 +17,7 @@ use std::path::Path;
 fn orca() -> (Track, Pose) {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let track = load_track(&root.join("scenes/tracks/orca.ron"), 5.0).unwrap();
-    let (p0, f0, _) = track.at(track.s_start());
-    let pose = Pose {
-        x: p0.x,
-        y: p0.y,
-        theta: f0.y.atan2(f0.x),
-    };
+    let pose = track.start_pose();
     (track, pose)
 }
 

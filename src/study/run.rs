@@ -90,15 +90,7 @@ fn start_pose(task: &SceneTask) -> Pose {
             let (x, y, theta) = reference.start;
             Pose { x, y, theta }
         }
-        SceneTask::Racing { track, .. } => {
-            let (p0, f0, _) = track.at(track.s_start());
-            let theta = f0.y.atan2(f0.x);
-            Pose {
-                x: p0.x,
-                y: p0.y,
-                theta,
-            }
-        }
+        SceneTask::Racing { track, .. } => track.start_pose(),
     }
 }
 

@@ -211,6 +211,17 @@ impl Track {
         }
     }
 
+    /// The pose on the start line: the centre-line point at [`Track::s_start`], heading along
+    /// the centre line's tangent there.
+    pub fn start_pose(&self) -> crate::model::Pose {
+        let (p0, f0, _) = self.at(self.s_start());
+        crate::model::Pose {
+            x: p0.x,
+            y: p0.y,
+            theta: f0.y.atan2(f0.x),
+        }
+    }
+
     /// Centre-line point, tangent and curvature at arc length `s` (linear interpolation).
     pub fn at(&self, s: f64) -> (Vector2<f64>, Vector2<f64>, f64) {
         let s = self.wrap_s(s);
