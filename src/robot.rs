@@ -220,6 +220,21 @@ impl Robot {
 
     /// Every field that is not finite or is physically impossible, with the reason.
     pub fn validate(&self) -> Vec<InvalidParameter> {
+        let mut bad = self.sign_violations();
+        bad.extend(self.geometry_violations());
+        bad.extend(self.contact.validate(self.chassis_length));
+        bad.extend(self.caster_violation());
+        if bad.is_empty() {
+            bad.extend(self.derived_violations().into_iter().take(1));
+        }
+        if bad.is_empty() {
+            bad.extend(self.inertia_floor_violation());
+        }
+        bad
+    }
+
+    /// Fields that must be finite and positive, or finite and non-negative.
+    fn sign_violations(&self) -> Vec<InvalidParameter> {
         let mut bad = Vec::new();
         let mut positive = |field: &str, v: f64| {
             if !v.is_finite() {
@@ -259,6 +274,12 @@ impl Robot {
         };
         non_negative("motor.back_emf_constant", self.motor.back_emf_constant);
         non_negative("motor.damping", self.motor.damping);
+        bad
+    }
+
+    /// The c.g. offset within the chassis, and the wheel separation not absurd.
+    fn geometry_violations(&self) -> Vec<InvalidParameter> {
+        let mut bad = Vec::new();
         if !self.cg_offset.is_finite() {
             bad.push(InvalidParameter {
                 field: "cg_offset".into(),
@@ -276,66 +297,60 @@ impl Robot {
                 ),
             });
         }
+        // Wheels outside the chassis footprint are allowed by some designs; the paper's robot
+        // has d_w ~ w. We only reject absurd values (more than twice the width).
         if self.wheel_separation.is_finite()
             && self.chassis_width.is_finite()
             && self.wheel_separation > self.chassis_width + 1e-12
+            && self.wheel_separation > 2.0 * self.chassis_width
         {
-            // Wheels outside the chassis footprint are allowed by some designs; the paper's robot
-            // has d_w ~ w. We only reject absurd values (more than twice the width).
-            if self.wheel_separation > 2.0 * self.chassis_width {
-                bad.push(InvalidParameter {
-                    field: "wheel_separation".into(),
-                    reason: format!(
-                        "{} m is more than twice the chassis width {} m",
-                        short(self.wheel_separation),
-                        short(self.chassis_width)
-                    ),
-                });
-            }
-        }
-        bad.extend(self.contact.validate(self.chassis_length));
-        if let Some(cx) = self.contact.caster_x {
-            if !cx.is_finite() || cx.abs() > 0.5 * self.chassis_length + 1e-12 {
-                bad.push(InvalidParameter {
-                    field: "contact.caster_x".into(),
-                    reason: format!("must lie on the chassis (|x| <= l/2), got {}", short(cx)),
-                });
-            } else if cx.abs() < 1e-9 {
-                bad.push(InvalidParameter {
-                    field: "contact.caster_x".into(),
-                    reason: "the caster cannot sit on the axle".into(),
-                });
-            } else if !(0.0..1.0).contains(&(self.com_offset() / cx)) {
-                bad.push(InvalidParameter {
-                    field: "contact.caster_x".into(),
-                    reason: format!(
-                        "the c.g. ({} m ahead of the axle) must lie between the axle and the \
-                         caster, or the robot tips over",
-                        short(self.com_offset())
-                    ),
-                });
-            }
-        }
-        if bad.is_empty() {
-            bad.extend(self.derived_violations().into_iter().take(1));
-        }
-        if bad.is_empty() {
-            // The yaw inertia about the axle must be at least the parallel-axis part m_c d^2 of
-            // the base plus the wheel masses at +-d_w/2: otherwise the inertia about the c.g.
-            // would be negative.
-            let floor = self.chassis_mass * self.cg_offset.powi(2)
-                + 2.0 * self.wheel_mass * (0.5 * self.wheel_separation).powi(2);
-            if self.yaw_inertia <= floor {
-                bad.push(InvalidParameter {
-                    field: "yaw_inertia".into(),
-                    reason: format!(
-                        "{} kg m^2 is not above m_c d^2 + 2 m_w (d_w/2)^2 = {} kg m^2",
-                        short(self.yaw_inertia),
-                        short(floor)
-                    ),
-                });
-            }
+            bad.push(InvalidParameter {
+                field: "wheel_separation".into(),
+                reason: format!(
+                    "{} m is more than twice the chassis width {} m",
+                    short(self.wheel_separation),
+                    short(self.chassis_width)
+                ),
+            });
         }
         bad
+    }
+
+    /// An explicit caster position: on the chassis, off the axle, and beyond the c.g.
+    fn caster_violation(&self) -> Option<InvalidParameter> {
+        let cx = self.contact.caster_x?;
+        let reason = if !cx.is_finite() || cx.abs() > 0.5 * self.chassis_length + 1e-12 {
+            format!("must lie on the chassis (|x| <= l/2), got {}", short(cx))
+        } else if cx.abs() < 1e-9 {
+            "the caster cannot sit on the axle".into()
+        } else if !(0.0..1.0).contains(&(self.com_offset() / cx)) {
+            format!(
+                "the c.g. ({} m ahead of the axle) must lie between the axle and the caster, or \
+                 the robot tips over",
+                short(self.com_offset())
+            )
+        } else {
+            return None;
+        };
+        Some(InvalidParameter {
+            field: "contact.caster_x".into(),
+            reason,
+        })
+    }
+
+    /// The yaw inertia about the axle must be at least the parallel-axis part m_c d^2 of the
+    /// base plus the wheel masses at +-d_w/2: otherwise the inertia about the c.g. would be
+    /// negative.
+    fn inertia_floor_violation(&self) -> Option<InvalidParameter> {
+        let floor = self.chassis_mass * self.cg_offset.powi(2)
+            + 2.0 * self.wheel_mass * (0.5 * self.wheel_separation).powi(2);
+        (self.yaw_inertia <= floor).then(|| InvalidParameter {
+            field: "yaw_inertia".into(),
+            reason: format!(
+                "{} kg m^2 is not above m_c d^2 + 2 m_w (d_w/2)^2 = {} kg m^2",
+                short(self.yaw_inertia),
+                short(floor)
+            ),
+        })
     }
 }

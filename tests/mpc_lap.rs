@@ -8,7 +8,7 @@ use diffdrive::plant::{LpvModelPlant, Plant};
 use diffdrive::scene::load_robot;
 use diffdrive::scene::load_track;
 use diffdrive::sim::{simulate, SimConfig};
-use diffdrive::track::{analyse_run, Footprint};
+use diffdrive::track::{analyse_run, check_fits, Footprint};
 use std::path::Path;
 use std::time::Instant;
 
@@ -27,13 +27,17 @@ fn run_lap(robot_file: &str, gains: PiGains, horizon: usize) -> LapResult {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let robot = load_robot(&root.join("scenes/robots").join(robot_file)).unwrap();
     let track = load_track(&root.join("scenes/tracks/orca.ron"), 5.0).unwrap();
-    track.validate_for_robot(robot.chassis_width).unwrap();
     let pose = track.start_pose();
     let cfg = MpcConfig {
         horizon,
         border_inset: BorderInset::HalfDiagonal,
         ..MpcConfig::default()
     };
+    let fp = Footprint {
+        length: robot.chassis_length,
+        width: robot.chassis_width,
+    };
+    check_fits(&track, fp.width, cfg.border_inset.metres(&fp)).unwrap();
     let mut mpc = RacingMpc::new(track.clone(), robot.clone(), gains, cfg);
     let mut plant = LpvModelPlant::new(robot.clone(), pose, 1.0 / 15.0);
     let mut inner = PiController::new(&robot, gains, 1e-3, Discretization::Tustin);
@@ -55,10 +59,6 @@ fn run_lap(robot_file: &str, gains: PiGains, horizon: usize) -> LapResult {
         "{:?}",
         rec.outcome
     );
-    let fp = Footprint {
-        length: robot.chassis_length,
-        width: robot.chassis_width,
-    };
     let rep = analyse_run(&track, &fp, &rec.t, &rec.x, &rec.y, &rec.theta);
     let st = mpc.stats();
     let _ = plant.measurement();

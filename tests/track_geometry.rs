@@ -1,7 +1,7 @@
 //! Track geometry: the bundled tracks' sizes, projection, curvature, validation errors.
 
 use diffdrive::scene::{load_track, parse_track};
-use diffdrive::track::{analyse_run, Footprint, LapCounter, Track};
+use diffdrive::track::{analyse_run, check_fits, Footprint, LapCounter, Track};
 use nalgebra::Vector2;
 use std::path::{Path, PathBuf};
 
@@ -28,10 +28,12 @@ fn orca_x5_is_1_85_m_wide_and_about_89_m_long() {
     // The tightest centre-line radius is about 0.19 m at 1:1, 0.95 m at x5.
     let kmax = t.kappa_max().abs().max(t.kappa_min().abs());
     assert!(kmax > 0.7 && kmax < 1.2, "kappa max {kmax}");
-    assert!(t.validate_for_robot(0.25).is_ok());
+    // With no border inset, check_fits asks only for a width above the robot's: 1.85 m > 0.25 m;
+    // at 1:1 the 0.37 m track is not wider than 0.37 m, and is wider than 0.25 m.
+    assert!(check_fits(&t, 0.25, 0.0).is_ok());
     let native = load_track(&tracks_dir().join("orca.ron"), 1.0).unwrap();
-    assert!(native.validate_for_robot(0.37).is_err());
-    assert!(native.validate_for_robot(0.25).is_ok());
+    assert!(check_fits(&native, 0.37, 0.0).is_err());
+    assert!(check_fits(&native, 0.25, 0.0).is_ok());
 }
 
 #[test]

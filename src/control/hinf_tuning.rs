@@ -318,6 +318,30 @@ fn minimise(f: &mut dyn FnMut(&[f64]) -> f64, x0: &[f64], budget: usize) -> (Vec
     (x, fx, used)
 }
 
+/// A random start around `x_first` (each log-parameter moved uniformly by up to
+/// ln([`RANDOM_SPREAD`])): the first of at most [`MAX_DRAWS`] draws with a finite objective, or
+/// the last draw with an infinite one. Returns the point, its objective and the draws made.
+fn random_start(
+    x_first: &[f64],
+    rng: &mut ChaCha8Rng,
+    objective: &mut dyn FnMut(&[f64]) -> f64,
+) -> (Vec<f64>, f64, usize) {
+    let spread = RANDOM_SPREAD.ln();
+    let mut last = x_first.to_vec();
+    for draw in 1..=MAX_DRAWS {
+        let x: Vec<f64> = x_first
+            .iter()
+            .map(|&c| c + rng.random_range(-spread..=spread))
+            .collect();
+        let fx = objective(&x);
+        if fx.is_finite() {
+            return (x, fx, draw);
+        }
+        last = x;
+    }
+    (last, f64::INFINITY, MAX_DRAWS)
+}
+
 /// Tunes the PI gains: the first start, then the seeded random starts; the best result wins
 /// (ties keep the earlier start). Errors when every start has an infinite gamma.
 pub fn tune(
@@ -333,28 +357,10 @@ pub fn tune(
     let x_first = to_params(first, tr);
     for s in 0..=options.random_starts {
         let random = s > 0;
-        let mut draws = 0usize;
-        let (x0, f0) = if random {
-            let spread = RANDOM_SPREAD.ln();
-            let mut found = None;
-            let mut last = x_first.clone();
-            for _ in 0..MAX_DRAWS {
-                let x: Vec<f64> = x_first
-                    .iter()
-                    .map(|&c| c + rng.random_range(-spread..=spread))
-                    .collect();
-                draws += 1;
-                let fx = objective(&x);
-                last = x.clone();
-                if fx.is_finite() {
-                    found = Some((x, fx));
-                    break;
-                }
-            }
-            found.unwrap_or((last, f64::INFINITY))
+        let (x0, f0, draws) = if random {
+            random_start(&x_first, &mut rng, &mut objective)
         } else {
-            draws += 1;
-            (x_first.clone(), objective(&x_first))
+            (x_first.clone(), objective(&x_first), 1)
         };
         // The first start is reported (and scored) at exactly the given gains, not at
         // exp(ln(gains)), which may differ in the last bit.

@@ -47,6 +47,20 @@ pub struct DerivedConstant {
     pub fields: &'static [&'static str],
 }
 
+fn constant(
+    name: &'static str,
+    value: f64,
+    range: (f64, f64),
+    fields: &'static [&'static str],
+) -> DerivedConstant {
+    DerivedConstant {
+        name,
+        value,
+        range,
+        fields,
+    }
+}
+
 const MOTOR_RATE_FIELDS: &[&str] = &[
     "motor.torque_constant",
     "motor.gear_ratio",
@@ -61,34 +75,25 @@ impl Robot {
     /// electrical time constant, the spin-inertia ratios, and the entries of A_p and B_p of
     /// eq. (3) at rest (`model::LpvPlant::new(robot, 0.0, 0.0)` has exactly these entries).
     pub fn derived_constants(&self) -> Vec<DerivedConstant> {
+        let mut all = self.time_and_inertia_constants();
+        all.extend(self.authority_constants());
+        all.extend(self.rate_constants());
+        all
+    }
+
+    /// The electrical time constant and the two spin-inertia ratios.
+    fn time_and_inertia_constants(&self) -> Vec<DerivedConstant> {
         use limits::*;
-        let m = &self.motor;
-        let (r, dw, la) = (self.wheel_radius, self.wheel_separation, m.inductance);
-        let (mh, ih) = (self.m_hat(), self.i_hat());
-        let kg = m.gear_ratio;
-        let (kt, kb, bw) = (
-            m.torque_constant * kg,
-            m.back_emf_constant * kg,
-            m.damping * kg * kg,
-        );
-        let rate = (-MAX_RATE_ENTRY, MAX_RATE_ENTRY);
-        let authority = (MIN_AUTHORITY, MAX_RATE_ENTRY);
-        let c = |name, value, range, fields| DerivedConstant {
-            name,
-            value,
-            range,
-            fields,
-        };
         vec![
-            c(
+            constant(
                 "electrical time constant l_a / r_a (s)",
-                la / m.resistance,
+                self.motor.inductance / self.motor.resistance,
                 (MIN_ELECTRICAL_TIME_CONSTANT, MAX_ELECTRICAL_TIME_CONSTANT),
                 &["motor.inductance", "motor.resistance"][..],
             ),
-            c(
+            constant(
                 "spin-inertia ratio m_hat / m = 1 + 2 I_w / (m r^2)",
-                mh / self.total_mass(),
+                self.m_hat() / self.total_mass(),
                 (1.0, MAX_SPIN_RATIO),
                 &[
                     "wheel_radius",
@@ -97,9 +102,9 @@ impl Robot {
                     "wheel_mass",
                 ][..],
             ),
-            c(
+            constant(
                 "spin-inertia ratio I_hat / I = 1 + d_w^2 I_w / (2 I r^2)",
-                ih / self.yaw_inertia,
+                self.i_hat() / self.yaw_inertia,
                 (1.0, MAX_SPIN_RATIO),
                 &[
                     "wheel_radius",
@@ -108,19 +113,32 @@ impl Robot {
                     "wheel_separation",
                 ][..],
             ),
-            c(
+        ]
+    }
+
+    /// The entries through which the motors act: the input gain 1 / l_a and the
+    /// current-to-acceleration gains of A_p.
+    fn authority_constants(&self) -> Vec<DerivedConstant> {
+        use limits::*;
+        let m = &self.motor;
+        let (r, dw) = (self.wheel_radius, self.wheel_separation);
+        let (mh, ih) = (self.m_hat(), self.i_hat());
+        let kt = m.torque_constant * m.gear_ratio;
+        let authority = (MIN_AUTHORITY, MAX_RATE_ENTRY);
+        vec![
+            constant(
                 "input gain 1 / l_a of B_p (A/(V s))",
-                1.0 / la,
+                1.0 / m.inductance,
                 authority,
                 &["motor.inductance"][..],
             ),
-            c(
+            constant(
                 "A_p[v][i] = k_t k_g / (m_hat r) (m/(s^2 A))",
                 kt / (mh * r),
                 authority,
                 MOTOR_RATE_FIELDS,
             ),
-            c(
+            constant(
                 "A_p[omega][i] = k_t k_g d_w / (2 I_hat r) (1/(s^2 A))",
                 kt * dw / (2.0 * ih * r),
                 authority,
@@ -133,7 +151,20 @@ impl Robot {
                     "wheel_inertia",
                 ][..],
             ),
-            c(
+        ]
+    }
+
+    /// The back-EMF entries and the damping rates of A_p.
+    fn rate_constants(&self) -> Vec<DerivedConstant> {
+        use limits::*;
+        let m = &self.motor;
+        let (r, dw, la) = (self.wheel_radius, self.wheel_separation, m.inductance);
+        let (mh, ih) = (self.m_hat(), self.i_hat());
+        let kg = m.gear_ratio;
+        let (kb, bw) = (m.back_emf_constant * kg, m.damping * kg * kg);
+        let rate = (-MAX_RATE_ENTRY, MAX_RATE_ENTRY);
+        vec![
+            constant(
                 "A_p[i][v] = k_b k_g / (l_a r) (A/m)",
                 kb / (la * r),
                 rate,
@@ -144,7 +175,7 @@ impl Robot {
                     "wheel_radius",
                 ][..],
             ),
-            c(
+            constant(
                 "A_p[i][omega] = k_b k_g d_w / (2 l_a r) (A)",
                 kb * dw / (2.0 * la * r),
                 rate,
@@ -156,7 +187,7 @@ impl Robot {
                     "wheel_separation",
                 ][..],
             ),
-            c(
+            constant(
                 "damping rate 2 beta k_g^2 / (m_hat r^2) (1/s)",
                 2.0 * bw / (mh * r * r),
                 rate,
@@ -169,7 +200,7 @@ impl Robot {
                     "wheel_inertia",
                 ][..],
             ),
-            c(
+            constant(
                 "damping rate d_w^2 beta k_g^2 / (2 I_hat r^2) (1/s)",
                 dw * dw * bw / (2.0 * ih * r * r),
                 rate,

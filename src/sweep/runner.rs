@@ -109,6 +109,40 @@ pub fn run_plan(
     on_start: impl FnOnce(&RunSummary),
     on_case: impl Fn() + Sync,
 ) -> Result<RunSummary, RunError> {
+    prepare_folder(plan, dir, shard)?;
+    let path = dir.join("results.jsonl");
+    let done = read_results(&path).map_err(RunError::Io)?;
+    if let Some((r, _)) = done.iter().find(|(r, _)| r.hash != plan.hash) {
+        return Err(RunError::Refused(format!(
+            "{}: case {} has hash {}, not {}",
+            path.display(),
+            r.index,
+            r.hash,
+            plan.hash
+        )));
+    }
+    let have: std::collections::BTreeSet<usize> = done.iter().map(|(r, _)| r.index).collect();
+    let todo: Vec<usize> = (0..plan.case_count())
+        .filter(|&i| shard.holds(i) && !have.contains(&i))
+        .collect();
+    let summary = RunSummary {
+        in_shard: (0..plan.case_count()).filter(|&i| shard.holds(i)).count(),
+        already_done: have.len(),
+        ran: todo.len(),
+    };
+    on_start(&summary);
+    let failures = run_cases(plan, &path, &todo, jobs, on_case)?;
+    if let Some(e) = failures.first() {
+        return Err(RunError::Io(e.clone()));
+    }
+    let mut all = read_results(&path).map_err(RunError::Io)?;
+    write_sorted(&path, &mut all).map_err(RunError::Io)?;
+    Ok(summary)
+}
+
+/// Creates `dir` and writes the plan's manifest there, after checking that the folder holds
+/// no results of another sweep or shard.
+fn prepare_folder(plan: &Plan, dir: &Path, shard: Shard) -> Result<(), RunError> {
     std::fs::create_dir_all(dir).map_err(|e| RunError::Io(format!("{}: {e}", dir.display())))?;
     let manifest = Manifest {
         hash: plan.hash.clone(),
@@ -135,39 +169,29 @@ pub fn run_plan(
             )));
         }
     }
-    write_manifest(dir, &manifest).map_err(RunError::Io)?;
-    let path = dir.join("results.jsonl");
-    let done = read_results(&path).map_err(RunError::Io)?;
-    if let Some((r, _)) = done.iter().find(|(r, _)| r.hash != plan.hash) {
-        return Err(RunError::Refused(format!(
-            "{}: case {} has hash {}, not {}",
-            path.display(),
-            r.index,
-            r.hash,
-            plan.hash
-        )));
-    }
-    let have: std::collections::BTreeSet<usize> = done.iter().map(|(r, _)| r.index).collect();
-    let todo: Vec<usize> = (0..plan.case_count())
-        .filter(|&i| shard.holds(i) && !have.contains(&i))
-        .collect();
-    let summary = RunSummary {
-        in_shard: (0..plan.case_count()).filter(|&i| shard.holds(i)).count(),
-        already_done: have.len(),
-        ran: todo.len(),
-    };
-    on_start(&summary);
+    write_manifest(dir, &manifest).map_err(RunError::Io)
+}
+
+/// Runs the cases `todo` on `jobs` threads, appending each result to `path` as it finishes;
+/// returns the failures, one message per failed case.
+fn run_cases(
+    plan: &Plan,
+    path: &Path,
+    todo: &[usize],
+    jobs: usize,
+    on_case: impl Fn() + Sync,
+) -> Result<Vec<String>, RunError> {
     let file = std::fs::OpenOptions::new()
         .create(true)
         .append(true)
-        .open(&path)
+        .open(path)
         .map_err(|e| RunError::Io(format!("{}: {e}", path.display())))?;
     let file = Mutex::new(file);
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(jobs)
         .build()
         .map_err(|e| RunError::Io(format!("cannot start {jobs} threads: {e}")))?;
-    let failures: Vec<String> = pool.install(|| {
+    Ok(pool.install(|| {
         todo.par_iter()
             .filter_map(|&i| {
                 let r = run_case(plan, i).and_then(|r| {
@@ -180,11 +204,5 @@ pub fn run_plan(
                 r.err().map(|e| format!("case {i}: {e}"))
             })
             .collect()
-    });
-    if let Some(e) = failures.first() {
-        return Err(RunError::Io(e.clone()));
-    }
-    let mut all = read_results(&path).map_err(RunError::Io)?;
-    write_sorted(&path, &mut all).map_err(RunError::Io)?;
-    Ok(summary)
+    }))
 }

@@ -87,20 +87,3 @@ pub fn check_fits(track: &Track, chassis_width: f64, inset: f64) -> Result<(), T
         Err(err)
     }
 }
-
-impl Track {
-    /// Checks that a robot `width_m` wide fits: the narrowest track width must exceed it.
-    pub fn validate_for_robot(&self, width_m: f64) -> Result<(), String> {
-        let w = self.min_width();
-        if !(width_m.is_finite() && width_m > 0.0) {
-            return Err(format!("robot width must be positive, got {width_m}"));
-        }
-        if w <= width_m {
-            return Err(format!(
-                "track `{}` is {w:.3} m wide at its narrowest, not wider than the robot ({width_m:.3} m); scale it up",
-                self.name
-            ));
-        }
-        Ok(())
-    }
-}
