@@ -79,6 +79,17 @@ pub struct LeaderState {
     pub omega_r: f64,
 }
 
+/// Largest magnitude of a coordinate accepted in any input (a reference's start, a track's
+/// points and widths after scaling), m: 1000 km, beyond any path a robot of this testbed drives,
+/// and small enough that a coordinate keeps a resolution of 1.2e-10 m (its ulp at 1e6) and
+/// squares and products of coordinates stay far from overflow.
+pub const MAX_COORDINATE: f64 = 1e6;
+
+/// Largest magnitude of a start heading accepted, rad: 2 pi, so that both the (-pi, pi] and the
+/// [0, 2 pi) conventions fit, and nothing larger (a heading of 1e308 rad has no meaningful
+/// digits left below 2 pi).
+pub const MAX_HEADING: f64 = std::f64::consts::TAU;
+
 /// Largest curvature accepted, rad/m (a 1 mm radius).
 pub const MAX_CURVATURE: f64 = 1e3;
 
@@ -106,6 +117,24 @@ impl Reference {
                 segment: None,
                 field: "start",
                 reason: "the start pose must be finite".into(),
+            });
+        } else if x.abs() > MAX_COORDINATE || y.abs() > MAX_COORDINATE {
+            bad.push(BadReference {
+                segment: None,
+                field: "start",
+                reason: format!(
+                    "the start position ({x}, {y}) m lies beyond {MAX_COORDINATE:e} m from the \
+                     origin in x or y"
+                ),
+            });
+        } else if th.abs() > MAX_HEADING {
+            bad.push(BadReference {
+                segment: None,
+                field: "start",
+                reason: format!(
+                    "the start heading {th} rad is not an angle in [-2 pi, 2 pi] (|heading| at \
+                     most {MAX_HEADING:.4} rad)"
+                ),
             });
         }
         for (i, s) in self.segments.iter().enumerate() {

@@ -90,7 +90,7 @@ fn clock_samples_are_the_ceiling_of_k_times_the_ratio() {
 fn max_lateral_error(scene: &str, inner_hz: f64) -> f64 {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let mut s = load_scene(&root.join(scene)).unwrap();
-    s.spec.inner.rate_hz = inner_hz;
+    s.inner.rate_hz = inner_hz;
     let r = diffdrive::study::run_case(&s, 0, PlantKind::Nonlinear, |_| {});
     assert!(r.outcome.is_completed(), "{:?}", r.outcome);
     r.metrics.tracking().unwrap().max_abs_y_error

@@ -68,6 +68,34 @@ pub enum Command {
     Tune(tune::TuneArgs),
 }
 
+impl Command {
+    /// The `--out` folder the command was given, if it takes one and it was given.
+    pub fn out(&self) -> Option<&std::path::Path> {
+        match self {
+            Command::Analyze(a) => a.out.as_deref(),
+            Command::Reproduce(a) => a.out.as_deref(),
+            Command::Run(a) => a.out.as_deref(),
+            Command::Study(a) => a.out.as_deref(),
+            Command::Validate(a) => a.out.as_deref(),
+            Command::Inner(a) => a.out.as_deref(),
+            Command::Sweep(a) => a.out.as_deref(),
+            Command::Tune(_) => None,
+        }
+    }
+}
+
+/// Refuses an `--out` that names an existing file that is not a folder (before any work is
+/// done; a bad-input error naming `--out`).
+pub fn check_out(out: Option<&std::path::Path>) -> Result<(), CliError> {
+    match out {
+        Some(dir) if dir.exists() && !dir.is_dir() => Err(CliError::Input(format!(
+            "--out: {} exists and is not a folder",
+            dir.display()
+        ))),
+        _ => Ok(()),
+    }
+}
+
 /// Parses the arguments, runs the command, and maps errors to exit statuses (2 for bad input).
 pub fn main() -> ExitCode {
     let cli = match Cli::try_parse() {
@@ -81,6 +109,10 @@ pub fn main() -> ExitCode {
             };
         }
     };
+    if let Err(e) = check_out(cli.command.out()) {
+        eprintln!("error: {e}");
+        return ExitCode::from(2);
+    }
     let result = match cli.command {
         Command::Analyze(a) => analyze::run(a),
         Command::Reproduce(a) => reproduce::run(a),

@@ -6,7 +6,8 @@ use crate::report::run_report::write_run;
 use crate::scene::{load_scene_with, SceneTask};
 use crate::study::{run_case_with, RunOptions, RunResult};
 use rayon::prelude::*;
-use std::path::PathBuf;
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
 
 /// Arguments of `run`.
 #[derive(Debug, clap::Args)]
@@ -58,11 +59,13 @@ pub fn run(a: RunArgs) -> Result<(), CliError> {
         }
         mpc.horizon = h;
     }
-    let plants = PlantChoice::resolve(a.plant, scene.spec.plant.default);
-    let out = a
-        .out
-        .clone()
-        .unwrap_or_else(|| PathBuf::from("out").join(&scene.spec.name));
+    let plants = PlantChoice::resolve(a.plant, scene.plant.default);
+    let out = match &a.out {
+        Some(out) => out.clone(),
+        None => crate::scene::names::join_inside(Path::new("out"), &scene.name)
+            .map_err(CliError::Input)?,
+    };
+    let dump_dirs = dump_folders(&a, &scene, &plants)?;
     let jobs: Vec<(usize, PlantKind)> = (0..scene.robots.len())
         .flat_map(|i| plants.iter().map(move |&p| (i, p)))
         .collect();
@@ -73,13 +76,7 @@ pub fn run(a: RunArgs) -> Result<(), CliError> {
         .map(|&(i, p)| {
             let label = format!("{} {}", scene.robots[i].0.name, p.name());
             let pb = multi.add(progress_bar(duration, &label, a.json));
-            let dump_qp = a
-                .dump_qp
-                .as_ref()
-                .map(|d| d.join(format!("{}-{}", scene.robots[i].0.name, p.name())));
-            if let Some(d) = &dump_qp {
-                let _ = std::fs::create_dir_all(d);
-            }
+            let dump_qp = dump_dirs.get(&(i, p)).cloned();
             let opts = RunOptions { dump_qp };
             let r = run_case_with(&scene, i, p, &opts, |t| {
                 pb.set_position((t * 1000.0) as u64)
@@ -96,6 +93,42 @@ pub fn run(a: RunArgs) -> Result<(), CliError> {
         println!("wrote {}", out.display());
     }
     Ok(())
+}
+
+/// The `--dump-qp` subfolder of each robot and plant, created and checked writable before the
+/// runs start (an error naming `--dump-qp` when it cannot be); none, with a note on stderr, for
+/// a scene without an MPC.
+fn dump_folders(
+    a: &RunArgs,
+    scene: &crate::scene::Scene,
+    plants: &[PlantKind],
+) -> Result<HashMap<(usize, PlantKind), PathBuf>, CliError> {
+    let mut dirs = HashMap::new();
+    let Some(root) = &a.dump_qp else {
+        return Ok(dirs);
+    };
+    if !matches!(scene.task, SceneTask::Racing { .. }) {
+        eprintln!(
+            "note: --dump-qp does nothing here: only racing scenes solve QPs, and {} is not one",
+            a.scene.display()
+        );
+        return Ok(dirs);
+    }
+    let refuse = |d: &Path, e: std::io::Error| {
+        CliError::Input(format!("--dump-qp: cannot write into {}: {e}", d.display()))
+    };
+    for (i, (case, _)) in scene.robots.iter().enumerate() {
+        for &p in plants {
+            let name = format!("{}-{}", case.name, p.name());
+            let d = crate::scene::names::join_inside(root, &name).map_err(CliError::Input)?;
+            std::fs::create_dir_all(&d).map_err(|e| refuse(&d, e))?;
+            let probe = d.join(".diffdrive-write-check");
+            std::fs::write(&probe, b"").map_err(|e| refuse(&d, e))?;
+            std::fs::remove_file(&probe).map_err(|e| refuse(&d, e))?;
+            dirs.insert((i, p), d);
+        }
+    }
+    Ok(dirs)
 }
 
 /// Prints one run: a JSON object on one line, or a text summary.

@@ -4,7 +4,7 @@ use super::{CliError, PlantChoice};
 use crate::plant::PlantKind;
 use crate::report::{finite_or_null, write_json_value, Figure, Panel};
 use crate::study::tracking::{
-    metric as tracking_metric, run_tracking_study, verdicts, Getter, CURVATURES, DESIGNS, TABLE,
+    curvatures, metric as tracking_metric, run_tracking_study, verdicts, Getter, DESIGNS, TABLE,
 };
 use std::path::{Path, PathBuf};
 
@@ -191,7 +191,7 @@ fn tracking_figure(
     rows: &[crate::study::tracking::TrackingRow],
     out: &Path,
 ) -> Result<(), CliError> {
-    let ks: Vec<f64> = CURVATURES.iter().map(|c| c.1).collect();
+    let ks = curvatures(rows);
     let mut panels = Vec::new();
     let figure: [(&str, &str, Getter); 4] = [
         ("max_abs_y_error", "m", |m| m.max_abs_y_error),

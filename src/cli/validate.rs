@@ -33,10 +33,11 @@ pub fn run(a: ValidateArgs) -> Result<(), CliError> {
             a.scene.display()
         )));
     }
-    let out = a
-        .out
-        .clone()
-        .unwrap_or_else(|| PathBuf::from("out").join(&scene.spec.name));
+    let out = match &a.out {
+        Some(out) => out.clone(),
+        None => crate::scene::names::join_inside(std::path::Path::new("out"), &scene.name)
+            .map_err(CliError::Input)?,
+    };
     std::fs::create_dir_all(&out)
         .map_err(|e| CliError::Runtime(format!("cannot create {}: {e}", out.display())))?;
     let pb = super::progress_bar(0.0, "validate", a.json);
@@ -115,7 +116,7 @@ fn overlay_figures(
         }
         panels.push(path);
         Figure::grid(
-            format!("{}: {} on the three plants", scene.spec.name, case.name),
+            format!("{}: {} on the three plants", scene.name, case.name),
             panels,
             2,
         )
@@ -307,7 +308,7 @@ fn coulomb_against_nonlinear(
         };
         for mu in COULOMB_MU {
             let mut s = scene.clone();
-            s.spec.plant.wheel_contact = crate::plant::WheelContact::Coulomb;
+            s.plant.wheel_contact = crate::plant::WheelContact::Coulomb;
             s.robots[i].1.contact.friction_coefficient = mu;
             let r = crate::study::run_case(&s, i, PlantKind::Physics, |_| {});
             for sig in SIGNALS {

@@ -36,9 +36,16 @@ pub fn write_run(r: &RunView, dir: &Path) -> Result<Vec<PathBuf>, ReportError> {
     })?;
     let rec = r.record;
     let stem = format!("{}-{}", r.robot, r.plant);
+    // Every file below is `dir` joined with the stem and a fixed suffix: checking the stem's CSV
+    // checks them all.
+    let csv = crate::scene::names::join_inside(dir, &format!("{stem}.csv")).map_err(|why| {
+        ReportError::Write {
+            path: dir.to_path_buf(),
+            source: std::io::Error::new(std::io::ErrorKind::InvalidInput, why),
+        }
+    })?;
     let table = csv_table(rec);
     let delta: Vec<f64> = rec.e_r.iter().zip(&rec.e_l).map(|(a, b)| a - b).collect();
-    let csv = dir.join(format!("{stem}.csv"));
     table.write(&csv)?;
     let mut files = vec![csv];
     let title = format!(

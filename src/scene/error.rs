@@ -37,9 +37,20 @@ impl SceneError {
         }
     }
 
-    /// An error about a field whose position is looked up in the file's text.
+    /// An error about a field whose position is looked up in the file's text. A field that is
+    /// not written (it took its default) is reported at the innermost enclosing field that is
+    /// written, or at the file's outer struct, and the message says it is a default.
     pub fn field(file: &Path, src: &str, field: &str, message: impl Into<String>) -> SceneError {
-        let pos = locate_field(src, field).unwrap_or((1, 1));
+        let message = message.into();
+        if let Some(pos) = locate_field(src, field) {
+            return SceneError::at(file, pos, Some(field.to_string()), message);
+        }
+        let parts: Vec<&str> = field.split('.').collect();
+        let enclosing = (1..parts.len())
+            .rev()
+            .find_map(|n| locate_field(src, &parts[..n].join(".")));
+        let pos = enclosing.unwrap_or_else(|| outer_position(src));
+        let message = format!("{message} (`{field}` is not written in the file: its default)");
         SceneError::at(file, pos, Some(field.to_string()), message)
     }
 }
@@ -75,6 +86,40 @@ pub fn locate_field(src: &str, dotted: &str) -> Option<(usize, usize)> {
         found = Some(at);
     }
     found.map(|byte| line_col(src, byte))
+}
+
+/// Position of the file's outer value (its first character that is not blank or in a comment),
+/// where an error about the file as a whole points; (1, 1) for an empty file.
+pub fn outer_position(src: &str) -> (usize, usize) {
+    let code = blank_comments(src);
+    let at = code
+        .find(|c: char| !c.is_whitespace())
+        .unwrap_or(0);
+    line_col(src, at)
+}
+
+/// Byte offset of the `/*` that is never closed, if any (strings and `//` comments skipped).
+pub fn unclosed_comment(src: &str) -> Option<usize> {
+    let b = src.as_bytes();
+    let (mut i, mut in_str) = (0, false);
+    while i < b.len() {
+        match (in_str, b[i], b.get(i + 1)) {
+            (true, b'\\', _) => i += 1,
+            (true, b'"', _) | (false, b'"', _) => in_str = !in_str,
+            (false, b'/', Some(b'/')) => {
+                while i < b.len() && b[i] != b'\n' {
+                    i += 1;
+                }
+            }
+            (false, b'/', Some(b'*')) => match src[i + 2..].find("*/") {
+                Some(end) => i += end + 3,
+                None => return Some(i),
+            },
+            _ => {}
+        }
+        i += 1;
+    }
+    None
 }
 
 /// 1-based line and column of a byte offset.
@@ -137,8 +182,10 @@ fn is_ident(b: u8) -> bool {
     b.is_ascii_alphanumeric() || b == b'_'
 }
 
-/// The text with `//` and `/* */` comments replaced by spaces (byte offsets preserved).
-fn blank_comments(src: &str) -> String {
+/// The text with `//` and `/* */` comments and the contents of strings replaced by spaces (byte
+/// offsets and line breaks preserved), so that a field name inside a comment or a string is never
+/// taken for a key.
+pub fn blank_comments(src: &str) -> String {
     let b = src.as_bytes();
     let mut out = b.to_vec();
     let mut i = 0;
@@ -146,11 +193,17 @@ fn blank_comments(src: &str) -> String {
     while i < b.len() {
         if in_str {
             if b[i] == b'\\' {
+                out[i] = b' ';
+                if i + 1 < b.len() && b[i + 1] != b'\n' {
+                    out[i + 1] = b' ';
+                }
                 i += 2;
                 continue;
             }
             if b[i] == b'"' {
                 in_str = false;
+            } else if b[i] != b'\n' {
+                out[i] = b' ';
             }
             i += 1;
         } else if b[i] == b'"' {
@@ -177,6 +230,7 @@ fn blank_comments(src: &str) -> String {
             i += 1;
         }
     }
-    // Only ASCII bytes were replaced by ASCII spaces, so this is still valid UTF-8.
+    // Every byte of a multi-byte character lies inside a comment or a string and was replaced as
+    // a whole by ASCII spaces, so this is still valid UTF-8.
     String::from_utf8(out).unwrap_or_else(|_| src.to_string())
 }

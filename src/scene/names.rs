@@ -37,6 +37,25 @@ pub fn name_problem(name: &str) -> Option<String> {
     None
 }
 
+/// `dir` joined with `file`, after checking that the result lies inside `dir`: `file` must be
+/// one plain path component (not empty, not absolute, no separator, not `.` or `..`). The
+/// name rules above already guarantee this for names from input files; this check holds
+/// whatever the name's source.
+pub fn join_inside(dir: &std::path::Path, file: &str) -> Result<std::path::PathBuf, String> {
+    use std::path::Component;
+    let mut parts = std::path::Path::new(file).components();
+    match (parts.next(), parts.next()) {
+        (Some(Component::Normal(c)), None) if c == std::ffi::OsStr::new(file) => {
+            Ok(dir.join(file))
+        }
+        _ => Err(format!(
+            "`{}` is not a plain file name: joined to {} it would not stay inside that folder",
+            crate::robot::clip_message(file),
+            dir.display()
+        )),
+    }
+}
+
 /// Checks the scene's name and its robots' names (safe, and no two robots alike).
 pub(crate) fn check_names(spec: &SceneSpec, at: &Locator) -> Result<(), SceneError> {
     if let Some(why) = name_problem(&spec.name) {

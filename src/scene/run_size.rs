@@ -21,7 +21,7 @@ pub const DEFAULT_MAX_SAMPLES: f64 = 2e6;
 
 /// Samples the run of `scene` records: duration times inner rate, plus one.
 pub fn estimated_samples(scene: &Scene) -> f64 {
-    scene.duration() * scene.spec.inner.rate_hz + 1.0
+    scene.duration() * scene.inner.rate_hz + 1.0
 }
 
 /// Checks the run's size against `max_samples` and its length against one outer period.
@@ -36,7 +36,7 @@ pub(crate) fn check_run_size(
         SceneTask::Racing { .. } => "max_time",
     };
     let t = scene.duration();
-    let rate = scene.spec.inner.rate_hz;
+    let rate = scene.inner.rate_hz;
     let samples = estimated_samples(scene);
     if samples.is_nan() || samples > max_samples {
         return Err(at.err(

@@ -1,10 +1,11 @@
 //! Loading a scene: parse, resolve its robot files, and validate every value, pointing at the
 //! offending field with file, line and column.
 
-use super::error::{line_col, locate_field, SceneError};
+use super::error::{blank_comments, line_col, locate_field, outer_position, SceneError};
 use super::load::load_ron;
 use super::robot_file::load_robot;
-use super::schema::{CommandPiece, RobotCase, SceneSpec, Start};
+use super::schema::{CommandPiece, InnerSpec, RobotCase, SceneSpec, Start};
+use crate::plant::PlantSettings;
 use crate::control::mpc::MpcConfig;
 use crate::control::tracking::TrackingGains;
 use crate::reference::Reference;
@@ -15,9 +16,14 @@ use std::path::{Path, PathBuf};
 /// A validated scene with its robots loaded and its task resolved.
 #[derive(Clone, Debug)]
 pub struct Scene {
-    /// The parsed file (name, inner loop, plant settings; read the task from [`Scene::task`]).
-    pub spec: SceneSpec,
-    /// The robots, in the order of `spec.robots`, with `cg_offset` overrides applied.
+    /// A short name, used in reports and output file names (checked by
+    /// [`super::names::name_problem`]).
+    pub name: String,
+    /// The inner loop's rate and discretisation.
+    pub inner: InnerSpec,
+    /// Plant settings.
+    pub plant: PlantSettings,
+    /// The robots, in the order of the file's `robots`, with `cg_offset` overrides applied.
     pub robots: Vec<(RobotCase, Robot)>,
     /// Where the scene file is.
     pub path: PathBuf,
@@ -95,7 +101,7 @@ impl Scene {
     /// The outer loop's rate, Hz (for a scripted sequence: the inner rate).
     pub fn outer_rate_hz(&self) -> f64 {
         match &self.task {
-            SceneTask::Commands { .. } => self.spec.inner.rate_hz,
+            SceneTask::Commands { .. } => self.inner.rate_hz,
             SceneTask::Tracking { rate_hz, .. } => *rate_hz,
             SceneTask::Racing { mpc, .. } => mpc.rate_hz,
         }
@@ -111,9 +117,12 @@ pub fn locate_item_field(
     field: &str,
 ) -> Option<(usize, usize)> {
     let key_pos = locate_field(src, list_key)?;
+    // Scan the text with comments and strings blanked, so brackets, commas and keys inside
+    // them do not count (byte offsets are the same as in `src`).
+    let code = blank_comments(src);
     let start = byte_of(src, key_pos);
-    let open = start + src[start..].find('[')?;
-    let bytes = src.as_bytes();
+    let open = start + code[start..].find('[')?;
+    let bytes = code.as_bytes();
     let (mut depth, mut item, mut i) = (0i32, 0usize, open + 1);
     let mut item_start = open + 1;
     while i < bytes.len() {
@@ -144,7 +153,7 @@ pub fn locate_item_field(
     if item != index {
         return Some(key_pos);
     }
-    let seg = &src[item_start..i.min(src.len())];
+    let seg = &code[item_start..i.min(code.len())];
     match locate_field(seg, field) {
         Some(_) => {
             let rel = seg.find(&format!("{field}:")).or_else(|| seg.find(field))?;
@@ -184,7 +193,7 @@ impl Locator<'_> {
 
     /// An error at `field` of item `i` of the list `list`.
     pub fn item_err(&self, list: &str, i: usize, field: &str, msg: String) -> SceneError {
-        let pos = locate_item_field(self.src, list, i, field).unwrap_or((1, 1));
+        let pos = locate_item_field(self.src, list, i, field).unwrap_or_else(|| outer_position(self.src));
         SceneError::at(self.path, pos, Some(format!("{list}[{i}].{field}")), msg)
     }
 }
@@ -221,7 +230,9 @@ pub fn load_scene_with(path: &Path, max_samples: f64) -> Result<Scene, SceneErro
         (None, _) => Start::AtSpeed,
     };
     let scene = Scene {
-        spec,
+        name: spec.name,
+        inner: spec.inner,
+        plant: spec.plant,
         robots,
         path: path.to_path_buf(),
         task,
@@ -243,7 +254,7 @@ fn load_robots(spec: &SceneSpec, at: &Locator) -> Result<Vec<(RobotCase, Robot)>
         let mut robot = load_robot(&file).map_err(|mut e| {
             if e.line == 0 {
                 // The robot file itself is missing: point at the reference to it.
-                let pos = locate_item_field(at.src, "robots", i, "file").unwrap_or((1, 1));
+                let pos = locate_item_field(at.src, "robots", i, "file").unwrap_or_else(|| outer_position(at.src));
                 e = SceneError::at(
                     at.path,
                     pos,

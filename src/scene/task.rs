@@ -1,7 +1,7 @@
 //! Validating a scene's task and resolving it into a [`SceneTask`]: the command sequence, the
 //! tracker's gains and reference, or the race's track and MPC settings.
 
-use super::error::{locate_field, SceneError};
+use super::error::{locate_field, outer_position, SceneError};
 use super::scene_file::{Locator, SceneTask};
 use super::schema::{CommandPiece, MpcSpec, SceneSpec, Task, TrackingGainsSpec};
 use crate::reference::Reference;
@@ -202,8 +202,11 @@ fn load_race_track(
 ) -> Result<crate::track::Track, SceneError> {
     let dir = at.path.parent().unwrap_or(Path::new("."));
     let t = super::track_file::load_track_scaled(&dir.join(file), scale).map_err(|mut e| {
-        if e.line == 0 {
-            let pos = locate_field(at.src, "track").unwrap_or((1, 1));
+        if e.line == 0 && e.field.as_deref() == Some("scale") {
+            // The scene's own factor is at fault: point at it.
+            e = at.err("scale", e.message.clone());
+        } else if e.line == 0 {
+            let pos = locate_field(at.src, "track").unwrap_or_else(|| outer_position(at.src));
             e = SceneError::at(at.path, pos, Some("track".into()), e.to_string());
         }
         e
@@ -220,7 +223,7 @@ fn load_race_track(
             // The fix is the scale (or a narrower robot): point at the scale.
             let pos = locate_field(at.src, "scale")
                 .or_else(|| locate_field(at.src, "track"))
-                .unwrap_or((1, 1));
+                .unwrap_or_else(|| outer_position(at.src));
             return Err(SceneError::at(
                 at.path,
                 pos,

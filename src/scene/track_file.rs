@@ -8,16 +8,21 @@
 //!     scale: 1.0,             // optional, default 1: multiplies every length in the file
 //!     s_start: 0.0,           // optional, default 0: start line, as arc length in file units
 //!     centre: [ (x, y), ... ],// closed centre line, m (closure implied, see the track module)
-//!     // borders: Some(Borders(left: [ (x, y), ... ], right: [ ... ])),
+//!     // borders: Borders(left: [ (x, y), ... ], right: [ ... ]),
 //! )
 //! ```
+//!
+//! `borders` is optional, and written without `Some(..)`: `Some(Borders(left: ..))` is refused,
+//! because with the RON extensions the loader enables (implicit `Some`, unwrapped newtypes) a
+//! struct inside `Some(..)` is read without its name.
 //!
 //! With `borders`, the half-widths at each centre-line point are its distances to the left and to
 //! the right border polylines (closed). The scene's own scale factor multiplies the file's.
 
-use super::error::{line_col, locate_field, SceneError};
+use super::error::{line_col, locate_field, outer_position, SceneError};
 use super::load::parse_ron;
-use crate::track::{widths_from_borders, Track, TrackError, TrackWidth};
+use crate::reference::MAX_COORDINATE;
+use crate::track::{border_on_wrong_side, widths_from_borders, Track, TrackError, TrackWidth};
 use nalgebra::Vector2;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
@@ -96,6 +101,7 @@ pub fn parse_track_scaled(
             format!("must be finite and positive, got {intended}"),
         ));
     }
+    let from_scene = scale.is_some();
     let scale = scale.unwrap_or(intended);
     if !scale.is_finite() || scale <= 0.0 {
         return Err(SceneError::at(
@@ -114,6 +120,7 @@ pub fn parse_track_scaled(
         ));
     }
     let k = file.scale * scale;
+    check_extent(path, source, &file, scale, from_scene)?;
     let pts: Vec<Vector2<f64>> = file
         .centre
         .iter()
@@ -133,9 +140,9 @@ pub fn parse_track_scaled(
         (None, None) => {
             return Err(SceneError::at(
                 path,
-                (1, 1),
+                outer_position(source),
                 Some("width".into()),
-                "missing field `width` (or `borders`)",
+                "missing field `width` (or `borders`) in `Track`",
             ))
         }
     };
@@ -187,7 +194,93 @@ fn border_widths(
     };
     let left = conv(&b.left, "left")?;
     let right = conv(&b.right, "right")?;
+    for (name, border, is_left) in [("left", &left, true), ("right", &right, false)] {
+        if let Some(i) = border_on_wrong_side(pts, border, is_left) {
+            let (side, other) = if is_left {
+                ("left", "right")
+            } else {
+                ("right", "left")
+            };
+            return Err(SceneError::field(
+                path,
+                source,
+                &format!("borders.{name}"),
+                format!(
+                    "the {name} border is not on the {side} of the centre line at centre-line \
+                     point {i} (its nearest point there is on the line or to the {other}): each \
+                     border must lie on its own side of the direction of travel"
+                ),
+            ));
+        }
+    }
     Ok(widths_from_borders(pts, &left, &right))
+}
+
+/// Refuses coordinates and widths beyond [`MAX_COORDINATE`] m, in the file (blamed on the
+/// value), after the file's `scale` (blamed on `scale`) or after the scene's factor too (an
+/// error at line 0 with field `scale`, which the scene loader points at the scene's `scale`; or,
+/// when the scene names no factor, blamed on the file's `intended_scale`). Non-finite values are
+/// left to the checks that name them.
+fn check_extent(
+    path: &Path,
+    source: &str,
+    file: &TrackFile,
+    scene_scale: f64,
+    from_scene: bool,
+) -> Result<(), SceneError> {
+    let flat = |v: &[(f64, f64)]| v.iter().flat_map(|&(x, y)| [x, y]).collect::<Vec<_>>();
+    let mut lists = vec![("centre".to_string(), flat(&file.centre))];
+    if let Some(b) = &file.borders {
+        lists.push(("borders.left".into(), flat(&b.left)));
+        lists.push(("borders.right".into(), flat(&b.right)));
+    }
+    if let Some(w) = file.width {
+        lists.push(("width".into(), vec![w]));
+    }
+    let limit = format!("the limit of {MAX_COORDINATE:e} m on any coordinate or width");
+    for (field, values) in &lists {
+        for (j, &v) in values.iter().enumerate().filter(|(_, v)| v.is_finite()) {
+            let in_file = v * file.scale;
+            let (i, what) = (j / 2, if field == "width" { "width" } else { "coordinate" });
+            if v.abs() > MAX_COORDINATE {
+                let msg = format!("{what} {v} is beyond {limit}");
+                return Err(if field == "width" {
+                    SceneError::field(path, source, field, msg)
+                } else {
+                    item_error(path, source, field, i, msg)
+                });
+            }
+            if in_file.abs() > MAX_COORDINATE {
+                return Err(SceneError::field(
+                    path,
+                    source,
+                    "scale",
+                    format!(
+                        "scale {} makes the {what} {v} of `{field}` {in_file} m, beyond {limit}",
+                        file.scale
+                    ),
+                ));
+            }
+            if (in_file * scene_scale).abs() > MAX_COORDINATE {
+                let msg = |whose: &str| {
+                    format!(
+                        "{whose} {scene_scale} makes the {what} {v} of `{field}` in `{}` {} m, \
+                         beyond {limit}",
+                        path.display(),
+                        in_file * scene_scale
+                    )
+                };
+                return Err(if from_scene {
+                    let msg = msg("the scene's scale factor");
+                    SceneError::at(path, (0, 0), Some("scale".into()), msg)
+                } else {
+                    let msg = msg("intended_scale");
+                    SceneError::field(path, source, "intended_scale", msg)
+                });
+            }
+        }
+    }
+    Ok(())
 }
 
 /// Position of the `index`-th `(` of the list that follows `field:`.
@@ -202,7 +295,9 @@ fn locate_item(source: &str, field: &str, index: usize) -> Option<(usize, usize)
         }
         offset += l.len();
     }
-    let bytes = source.as_bytes();
+    // Comments and strings blanked, so brackets inside them do not count.
+    let code = super::error::blank_comments(source);
+    let bytes = code.as_bytes();
     let mut i = offset;
     let mut seen = 0usize;
     let mut in_list = false;
@@ -232,14 +327,14 @@ fn locate_item(source: &str, field: &str, index: usize) -> Option<(usize, usize)
 fn item_error(path: &Path, source: &str, field: &str, index: usize, msg: String) -> SceneError {
     let pos = locate_item(source, field, index)
         .or_else(|| locate_field(source, field))
-        .unwrap_or((1, 1));
+        .unwrap_or_else(|| outer_position(source));
     SceneError::at(path, pos, Some(format!("{field}[{index}]")), msg)
 }
 
 fn locate_error(path: &Path, source: &str, e: &TrackError, _dropped_last: bool) -> SceneError {
     let msg = e.to_string();
     match e {
-        TrackError::TooFewPoints(_) | TrackError::Open { .. } => {
+        TrackError::TooFewPoints(_) | TrackError::Open { .. } | TrackError::Collinear { .. } => {
             SceneError::field(path, source, "centre", msg)
         }
         TrackError::NonFinite { index } | TrackError::RepeatedPoint { index } => {
@@ -256,7 +351,7 @@ fn locate_error(path: &Path, source: &str, e: &TrackError, _dropped_last: bool) 
             } else {
                 // The borders are derived from the centre line and the width: point at the
                 // centre-line point where the border folds, and name the width.
-                let pos = locate_item(source, "centre", *a).unwrap_or((1, 1));
+                let pos = locate_item(source, "centre", *a).unwrap_or_else(|| outer_position(source));
                 SceneError::at(
                     path,
                     pos,
@@ -266,7 +361,7 @@ fn locate_error(path: &Path, source: &str, e: &TrackError, _dropped_last: bool) 
             }
         }
         TrackError::BorderFolds { index, .. } => {
-            let pos = locate_item(source, "centre", *index).unwrap_or((1, 1));
+            let pos = locate_item(source, "centre", *index).unwrap_or_else(|| outer_position(source));
             SceneError::at(path, pos, Some("width".into()), msg)
         }
         TrackError::BadWidth { .. } | TrackError::WidthLength { .. } => {

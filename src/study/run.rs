@@ -114,17 +114,16 @@ fn walls_of(task: &SceneTask) -> Vec<Vec<(f64, f64)>> {
 /// Builds the plant, inner loop and outer loop for robot `case` of `scene` on `plant`.
 pub fn build(scene: &Scene, case: usize, plant: PlantKind) -> Setup {
     let (rc, robot) = &scene.robots[case];
-    let spec = &scene.spec;
     let gains = rc.gains.gains();
     let mut inner = PiController::new(
         robot,
         gains,
-        1.0 / spec.inner.rate_hz,
-        spec.inner.discretization,
+        1.0 / scene.inner.rate_hz,
+        scene.inner.discretization,
     );
     let (start, v0) = (start_pose(&scene.task), scene.start_speed());
     let walls = walls_of(&scene.task);
-    let mut p = build_plant(plant, robot, start, &spec.plant, &walls);
+    let mut p = build_plant(plant, robot, start, &scene.plant, &walls);
     if v0 != 0.0 {
         // Start on the reference at its speed, at the equilibrium of a straight run, with the
         // inner loop's integrators holding the equilibrium voltages (bumpless start).
@@ -171,12 +170,12 @@ pub fn build(scene: &Scene, case: usize, plant: PlantKind) -> Setup {
     };
     let sim = SimConfig {
         outer_rate_hz: scene.outer_rate_hz(),
-        inner_rate_hz: spec.inner.rate_hz,
-        plant_substeps: spec.plant.substeps,
+        inner_rate_hz: scene.inner.rate_hz,
+        plant_substeps: scene.plant.substeps,
         t_final: scene.duration(),
         stop_on_collision: matches!(scene.task, SceneTask::Racing { .. }),
         task_ends_at_t_final: !matches!(scene.task, SceneTask::Racing { .. }),
-        feedback: spec.plant.feedback,
+        feedback: scene.plant.feedback,
     };
     Setup {
         plant: p,
@@ -253,7 +252,7 @@ pub fn run_case_with(
         s.notes.push(why);
     }
     RunResult {
-        scene: scene.spec.name.clone(),
+        scene: scene.name.clone(),
         robot: scene.robots[case].0.name.clone(),
         plant,
         flags: Flags::of(&record),

@@ -10,12 +10,10 @@ use crate::scene::{load_scene, SceneError};
 use rayon::prelude::*;
 use std::path::{Path, PathBuf};
 
-/// The curvature tags of the bundled scenes and their values, rad/m.
-pub const CURVATURES: [(&str, f64); 3] = [
-    ("pi5", std::f64::consts::PI / 5.0),
-    ("pi4", std::f64::consts::PI / 4.0),
-    ("pi3", std::f64::consts::PI / 3.0),
-];
+/// The curvature tags in the bundled scenes' file names (`p1-d1-pi5.ron`: corners of pi/5
+/// rad/m). They only say which files to read: each row's curvature is read from its scene's
+/// reference ([`crate::reference::Reference::max_curvature`]).
+pub const CURVATURE_TAGS: [&str; 3] = ["pi5", "pi4", "pi3"];
 
 /// The designs compared: (robot, design, scene-file prefix).
 pub const DESIGNS: [(&str, &str, &str); 2] = [("P1", "D-I", "p1-d1"), ("P2", "D-II", "p2-d2")];
@@ -53,10 +51,13 @@ pub fn run_tracking_study(
     on_done: impl Fn() + Sync,
 ) -> Result<Vec<(PlantKind, Vec<TrackingRow>)>, SceneError> {
     let mut jobs = Vec::new();
+    let mut seen: Vec<(&str, f64, PathBuf)> = Vec::new();
     for &(_, design, prefix) in &DESIGNS {
-        for &(tag, kappa) in &CURVATURES {
+        for tag in CURVATURE_TAGS {
             let path: PathBuf = dir.join(format!("{prefix}-{tag}.ron"));
             let mut scene = load_scene(&path)?;
+            let kappa = scene_curvature(&scene, &path, design, &seen)?;
+            seen.push((design, kappa, path.clone()));
             if no_back_emf {
                 // The variant under which the paper's stability numbers hold (docs/paper-notes.md).
                 for (_, robot) in &mut scene.robots {
@@ -68,6 +69,7 @@ pub fn run_tracking_study(
             }
         }
     }
+    check_same_curvatures(&seen)?;
     let rows: Vec<(PlantKind, TrackingRow)> = jobs
         .into_par_iter()
         .map(|(design, curvature, scene, p)| {
@@ -94,6 +96,68 @@ pub fn run_tracking_study(
             (p, mine)
         })
         .collect())
+}
+
+/// The corner curvature of a study scene, rad/m: the largest |curvature| of its reference. A
+/// scene that is not a tracking scene, or repeats a curvature of the same design, is refused.
+fn scene_curvature(
+    scene: &crate::scene::Scene,
+    path: &Path,
+    design: &str,
+    seen: &[(&str, f64, PathBuf)],
+) -> Result<f64, SceneError> {
+    let crate::scene::SceneTask::Tracking { reference, .. } = &scene.task else {
+        let msg = "the tracking study needs a Tracking scene";
+        return Err(SceneError::field(path, &read_text(path), "task", msg));
+    };
+    let kappa = reference.max_curvature();
+    if let Some((_, _, other)) = seen.iter().find(|(d, k, _)| *d == design && *k == kappa) {
+        return Err(SceneError::field(
+            path,
+            &read_text(path),
+            "segments",
+            format!(
+                "corner curvature {kappa} rad/m, the same as {}: the study needs three \
+                 different curvatures per design",
+                other.display()
+            ),
+        ));
+    }
+    Ok(kappa)
+}
+
+/// Both designs must be run at the same curvatures, or the verdicts compare nothing.
+fn check_same_curvatures(seen: &[(&str, f64, PathBuf)]) -> Result<(), SceneError> {
+    for (design, kappa, path) in seen {
+        let partner = seen
+            .iter()
+            .any(|(d, k, _)| d != design && k == kappa);
+        if !partner {
+            return Err(SceneError::field(
+                path,
+                &read_text(path),
+                "segments",
+                format!(
+                    "corner curvature {kappa} rad/m ({design}) has no scene of the other design \
+                     at the same curvature: the verdicts compare the designs curvature by \
+                     curvature"
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
+fn read_text(path: &Path) -> String {
+    crate::scene::read_source(path).unwrap_or_default()
+}
+
+/// The distinct curvatures of `rows`, ascending, rad/m.
+pub fn curvatures(rows: &[TrackingRow]) -> Vec<f64> {
+    let mut ks: Vec<f64> = rows.iter().map(|r| r.curvature).collect();
+    ks.sort_by(f64::total_cmp);
+    ks.dedup();
+    ks
 }
 
 /// Reads one tracking metric.
@@ -204,7 +268,7 @@ fn c13_parts(rows: &[TrackingRow], ks: &[f64]) -> (Vec<Verdict>, Vec<String>) {
 /// while cornering; omega overshoot larger for D-II) for one plant's rows.
 pub fn verdicts(plant: PlantKind, rows: &[TrackingRow]) -> Vec<ClaimVerdict> {
     let all_completed = rows.iter().all(|r| r.result.outcome.is_completed());
-    let ks: Vec<f64> = CURVATURES.iter().map(|c| c.1).collect();
+    let ks = curvatures(rows);
     let (c12, mut reasons12) = c12_parts(rows, &ks);
     let (c13, mut reasons13) = c13_parts(rows, &ks);
     let failed: Vec<String> = rows

@@ -138,11 +138,11 @@ pub fn departure_study(scene: &Scene, other: PlantKind, amplitudes: &[f64]) -> V
         .map(|(case, robot, a)| {
             let a = *a;
             let gains = case.gains.gains();
-            let inner_dt = 1.0 / scene.spec.inner.rate_hz;
+            let inner_dt = 1.0 / scene.inner.rate_hz;
             let eq = LpvPlant::new(robot, v0, w0).equilibrium();
             let run = |plant: &mut dyn Plant| {
                 let mut inner =
-                    PiController::new(robot, gains, inner_dt, scene.spec.inner.discretization);
+                    PiController::new(robot, gains, inner_dt, scene.inner.discretization);
                 if let Some((x, u)) = eq {
                     plant.set_motion(x[0], x[1], x[2], x[3]);
                     inner.preload(u[0], u[1]);
@@ -161,9 +161,9 @@ pub fn departure_study(scene: &Scene, other: PlantKind, amplitudes: &[f64]) -> V
                     }
                 });
                 let cfg = SimConfig {
-                    outer_rate_hz: scene.spec.inner.rate_hz,
-                    inner_rate_hz: scene.spec.inner.rate_hz,
-                    plant_substeps: scene.spec.plant.substeps,
+                    outer_rate_hz: scene.inner.rate_hz,
+                    inner_rate_hz: scene.inner.rate_hz,
+                    plant_substeps: scene.plant.substeps,
                     t_final: 3.0,
                     ..SimConfig::default()
                 };
@@ -171,7 +171,7 @@ pub fn departure_study(scene: &Scene, other: PlantKind, amplitudes: &[f64]) -> V
             };
             let mut frozen = LpvModelPlant::new(robot.clone(), Pose::default(), f64::INFINITY);
             let r_lpv = run(&mut frozen);
-            let mut p = build_plant(other, robot, Pose::default(), &scene.spec.plant, &[]);
+            let mut p = build_plant(other, robot, Pose::default(), &scene.plant, &[]);
             let r_oth = run(p.as_mut());
             let (dw, _) = difference(&r_lpv.omega, &r_oth.omega);
             let (dv, _) = difference(&r_lpv.v, &r_oth.v);

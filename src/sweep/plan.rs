@@ -7,7 +7,7 @@ use super::results::fnv1a;
 use super::sample::{grid, sobol_indices, SOBOL_MAX_DIM};
 use super::spec::{Samples, SweepSpec, Values, KNOWN_KEYS};
 use crate::plant::PlantKind;
-use crate::scene::{locate_field, locate_item_field, parse_ron, Scene, SceneError};
+use crate::scene::{locate_field, locate_item_field, outer_position, parse_ron, Scene, SceneError};
 use serde_json::Value;
 use std::path::{Path, PathBuf};
 
@@ -76,94 +76,22 @@ impl Plan {
 pub fn load_plan(path: &Path) -> Result<Plan, SceneError> {
     let src = crate::scene::read_source(path)?;
     let spec: SweepSpec = parse_ron(path, &src)?;
-    let err = |f: &str, m: String| SceneError::field(path, &src, f, m);
-    let axis_err = |i: usize, f: &str, m: String| {
-        let pos = locate_item_field(&src, "axes", i, f).unwrap_or((1, 1));
-        SceneError::at(path, pos, Some(format!("axes[{i}].{f}")), m)
-    };
-    if spec.axes.is_empty() {
-        return Err(err("axes", "a sweep needs at least one axis".into()));
-    }
-    if spec.plants.is_empty() {
-        return Err(err("plants", "a sweep needs at least one plant".into()));
-    }
-    if !spec.stability_omega.is_finite() {
-        return Err(err("stability_omega", "must be finite".into()));
-    }
-    for o in &spec.objectives {
-        if !KNOWN_KEYS.contains(&o.key()) {
-            return Err(err(
-                "objectives",
-                format!(
-                    "unknown objective `{}` (known: {})",
-                    o.key(),
-                    KNOWN_KEYS.join(", ")
-                ),
-            ));
-        }
-    }
+    let at = SweepFile { path, src: &src };
+    check_header(&spec, &at)?;
     let dir = path.parent().unwrap_or(Path::new("."));
     let base = load_base(&dir.join(&spec.base)).map_err(|e| {
         if e.line == 0 {
-            err("base", e.to_string())
+            at.err("base", e.to_string())
         } else {
             e
         }
     })?;
-    let mut targets = Vec::new();
-    let mut values = Vec::new();
-    for (i, axis) in spec.axes.iter().enumerate() {
-        let t = target(&axis.field).map_err(|m| axis_err(i, "field", m))?;
-        let vals = axis.values.expand();
-        if let Values::Range { from, to, steps } = axis.values {
-            if !from.is_finite() || !to.is_finite() {
-                return Err(axis_err(
-                    i,
-                    "values",
-                    "the range's ends must be finite".into(),
-                ));
-            }
-            if steps == 0 {
-                return Err(axis_err(i, "values", "the range has no steps".into()));
-            }
-        }
-        if vals.is_empty() {
-            return Err(axis_err(i, "values", "the axis has no values".into()));
-        }
-        if spec.axes[..i].iter().any(|a| a.field == axis.field) {
-            return Err(axis_err(
-                i,
-                "field",
-                format!("`{}` is swept twice", axis.field),
-            ));
-        }
-        check_path(&base, &t).map_err(|m| axis_err(i, "field", m))?;
-        for v in &vals {
-            build_scene(&base, std::slice::from_ref(&t), std::slice::from_ref(v))
-                .map_err(|m| axis_err(i, "values", format!("`{}` = {v}: {m}", axis.field)))?;
-        }
-        targets.push(t);
-        values.push(vals);
-    }
+    let (targets, values) = check_axes(&spec, &base, &at)?;
     let sizes: Vec<usize> = values.iter().map(Vec::len).collect();
-    let samples = match spec.samples {
-        Samples::Grid => grid(&sizes),
-        Samples::Sobol { count, seed } => {
-            if count == 0 {
-                return Err(err("samples", "a Sobol sample needs count >= 1".into()));
-            }
-            if sizes.len() > SOBOL_MAX_DIM {
-                return Err(err(
-                    "samples",
-                    format!("Sobol samples take at most {SOBOL_MAX_DIM} axes"),
-                ));
-            }
-            sobol_indices(&sizes, count, seed)
-        }
-    };
+    let samples = draw_samples(&spec.samples, &sizes, &at)?;
     let mut texts = vec![src.clone().into_bytes()];
     for f in &base.files {
-        texts.push(std::fs::read(f).map_err(|e| err("base", format!("{}: {e}", f.display())))?);
+        texts.push(std::fs::read(f).map_err(|e| at.err("base", format!("{}: {e}", f.display())))?);
     }
     let parts: Vec<&[u8]> = texts.iter().map(Vec::as_slice).collect();
     let plan = Plan {
@@ -177,9 +105,119 @@ pub fn load_plan(path: &Path) -> Result<Plan, SceneError> {
     };
     for s in 0..plan.samples.len() {
         plan.scene(s).map_err(|m| {
-            let pos = locate_field(&src, "axes").unwrap_or((1, 1));
+            let pos = locate_field(&src, "axes").unwrap_or_else(|| outer_position(&src));
             SceneError::at(path, pos, Some("axes".into()), format!("sample {s}: {m}"))
         })?;
     }
     Ok(plan)
+}
+
+/// Where errors of one sweep file point: the file and its text.
+struct SweepFile<'a> {
+    path: &'a Path,
+    src: &'a str,
+}
+
+impl SweepFile<'_> {
+    fn err(&self, field: &str, message: String) -> SceneError {
+        SceneError::field(self.path, self.src, field, message)
+    }
+
+    fn axis_err(&self, i: usize, field: &str, message: String) -> SceneError {
+        let pos = locate_item_field(self.src, "axes", i, field).unwrap_or_else(|| outer_position(self.src));
+        SceneError::at(self.path, pos, Some(format!("axes[{i}].{field}")), message)
+    }
+}
+
+/// The sweep's axes, plants, stability speed and objectives.
+fn check_header(spec: &SweepSpec, at: &SweepFile) -> Result<(), SceneError> {
+    if spec.axes.is_empty() {
+        return Err(at.err("axes", "a sweep needs at least one axis".into()));
+    }
+    if spec.plants.is_empty() {
+        return Err(at.err("plants", "a sweep needs at least one plant".into()));
+    }
+    if !spec.stability_omega.is_finite() {
+        return Err(at.err("stability_omega", "must be finite".into()));
+    }
+    for o in &spec.objectives {
+        if !KNOWN_KEYS.contains(&o.key()) {
+            return Err(at.err(
+                "objectives",
+                format!(
+                    "unknown objective `{}` (known: {})",
+                    o.key(),
+                    KNOWN_KEYS.join(", ")
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// Each axis's target and values, every value checked on the base scene alone.
+fn check_axes(
+    spec: &SweepSpec,
+    base: &Base,
+    at: &SweepFile,
+) -> Result<(Vec<Target>, Vec<Vec<Value>>), SceneError> {
+    let mut targets = Vec::new();
+    let mut values = Vec::new();
+    for (i, axis) in spec.axes.iter().enumerate() {
+        let t = target(&axis.field).map_err(|m| at.axis_err(i, "field", m))?;
+        let vals = axis.values.expand();
+        if let Values::Range { from, to, steps } = axis.values {
+            if !from.is_finite() || !to.is_finite() {
+                return Err(at.axis_err(
+                    i,
+                    "values",
+                    "the range's ends must be finite".into(),
+                ));
+            }
+            if steps == 0 {
+                return Err(at.axis_err(i, "values", "the range has no steps".into()));
+            }
+        }
+        if vals.is_empty() {
+            return Err(at.axis_err(i, "values", "the axis has no values".into()));
+        }
+        if spec.axes[..i].iter().any(|a| a.field == axis.field) {
+            return Err(at.axis_err(
+                i,
+                "field",
+                format!("`{}` is swept twice", axis.field),
+            ));
+        }
+        check_path(base, &t).map_err(|m| at.axis_err(i, "field", m))?;
+        for v in &vals {
+            build_scene(base, std::slice::from_ref(&t), std::slice::from_ref(v))
+                .map_err(|m| at.axis_err(i, "values", format!("`{}` = {v}: {m}", axis.field)))?;
+        }
+        targets.push(t);
+        values.push(vals);
+    }
+    Ok((targets, values))
+}
+
+/// The samples' value indices: the full grid, or a Sobol draw.
+fn draw_samples(
+    samples: &Samples,
+    sizes: &[usize],
+    at: &SweepFile,
+) -> Result<Vec<Vec<usize>>, SceneError> {
+    Ok(match *samples {
+        Samples::Grid => grid(sizes),
+        Samples::Sobol { count, seed } => {
+            if count == 0 {
+                return Err(at.err("samples", "a Sobol sample needs count >= 1".into()));
+            }
+            if sizes.len() > SOBOL_MAX_DIM {
+                return Err(at.err(
+                    "samples",
+                    format!("Sobol samples take at most {SOBOL_MAX_DIM} axes"),
+                ));
+            }
+            sobol_indices(sizes, count, seed)
+        }
+    })
 }

@@ -12,6 +12,13 @@ use parry2d_f64::shape::Polyline;
 /// segment length, for the implied closing segment.
 pub const MAX_CLOSING_GAP_RATIO: f64 = 3.0;
 
+/// Largest spread of a centre line's points about one straight line, relative to the line's
+/// extent, at which they count as lying on that line (and the track is refused): the points'
+/// largest distance from the line through the first point and the point farthest from it,
+/// divided by that distance. Points computed on a line are on it up to rounding (about 1e-16);
+/// any real track is far above 1e-12.
+pub const MAX_COLLINEAR_SPREAD: f64 = 1e-12;
+
 /// Points on each side of the circular moving average applied to the raw curvature.
 pub const CURVATURE_SMOOTHING: usize = 2;
 
@@ -116,6 +123,47 @@ pub fn widths_from_borders(
     }
 }
 
+/// The first centre-line point whose nearest point on `border` (closed) is not on the side the
+/// border belongs to: strictly left of the local direction of travel p_(i+1) - p_(i-1) for the
+/// left border (`left` true), strictly right for the right one. `None` when every point sees
+/// its border on its own side.
+pub fn border_on_wrong_side(pts: &[Vector2<f64>], border: &[Vector2<f64>], left: bool) -> Option<usize> {
+    let n = pts.len();
+    let poly = closed_polyline(border);
+    (0..n).find(|&i| {
+        let p = pts[i];
+        let t = pts[(i + 1) % n] - pts[(i + n - 1) % n];
+        let q = poly.project_local_point(to_parry(&p), false).point;
+        let side = cross(&t, &(Vector2::new(q.x, q.y) - p));
+        if left {
+            side <= 0.0
+        } else {
+            side >= 0.0
+        }
+    })
+}
+
+/// The extent of the points (the largest distance from the first) and their largest distance
+/// from the line through the first point and the point farthest from it, m.
+fn spread_about_a_line(pts: &[Vector2<f64>]) -> (f64, f64) {
+    let p0 = pts[0];
+    let far = pts
+        .iter()
+        .max_by(|a, b| (*a - p0).norm().total_cmp(&(*b - p0).norm()))
+        .copied()
+        .unwrap_or(p0);
+    let d = far - p0;
+    let extent = d.norm();
+    if extent == 0.0 {
+        return (0.0, 0.0);
+    }
+    let off = pts
+        .iter()
+        .map(|p| cross(&d, &(p - p0)).abs() / extent)
+        .fold(0.0, f64::max);
+    (extent, off)
+}
+
 /// The half-widths to the left and to the right at each of `n` points, checked.
 fn half_widths(width: &TrackWidth, n: usize) -> Result<(Vec<f64>, Vec<f64>), TrackError> {
     match width {
@@ -173,6 +221,10 @@ fn closed_segment_lengths(pts: &[Vector2<f64>]) -> Result<Vec<f64>, TrackError> 
     let gap = seg_len[n - 1];
     if gap > MAX_CLOSING_GAP_RATIO * median {
         return Err(TrackError::Open { gap, median });
+    }
+    let (extent, spread) = spread_about_a_line(pts);
+    if !(spread > MAX_COLLINEAR_SPREAD * extent) {
+        return Err(TrackError::Collinear { extent, spread });
     }
     if let Some((a, b)) = first_self_intersection(pts) {
         return Err(TrackError::SelfIntersecting {

@@ -1,6 +1,6 @@
 //! Errors in track geometry, located by point index where there is one.
 
-use super::build::MAX_CLOSING_GAP_RATIO;
+use super::build::{MAX_CLOSING_GAP_RATIO, MAX_COLLINEAR_SPREAD};
 
 /// A problem with track geometry, located by point index where there is one.
 #[derive(Clone, Debug, PartialEq)]
@@ -23,6 +23,14 @@ pub enum TrackError {
         gap: f64,
         /// Median segment length, m.
         median: f64,
+    },
+    /// The centre line's points lie on one straight line ([`MAX_COLLINEAR_SPREAD`]): the closed
+    /// curve runs out and back along it and encloses nothing.
+    Collinear {
+        /// Largest distance of a point from the first, m.
+        extent: f64,
+        /// Largest distance of a point from the line, m.
+        spread: f64,
     },
     /// Two non-adjacent segments of a curve cross.
     SelfIntersecting {
@@ -76,6 +84,12 @@ impl std::fmt::Display for TrackError {
                 "the track is open: the last point is {gap:.4} m from the first, more than \
                  {MAX_CLOSING_GAP_RATIO} x the median segment ({median:.4} m); close it or \
                  repeat the first point at the end"
+            ),
+            TrackError::Collinear { extent, spread } => write!(
+                f,
+                "the centre line's points lie on one line (at most {spread:.4e} m off it over \
+                 {extent:.4} m, below {MAX_COLLINEAR_SPREAD:e} of the extent): a closed track \
+                 needs points off any one line"
             ),
             TrackError::SelfIntersecting { curve, a, b } => write!(
                 f,

@@ -36,7 +36,8 @@ pub mod projection;
 pub mod violations;
 
 pub use build::{
-    first_self_intersection, segments_intersect, widths_from_borders, TrackWidth,
+    border_on_wrong_side, first_self_intersection, segments_intersect, widths_from_borders,
+    TrackWidth,
     CURVATURE_SMOOTHING, MAX_CLOSING_GAP_RATIO,
 };
 pub use error::TrackError;
