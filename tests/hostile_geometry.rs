@@ -28,7 +28,11 @@ fn assert_refused(r: Result<(), SceneError>, field: &str, line: usize, needle: &
 
 #[test]
 fn a_square_track_loads() {
-    parse(&format!("    width: Some(2.0),\n    centre: [{SQUARE}],"), 1.0).unwrap();
+    parse(
+        &format!("    width: Some(2.0),\n    centre: [{SQUARE}],"),
+        1.0,
+    )
+    .unwrap();
     let b = "    borders: Borders(left: [(1, 1), (9, 1), (9, 9), (1, 9)], right: [(-1, -1), \
              (11, -1), (11, 11), (-1, 11)]),";
     parse(&format!("{b}\n    centre: [{SQUARE}],"), 1.0).unwrap();
@@ -49,7 +53,8 @@ fn collinear_centre_lines_are_refused_as_collinear() {
 
 #[test]
 fn coordinates_beyond_the_limit_are_blamed_on_the_point() {
-    let body = "    width: Some(2.0),\n    centre: [(0, 0), (1e300, 0), (1e300, 1e300), (0, 1e300)],";
+    let body =
+        "    width: Some(2.0),\n    centre: [(0, 0), (1e300, 0), (1e300, 1e300), (0, 1e300)],";
     let e = parse(body, 1.0).unwrap_err();
     assert_eq!(e.field.as_deref(), Some("centre[1]"), "{e}");
     // Line 4, at the second point's `(`.
@@ -87,7 +92,8 @@ fn borders_on_one_side_of_the_centre_line_are_refused() {
         "not on the right",
     );
     // Both outside: both on its right.
-    let b = "    borders: Borders(left: [(-2, -2), (12, -2), (12, 12), (-2, 12)], right: [(-1, -1), \
+    let b =
+        "    borders: Borders(left: [(-2, -2), (12, -2), (12, 12), (-2, 12)], right: [(-1, -1), \
              (11, -1), (11, 11), (-1, 11)]),";
     assert_refused(
         parse(&format!("{b}\n    centre: [{SQUARE}],"), 1.0),
@@ -115,7 +121,8 @@ fn scene_error(tag: &str, scene: &str, track: &str) -> Option<SceneError> {
     r
 }
 
-const RACE: &str = "Scene(\n    name: \"race\",\n    robots: [RobotCase(name: \"p1\", file: \"ROBOT\", \
+const RACE: &str =
+    "Scene(\n    name: \"race\",\n    robots: [RobotCase(name: \"p1\", file: \"ROBOT\", \
                     gains: D1)],\n    task: Racing(track: \"t.ron\", SCALE laps: 1, max_time: 1.0, \
                     mpc: Mpc(horizon: 5)),\n)\n";
 
@@ -144,7 +151,12 @@ const TRACKING: &str = "Scene(\n    name: \"trk\",\n    robots: [RobotCase(name:
 
 #[test]
 fn absurd_start_poses_are_refused_at_the_start() {
-    assert!(scene_error("pose-ok", &TRACKING.replace("START", "(1.0, 2.0, -3.0)"), "").is_none());
+    assert!(scene_error(
+        "pose-ok",
+        &TRACKING.replace("START", "(1.0, 2.0, -3.0)"),
+        ""
+    )
+    .is_none());
     for (tag, start, needle) in [
         ("heading", "(0.0, 0.0, 1e308)", "not an angle"),
         ("heading-7", "(0.0, 0.0, 7.0)", "not an angle"),

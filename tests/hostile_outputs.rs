@@ -27,7 +27,10 @@ fn diffdrive(args: &[&str], dir: &Path) -> (Option<i32>, String) {
         .current_dir(dir)
         .output()
         .unwrap();
-    (o.status.code(), String::from_utf8_lossy(&o.stderr).into_owned())
+    (
+        o.status.code(),
+        String::from_utf8_lossy(&o.stderr).into_owned(),
+    )
 }
 
 #[test]
@@ -45,11 +48,21 @@ fn out_naming_an_existing_file_is_exit_2_naming_out() {
     std::fs::write(d.join("taken"), "not a folder").unwrap();
     let scene = repo("scenes/tracking/p1-d1-pi3.ron");
     let (code, err) = diffdrive(
-        &["run", scene.to_str().unwrap(), "--plant", "lpv", "--out", "taken"],
+        &[
+            "run",
+            scene.to_str().unwrap(),
+            "--plant",
+            "lpv",
+            "--out",
+            "taken",
+        ],
         &d,
     );
     assert_eq!(code, Some(2), "{err}");
-    assert!(err.contains("--out") && err.contains("not a folder"), "{err}");
+    assert!(
+        err.contains("--out") && err.contains("not a folder"),
+        "{err}"
+    );
     // Nothing was written beside it.
     assert_eq!(std::fs::read_dir(&d).unwrap().count(), 1);
     std::fs::remove_dir_all(&d).ok();
@@ -109,9 +122,10 @@ fn swapped_scenes(tag: &str) -> PathBuf {
     let robots = repo("scenes/robots");
     for prefix in ["p1-d1", "p2-d2"] {
         for (from, to) in [("pi5", "pi3"), ("pi4", "pi4"), ("pi3", "pi5")] {
-            let src = std::fs::read_to_string(repo(&format!("scenes/tracking/{prefix}-{from}.ron")))
-                .unwrap()
-                .replace("../robots", robots.to_str().unwrap());
+            let src =
+                std::fs::read_to_string(repo(&format!("scenes/tracking/{prefix}-{from}.ron")))
+                    .unwrap()
+                    .replace("../robots", robots.to_str().unwrap());
             std::fs::write(d.join(format!("{prefix}-{to}.ron")), src).unwrap();
         }
     }

@@ -19,7 +19,11 @@ fn line_of(src: &str, needle: &str) -> usize {
 
 #[test]
 fn an_unclosed_block_comment_is_reported_at_the_comment_as_no_field() {
-    let src = p1().replacen("    resistance:", "    /* forgot to close\n    resistance:", 1);
+    let src = p1().replacen(
+        "    resistance:",
+        "    /* forgot to close\n    resistance:",
+        1,
+    );
     let e = parse_robot(Path::new("r.ron"), &src).unwrap_err();
     assert_eq!(e.field, None, "{e}");
     let line = line_of(&src, "/* forgot");
@@ -32,7 +36,10 @@ fn an_unclosed_block_comment_is_reported_at_the_comment_as_no_field() {
 }
 
 fn temp_file(tag: &str, bytes: &[u8]) -> std::path::PathBuf {
-    let p = std::env::temp_dir().join(format!("diffdrive-positions-{}-{tag}.ron", std::process::id()));
+    let p = std::env::temp_dir().join(format!(
+        "diffdrive-positions-{}-{tag}.ron",
+        std::process::id()
+    ));
     std::fs::write(&p, bytes).unwrap();
     p
 }
@@ -50,7 +57,11 @@ fn a_byte_order_mark_is_accepted_and_does_not_shift_positions() {
         load_robot(&plain_bad).unwrap_err(),
         load_robot(&bom_bad).unwrap_err(),
     );
-    assert_eq!((a.line, a.column, &a.field), (b.line, b.column, &b.field), "{a} / {b}");
+    assert_eq!(
+        (a.line, a.column, &a.field),
+        (b.line, b.column, &b.field),
+        "{a} / {b}"
+    );
     assert_eq!(a.line, line_of(&bad, "resistance: -3.01"), "{a}");
     for p in [plain, bom, plain_bad, bom_bad] {
         std::fs::remove_file(p).ok();
@@ -64,7 +75,12 @@ fn a_defaulted_field_is_reported_at_its_enclosing_field_and_called_a_default() {
     assert_eq!((e.line, e.column), (4, 5), "{e}");
     assert!(e.message.contains("default"), "{e}");
     // Nothing of the path written: the outer struct, not 1:1 (line 1 is a comment).
-    let e = SceneError::field(Path::new("s.ron"), src, "plant.substeps", "must be positive");
+    let e = SceneError::field(
+        Path::new("s.ron"),
+        src,
+        "plant.substeps",
+        "must be positive",
+    );
     assert_eq!((e.line, e.column), (2, 1), "{e}");
     assert!(e.message.contains("default"), "{e}");
     // A written field is reported where it is, without the note.

@@ -9,8 +9,8 @@
 //! in the message, and no file outside the case's input and output folders (`out/` is where a
 //! run without `--out` writes).
 //!
-//! Racing scenes are left out: the racing MPC's own blow-up belongs to the MPC work (issue 13's
-//! H-MPC part). `DIFFDRIVE_PROPTEST_CASES` and `DIFFDRIVE_PROPTEST_RANDOM` work as in
+//! Racing scenes and track files have their own suite, `tests/hostile_track_props.rs`.
+//! `DIFFDRIVE_PROPTEST_CASES` and `DIFFDRIVE_PROPTEST_RANDOM` work as in
 //! `hostile_props.rs`.
 
 mod hostile_common;

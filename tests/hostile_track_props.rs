@@ -74,26 +74,34 @@ fn mutation() -> impl Strategy<Value = Mutation> {
     ]
 }
 
-/// The `k`-th number that starts right after `(` or `, ` (a point's coordinate).
+/// The `k`-th number that starts right after `(` or `, ` (a point's coordinate), comments
+/// (`//` to the end of the line) skipped.
 fn mutate_nth_coordinate(src: &str, k: usize, value: &str) -> String {
-    let b = src.as_bytes();
-    let (mut out, mut seen, mut i) = (String::new(), 0, 0);
-    while i < b.len() {
-        let starts = (b[i] == b'-' || b[i].is_ascii_digit())
-            && i >= 1
-            && (b[i - 1] == b'(' || (i >= 2 && b[i - 1] == b' ' && b[i - 2] == b','));
-        if starts {
-            let end = src[i..]
-                .find(|c: char| !(c.is_ascii_digit() || c == '.' || c == 'e' || c == '-'))
-                .map_or(src.len(), |e| i + e);
-            out.push_str(if seen == k { value } else { &src[i..end] });
-            seen += 1;
-            i = end;
-        } else {
-            let c = src[i..].chars().next().unwrap();
-            out.push(c);
-            i += c.len_utf8();
+    let mut seen = 0;
+    let mut out = String::new();
+    for line in src.split_inclusive('\n') {
+        let cut = line.find("//").unwrap_or(line.len());
+        let (code, comment) = line.split_at(cut);
+        let b = code.as_bytes();
+        let mut i = 0;
+        while i < b.len() {
+            let starts = (b[i] == b'-' || b[i].is_ascii_digit())
+                && i >= 1
+                && (b[i - 1] == b'(' || (i >= 2 && b[i - 1] == b' ' && b[i - 2] == b','));
+            if starts {
+                let end = code[i..]
+                    .find(|c: char| !(c.is_ascii_digit() || c == '.' || c == 'e' || c == '-'))
+                    .map_or(code.len(), |e| i + e);
+                out.push_str(if seen == k { value } else { &code[i..end] });
+                seen += 1;
+                i = end;
+            } else {
+                let c = code[i..].chars().next().unwrap();
+                out.push(c);
+                i += c.len_utf8();
+            }
         }
+        out.push_str(comment);
     }
     out
 }
@@ -176,7 +184,7 @@ fn run_survives_hostile_track_files() {
     let orca = source("scenes/tracks/orca.ron");
     let strategy = (any::<bool>(), mutation(), any::<bool>());
     let n = std::sync::atomic::AtomicUsize::new(0);
-    runner(40)
+    runner(100)
         .run(&strategy, |(use_orca, m, with_out)| {
             let n = n.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
             let track = if use_orca { &orca } else { &poly };
@@ -190,7 +198,7 @@ fn run_survives_hostile_racing_scenes() {
     let poly = polygon_track();
     let strategy = (mutation(), any::<bool>());
     let n = std::sync::atomic::AtomicUsize::new(0);
-    runner(40)
+    runner(100)
         .run(&strategy, |(m, with_out)| {
             let n = n.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
             run_case(n, "race", &poly, &m, false, with_out)

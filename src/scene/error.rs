@@ -92,9 +92,7 @@ pub fn locate_field(src: &str, dotted: &str) -> Option<(usize, usize)> {
 /// where an error about the file as a whole points; (1, 1) for an empty file.
 pub fn outer_position(src: &str) -> (usize, usize) {
     let code = blank_comments(src);
-    let at = code
-        .find(|c: char| !c.is_whitespace())
-        .unwrap_or(0);
+    let at = code.find(|c: char| !c.is_whitespace()).unwrap_or(0);
     line_col(src, at)
 }
 

@@ -45,9 +45,7 @@ pub fn join_inside(dir: &std::path::Path, file: &str) -> Result<std::path::PathB
     use std::path::Component;
     let mut parts = std::path::Path::new(file).components();
     match (parts.next(), parts.next()) {
-        (Some(Component::Normal(c)), None) if c == std::ffi::OsStr::new(file) => {
-            Ok(dir.join(file))
-        }
+        (Some(Component::Normal(c)), None) if c == std::ffi::OsStr::new(file) => Ok(dir.join(file)),
         _ => Err(format!(
             "`{}` is not a plain file name: joined to {} it would not stay inside that folder",
             crate::robot::clip_message(file),

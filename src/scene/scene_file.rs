@@ -5,9 +5,9 @@ use super::error::{blank_comments, line_col, locate_field, outer_position, Scene
 use super::load::load_ron;
 use super::robot_file::load_robot;
 use super::schema::{CommandPiece, InnerSpec, RobotCase, SceneSpec, Start};
-use crate::plant::PlantSettings;
 use crate::control::mpc::MpcConfig;
 use crate::control::tracking::TrackingGains;
+use crate::plant::PlantSettings;
 use crate::reference::Reference;
 use crate::robot::Robot;
 use crate::track::Track;
@@ -193,7 +193,8 @@ impl Locator<'_> {
 
     /// An error at `field` of item `i` of the list `list`.
     pub fn item_err(&self, list: &str, i: usize, field: &str, msg: String) -> SceneError {
-        let pos = locate_item_field(self.src, list, i, field).unwrap_or_else(|| outer_position(self.src));
+        let pos =
+            locate_item_field(self.src, list, i, field).unwrap_or_else(|| outer_position(self.src));
         SceneError::at(self.path, pos, Some(format!("{list}[{i}].{field}")), msg)
     }
 }
@@ -254,7 +255,8 @@ fn load_robots(spec: &SceneSpec, at: &Locator) -> Result<Vec<(RobotCase, Robot)>
         let mut robot = load_robot(&file).map_err(|mut e| {
             if e.line == 0 {
                 // The robot file itself is missing: point at the reference to it.
-                let pos = locate_item_field(at.src, "robots", i, "file").unwrap_or_else(|| outer_position(at.src));
+                let pos = locate_item_field(at.src, "robots", i, "file")
+                    .unwrap_or_else(|| outer_position(at.src));
                 e = SceneError::at(
                     at.path,
                     pos,

@@ -241,7 +241,14 @@ fn check_extent(
     for (field, values) in &lists {
         for (j, &v) in values.iter().enumerate().filter(|(_, v)| v.is_finite()) {
             let in_file = v * file.scale;
-            let (i, what) = (j / 2, if field == "width" { "width" } else { "coordinate" });
+            let (i, what) = (
+                j / 2,
+                if field == "width" {
+                    "width"
+                } else {
+                    "coordinate"
+                },
+            );
             if v.abs() > MAX_COORDINATE {
                 let msg = format!("{what} {v} is beyond {limit}");
                 return Err(if field == "width" {
@@ -351,7 +358,8 @@ fn locate_error(path: &Path, source: &str, e: &TrackError, _dropped_last: bool) 
             } else {
                 // The borders are derived from the centre line and the width: point at the
                 // centre-line point where the border folds, and name the width.
-                let pos = locate_item(source, "centre", *a).unwrap_or_else(|| outer_position(source));
+                let pos =
+                    locate_item(source, "centre", *a).unwrap_or_else(|| outer_position(source));
                 SceneError::at(
                     path,
                     pos,
@@ -361,7 +369,8 @@ fn locate_error(path: &Path, source: &str, e: &TrackError, _dropped_last: bool) 
             }
         }
         TrackError::BorderFolds { index, .. } => {
-            let pos = locate_item(source, "centre", *index).unwrap_or_else(|| outer_position(source));
+            let pos =
+                locate_item(source, "centre", *index).unwrap_or_else(|| outer_position(source));
             SceneError::at(path, pos, Some("width".into()), msg)
         }
         TrackError::BadWidth { .. } | TrackError::WidthLength { .. } => {

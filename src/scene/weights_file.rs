@@ -50,7 +50,8 @@ pub fn load_weights(path: &Path) -> Result<Weights, SceneError> {
         let idx: usize = idx.trim_end_matches(']').parse().unwrap_or(0);
         // A constant has no named field: point at the item itself (the name never matches a key).
         let sub = if sub.is_empty() { "Constant" } else { sub };
-        let pos = locate_item_field(&loaded.source, list, idx, sub).unwrap_or_else(|| outer_position(&loaded.source));
+        let pos = locate_item_field(&loaded.source, list, idx, sub)
+            .unwrap_or_else(|| outer_position(&loaded.source));
         return Err(SceneError::at(path, pos, Some(field.clone()), reason));
     }
     Ok(weights)

@@ -129,9 +129,7 @@ fn scene_curvature(
 /// Both designs must be run at the same curvatures, or the verdicts compare nothing.
 fn check_same_curvatures(seen: &[(&str, f64, PathBuf)]) -> Result<(), SceneError> {
     for (design, kappa, path) in seen {
-        let partner = seen
-            .iter()
-            .any(|(d, k, _)| d != design && k == kappa);
+        let partner = seen.iter().any(|(d, k, _)| d != design && k == kappa);
         if !partner {
             return Err(SceneError::field(
                 path,

@@ -124,7 +124,8 @@ impl SweepFile<'_> {
     }
 
     fn axis_err(&self, i: usize, field: &str, message: String) -> SceneError {
-        let pos = locate_item_field(self.src, "axes", i, field).unwrap_or_else(|| outer_position(self.src));
+        let pos = locate_item_field(self.src, "axes", i, field)
+            .unwrap_or_else(|| outer_position(self.src));
         SceneError::at(self.path, pos, Some(format!("axes[{i}].{field}")), message)
     }
 }
@@ -168,11 +169,7 @@ fn check_axes(
         let vals = axis.values.expand();
         if let Values::Range { from, to, steps } = axis.values {
             if !from.is_finite() || !to.is_finite() {
-                return Err(at.axis_err(
-                    i,
-                    "values",
-                    "the range's ends must be finite".into(),
-                ));
+                return Err(at.axis_err(i, "values", "the range's ends must be finite".into()));
             }
             if steps == 0 {
                 return Err(at.axis_err(i, "values", "the range has no steps".into()));
@@ -182,11 +179,7 @@ fn check_axes(
             return Err(at.axis_err(i, "values", "the axis has no values".into()));
         }
         if spec.axes[..i].iter().any(|a| a.field == axis.field) {
-            return Err(at.axis_err(
-                i,
-                "field",
-                format!("`{}` is swept twice", axis.field),
-            ));
+            return Err(at.axis_err(i, "field", format!("`{}` is swept twice", axis.field)));
         }
         check_path(base, &t).map_err(|m| at.axis_err(i, "field", m))?;
         for v in &vals {

@@ -127,7 +127,11 @@ pub fn widths_from_borders(
 /// border belongs to: strictly left of the local direction of travel p_(i+1) - p_(i-1) for the
 /// left border (`left` true), strictly right for the right one. `None` when every point sees
 /// its border on its own side.
-pub fn border_on_wrong_side(pts: &[Vector2<f64>], border: &[Vector2<f64>], left: bool) -> Option<usize> {
+pub fn border_on_wrong_side(
+    pts: &[Vector2<f64>],
+    border: &[Vector2<f64>],
+    left: bool,
+) -> Option<usize> {
     let n = pts.len();
     let poly = closed_polyline(border);
     (0..n).find(|&i| {

@@ -37,8 +37,7 @@ pub mod violations;
 
 pub use build::{
     border_on_wrong_side, first_self_intersection, segments_intersect, widths_from_borders,
-    TrackWidth,
-    CURVATURE_SMOOTHING, MAX_CLOSING_GAP_RATIO,
+    TrackWidth, CURVATURE_SMOOTHING, MAX_CLOSING_GAP_RATIO,
 };
 pub use error::TrackError;
 pub use fit::{check_fits, TooNarrow};
