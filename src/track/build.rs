@@ -227,7 +227,8 @@ fn closed_segment_lengths(pts: &[Vector2<f64>]) -> Result<Vec<f64>, TrackError> 
         return Err(TrackError::Open { gap, median });
     }
     let (extent, spread) = spread_about_a_line(pts);
-    if !(spread > MAX_COLLINEAR_SPREAD * extent) {
+    // Refused unless above the bound (a NaN from overflowing coordinates is refused too).
+    if spread.partial_cmp(&(MAX_COLLINEAR_SPREAD * extent)) != Some(std::cmp::Ordering::Greater) {
         return Err(TrackError::Collinear { extent, spread });
     }
     if let Some((a, b)) = first_self_intersection(pts) {
