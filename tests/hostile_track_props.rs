@@ -62,7 +62,7 @@ enum Mutation {
 
 fn mutation() -> impl Strategy<Value = Mutation> {
     prop_oneof![
-        4 => (0..12usize, pool_value()).prop_map(|(k, (v, bad))| Mutation::Number(k, v, bad)),
+        4 => (0..16usize, number_value()).prop_map(|(k, (v, bad))| Mutation::Number(k, v, bad)),
         3 => (0..40usize, pool_value()).prop_map(|(k, (v, bad))| Mutation::Point(k, v, bad)),
         1 => prop_oneof![
             proptest::sample::select(UNSAFE_NAMES).prop_map(str::to_string),
@@ -71,6 +71,15 @@ fn mutation() -> impl Strategy<Value = Mutation> {
         .prop_map(Mutation::Name),
         1 => (0..40usize).prop_map(Mutation::Delete),
         1 => (0..40usize).prop_map(Mutation::Duplicate),
+    ]
+}
+
+/// A pool value, or (as often) NaN or an infinity: a value that must be refused wherever a
+/// number is written.
+fn number_value() -> impl Strategy<Value = (String, bool)> {
+    prop_oneof![
+        1 => pool_value(),
+        1 => proptest::sample::select(&["NaN", "inf", "-inf"][..]).prop_map(|s| (s.to_string(), true)),
     ]
 }
 
@@ -106,15 +115,47 @@ fn mutate_nth_coordinate(src: &str, k: usize, value: &str) -> String {
     out
 }
 
+/// The `k`-th number written as a field's value (`key: 1.5`, also inside `Some(..)`), comments
+/// skipped, replaced by `value`; `None` when there are fewer.
+fn mutate_nth_value(src: &str, k: usize, value: &str) -> Option<String> {
+    let mut seen = 0;
+    let mut out = String::new();
+    let mut done = false;
+    for line in src.split_inclusive('\n') {
+        let cut = line.find("//").unwrap_or(line.len());
+        let (mut code, comment) = line.split_at(cut);
+        while let Some(p) = code.find(": ") {
+            let (head, tail) = code.split_at(p + 2);
+            out.push_str(head);
+            let num = tail.strip_prefix("Some(").unwrap_or(tail);
+            out.push_str(&tail[..tail.len() - num.len()]);
+            let end = num
+                .find(|c: char| !(c.is_ascii_digit() || c == '.' || c == 'e' || c == '-'))
+                .unwrap_or(num.len());
+            if end > 0 && !done && seen == k {
+                out.push_str(value);
+                done = true;
+            } else {
+                out.push_str(&num[..end]);
+            }
+            if end > 0 {
+                seen += 1;
+            }
+            code = &num[end..];
+        }
+        out.push_str(code);
+        out.push_str(comment);
+    }
+    done.then_some(out)
+}
+
 /// Applies the mutation; returns the text and whether it is certainly bad.
 fn apply(src: &str, m: &Mutation) -> (String, bool) {
     match m {
-        Mutation::Number(k, v, bad) => {
-            let mut count = 0;
-            let out = mutate_nth_number(src, *k, v, &mut count);
-            let changed = out != src;
-            (out, *bad && changed)
-        }
+        Mutation::Number(k, v, bad) => match mutate_nth_value(src, *k, v) {
+            Some(out) => (out, *bad),
+            None => (src.to_string(), false),
+        },
         Mutation::Point(k, v, bad) => {
             let out = mutate_nth_coordinate(src, *k, v);
             let changed = out != src;
@@ -204,4 +245,35 @@ fn run_survives_hostile_racing_scenes() {
             run_case(n, "race", &poly, &m, false, with_out)
         })
         .unwrap();
+}
+
+#[test]
+fn every_number_of_a_racing_scene_set_to_nan_or_inf_is_refused() {
+    let poly = polygon_track();
+    let scene = race_scene();
+    let mut n = 0;
+    for k in 0.. {
+        let Some(_) = mutate_nth_value(&scene, k, "0") else {
+            assert!(k >= 12, "only {k} numbers found in the racing scene");
+            break;
+        };
+        for v in ["NaN", "inf", "-inf"] {
+            let case = Case::new("race-nan", n);
+            n += 1;
+            case.write("track.ron", &poly);
+            let text = mutate_nth_value(&scene, k, v).unwrap();
+            let path = case.write("scene.ron", &text);
+            let args = vec![
+                "run".to_string(),
+                path,
+                "--plant".into(),
+                "lpv".into(),
+                "--json".into(),
+                "--out".into(),
+                case.out(),
+            ];
+            let (code, err) = case.run(&args).unwrap();
+            check(&args, code, &err, &["scene.ron".to_string()]).unwrap();
+        }
+    }
 }
