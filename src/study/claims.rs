@@ -106,20 +106,29 @@ fn claim_c1(robot: &Robot, out: &mut Vec<Claim>) {
 fn claim_c2(robot: &Robot, out: &mut Vec<Claim>) {
     let w = 1.2;
     let at = |d: f64| robot.clone().with_cg_offset(d);
-    let (mut ok, mut total) = (0, 0);
+    // Per sign of d: [points, points agreeing] (stable for d > 0, unstable for d < 0).
+    let (mut pos, mut neg) = ([0usize; 2], [0usize; 2]);
     for &d in &[-0.06, -0.04, -0.02, -0.005, 0.005, 0.02, 0.04, 0.06] {
         for &v in &[0.5, 1.0, 2.0, 3.0, 5.0] {
             let ev = crate::model::mechanical_eigenvalues(&at(d), v, w);
             let stable = ev.iter().all(|z| z.re < 0.0);
             let unstable = ev.iter().all(|z| z.re > 0.0);
-            total += 1;
-            ok += ((d > 0.0 && stable) || (d < 0.0 && unstable)) as usize;
+            let (side, agrees) = if d > 0.0 {
+                (&mut pos, stable)
+            } else {
+                (&mut neg, unstable)
+            };
+            side[0] += 1;
+            side[1] += agrees as usize;
         }
     }
+    let (ok, total) = (pos[1] + neg[1], pos[0] + neg[0]);
     out.push(Claim::model(
         "C2",
         "eq. (2) alone: stable for d > 0, unstable for d < 0",
-        json!({"grid_points_agreeing": ok, "grid_points": total}),
+        json!({"grid_points_agreeing": ok, "grid_points": total,
+               "d_positive_points": pos[0], "d_positive_stable": pos[1],
+               "d_negative_points": neg[0], "d_negative_unstable": neg[1]}),
         Verdict::from_counts(ok, total),
         "closed-form eigenvalues on d in {+-0.5..6 cm} x v in {0.5..5}, omega = 1.2".into(),
     ));
