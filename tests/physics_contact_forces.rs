@@ -1,18 +1,253 @@
-//! Guarantee: on a steady turn at (2 m/s, 1.2 rad/s) under the inner loop, the wheel contact
-//! forces the physics plant derives from its constraint impulses (lambda / dt) agree within 1 %
-//! with `model::contact_forces` (the rigid-body balance: lateral m (v omega + omega' x_g) split
-//! equally, longitudinal (tau - I_w omega_w')/r), for P1 (d = +0.04 m, D-I) and P2 (d = -0.04 m,
-//! D-II). The reference numbers are `model::contact_forces` evaluated at the physics plant's own
-//! measured state and wheel torques; the rates come from `model::nonlinear_rhs` (about zero).
+//! Guarantees of the wheel contact forces, each against a balance written out in this file from
+//! the robot's fields (never from the code under test):
+//!
+//! 1. Normal loads: the chassis mass m_c at the c.g. offset d, the wheels and motors (m_w each)
+//!    on the axle, the caster at x_c = +-l/2 (the `Contact` default on the c.g.'s side) carrying
+//!    the moment m_c g d about the axle; the two wheels share the rest equally. With a c.g.
+//!    height h, the quasi-static transfer of a steady turn (pitch m a_x h against the caster,
+//!    roll m a_y h between the wheels, d_w apart). Checked for `Robot::static_normal_loads`,
+//!    `model::normal_loads`, `model::contact_forces` and the physics plant's reported loads.
+//! 2. A transient (a 1.5 Hz sine in omega_c under the inner loop, omega' up to ~11 rad/s^2): the
+//!    physics plant's contact forces (its impulses over a 1 ms step, divided by the step)
+//!    against the rigid-body balance of the centre of mass, from the plant's measured v, omega
+//!    at both ends of each step (finite differences over that same step): lateral
+//!    m (v omega + omega' x_g), longitudinal m (v' - omega^2 x_g), yaw moment about the c.g.
+//!    (d_w/2)(F_x,r - F_x,l) - x_g F_y = I_cm omega'. `model::contact_forces` at the same state
+//!    and rates against the same lateral balance.
+//! 3. On a steady turn at (2 m/s, 1.2 rad/s), the physics plant's longitudinal forces and
+//!    friction use agree with `model::contact_forces` at the plant's state and wheel torques.
 
 use diffdrive::control::{Command, ScriptedCommands};
 use diffdrive::control::{Discretization, PiController, PiGains};
-use diffdrive::model::{contact_forces, nonlinear_rhs, NonlinearState, Pose};
+use diffdrive::model::{contact_forces, nonlinear_rhs, normal_loads, NonlinearState, Pose};
 use diffdrive::plant::{PhysicsPlant, Plant};
 use diffdrive::robot::Robot;
 use diffdrive::sim::{simulate, Outcome, SimConfig};
 
-fn check(d: f64, gains: PiGains) {
+/// g, m/s^2, as the robot model states it (`model::GRAVITY`, 9.81), typed here.
+const G: f64 = 9.81;
+
+/// Whole-robot mass, and the c.g. of the whole robot ahead of the axle, from the fields.
+fn mass_and_xg(r: &Robot) -> (f64, f64) {
+    let m = r.chassis_mass + 2.0 * r.wheel_mass;
+    (m, r.chassis_mass * r.cg_offset / m)
+}
+
+/// (each wheel, caster) by the moment balance about the axle: N_c x_c = m_c g d (the wheels'
+/// own weight acts on the axle), N_r = N_l = (m g - N_c) / 2.
+fn hand_static_loads(r: &Robot) -> (f64, f64) {
+    let (m, _) = mass_and_xg(r);
+    let x_c = if r.cg_offset >= 0.0 {
+        r.chassis_length / 2.0
+    } else {
+        -r.chassis_length / 2.0
+    };
+    let caster = r.chassis_mass * G * r.cg_offset / x_c;
+    ((m * G - caster) / 2.0, caster)
+}
+
+fn close(a: f64, b: f64, rel: f64) -> bool {
+    (a - b).abs() <= rel * b.abs().max(1e-300)
+}
+
+/// Static loads of P1 and P2 (and the caster off its default place) from the hand balance.
+#[test]
+fn static_normal_loads_are_the_moment_balance() {
+    for d in [0.04, -0.04, 0.025, 0.0] {
+        let robot = Robot::table1().with_cg_offset(d);
+        let (n_w, n_c) = hand_static_loads(&robot);
+        println!("d = {d:+}: hand N_wheel {n_w:.6} N, N_caster {n_c:.6} N");
+        // Rounding only: the same sums in another order.
+        let (sw, sc) = robot.static_normal_loads();
+        assert!(close(sw, n_w, 1e-12) && (sc - n_c).abs() < 1e-12, "{sw} {sc}");
+        let nl = normal_loads(&robot, 0.0, 0.0);
+        assert!(close(nl.right, n_w, 1e-12) && close(nl.left, n_w, 1e-12), "{nl:?}");
+        assert!((nl.caster - n_c).abs() < 1e-12, "{nl:?}");
+        let cf = contact_forces(&robot, (1.0, 0.5), (0.0, 0.0), (0.01, 0.02));
+        assert!(close(cf.normal[0], n_w, 1e-12) && close(cf.normal[1], n_w, 1e-12));
+        // The physics plant at rest reports the loads it built its friction cones from.
+        let mut plant = PhysicsPlant::new(robot.clone(), Pose::default());
+        plant.step(0.0, 0.0, 1e-3);
+        let phys = plant.contact_forces().expect("forces");
+        assert!(close(phys.normal[0], n_w, 1e-12) && close(phys.normal[1], n_w, 1e-12));
+    }
+}
+
+/// A steady left turn with the c.g. 5 cm above the floor: the physics plant's loads against the
+/// quasi-static balance at the centre of mass's acceleration (-omega^2 x_g, v omega) computed
+/// from the plant's measured v, omega.
+#[test]
+fn steady_turn_load_transfer_is_the_moment_balance() {
+    for (d, gains) in [(0.04, PiGains::D1), (-0.04, PiGains::D2)] {
+        let mut robot = Robot::table1().with_cg_offset(d);
+        let h = 0.05;
+        robot.contact.cg_height = h;
+        let mut plant = PhysicsPlant::new(robot.clone(), Pose::default());
+        let mut pi = PiController::new(&robot, gains, 1e-3, Discretization::Tustin);
+        for _ in 0..4000 {
+            let m = plant.measurement();
+            let (er, el) = pi.voltages(m.v, m.omega, 1.5, 1.0);
+            plant.step(er, el, 1e-3);
+        }
+        let meas = plant.measurement();
+        assert!((meas.v - 1.5).abs() < 1e-3 && (meas.omega - 1.0).abs() < 1e-3);
+        let (m, xg) = mass_and_xg(&robot);
+        let (a_x, a_y) = (-meas.omega * meas.omega * xg, meas.v * meas.omega);
+        let x_c = robot.chassis_length / 2.0 * d.signum();
+        // Pitch about the wheel contacts: N_c x_c = m g x_g - m a_x h. Roll about the axle
+        // centre's longitudinal line: (N_r - N_l) d_w / 2 = m a_y h. Vertical: sum = m g.
+        let caster = (m * G * xg - m * a_x * h) / x_c;
+        let diff = 2.0 * m * a_y * h / robot.wheel_separation;
+        let wheels = m * G - caster;
+        let (n_r, n_l) = ((wheels + diff) / 2.0, (wheels - diff) / 2.0);
+        let tel = plant.slip_telemetry().expect("telemetry");
+        let phys = plant.contact_forces().expect("forces");
+        println!(
+            "d = {d:+}: hand N_r {n_r:.5} N_l {n_l:.5} N_c {caster:.5}; plant {:?}",
+            tel.loads
+        );
+        // The plant takes the acceleration from the last contact step's impulses; on the
+        // steady turn they equal the balance to the inner loop's residual (|v - 1.5|, ~1e-6):
+        // 1e-4 of a load (1.4e-3 N) is far below the 1.8 N load transfer being checked.
+        for (got, want) in [
+            (tel.loads.right, n_r),
+            (tel.loads.left, n_l),
+            (tel.loads.caster, caster),
+            (phys.normal[0], n_r),
+            (phys.normal[1], n_l),
+        ] {
+            assert!((got - want).abs() < 1e-4 * m * G, "{got} vs {want}");
+        }
+        assert!(diff > 1.0, "the check sees the load transfer: {diff} N");
+    }
+}
+
+/// The sample of one 1 ms step of the transient run.
+struct Sample {
+    /// (v, omega) at the start and the end of the step.
+    ends: [(f64, f64); 2],
+    phys: diffdrive::model::ContactForces,
+}
+
+/// The inner loop ramps v_c to 1 m/s over the first second, then drives
+/// omega_c = 1.2 sin(2 pi 1.5 (t - 1)) rad/s (omega' up to about 11 rad/s^2, inside the wheels'
+/// grip: a step in omega_c would slide them); every step from 1 s to 3 s is sampled.
+fn transient(d: f64, gains: PiGains) -> (Robot, Vec<Sample>) {
+    let robot = Robot::table1().with_cg_offset(d);
+    let mut plant = PhysicsPlant::new(robot.clone(), Pose::default());
+    let mut pi = PiController::new(&robot, gains, 1e-3, Discretization::Tustin);
+    let mut out = Vec::new();
+    for k in 0..3000 {
+        let t = k as f64 * 1e-3;
+        let w_c = if t < 1.0 {
+            0.0
+        } else {
+            1.2 * (2.0 * std::f64::consts::PI * 1.5 * (t - 1.0)).sin()
+        };
+        let m0 = plant.measurement();
+        let (er, el) = pi.voltages(m0.v, m0.omega, t.min(1.0), w_c);
+        plant.step(er, el, 1e-3);
+        let m1 = plant.measurement();
+        let tel = plant.slip_telemetry().expect("telemetry");
+        assert!(!tel.on_cone[0] && !tel.on_cone[1], "t = {t}: a wheel slid");
+        if t >= 1.0 {
+            out.push(Sample {
+                ends: [(m0.v, m0.omega), (m1.v, m1.omega)],
+                phys: plant.contact_forces().expect("forces"),
+            });
+        }
+    }
+    (robot, out)
+}
+
+/// The rigid-body balance over one step of `dt`: (lateral total, longitudinal total, yaw moment
+/// about the c.g. I_cm omega'), with omega' and v' the step's finite differences and v, omega
+/// the step's mean.
+fn balance(robot: &Robot, s: &Sample, dt: f64) -> (f64, f64, f64, f64) {
+    let (m, xg) = mass_and_xg(robot);
+    let [(v0, w0), (v1, w1)] = s.ends;
+    let (v, w) = (0.5 * (v0 + v1), 0.5 * (w0 + w1));
+    let (dv, dw) = ((v1 - v0) / dt, (w1 - w0) / dt);
+    let i_cm = robot.yaw_inertia - m * xg * xg;
+    (m * (v * w + dw * xg), m * (dv - w * w * xg), i_cm * dw, dw)
+}
+
+fn check_transient(d: f64, gains: PiGains) {
+    let (robot, samples) = transient(d, gains);
+    let (m, xg) = mass_and_xg(&robot);
+    let half = 0.5 * robot.wheel_separation;
+    let dt = 1e-3;
+    let (mut f_scale, mut x_scale, mut yaw_scale, mut term) = (0.0f64, 0.0f64, 0.0f64, 0.0f64);
+    let (mut e_lon, mut e_yaw, mut e_model) = (0.0f64, 0.0f64, 0.0f64);
+    // (error, its one-step-lag bound) of the lateral balance per sample.
+    let mut lateral = Vec::new();
+    for s in &samples {
+        let (f_y, f_x, moment, dw) = balance(&robot, s, dt);
+        let p = &s.phys;
+        let lat = p.lateral[0] + p.lateral[1];
+        let lon = p.longitudinal[0] + p.longitudinal[1];
+        let yaw = half * (p.longitudinal[0] - p.longitudinal[1]) - xg * lat;
+        f_scale = f_scale.max(f_y.abs());
+        x_scale = x_scale.max(f_x.abs());
+        yaw_scale = yaw_scale.max(moment.abs());
+        term = term.max((m * dw * xg).abs());
+        let [(v0, w0), (v1, w1)] = s.ends;
+        lateral.push(((lat - f_y).abs(), m * (0.5 * (v0 + v1) * (w1 - w0)).abs()));
+        e_lon = e_lon.max((lon - f_x).abs());
+        e_yaw = e_yaw.max((yaw - moment).abs());
+        // The model's forces at the step's mean state and its finite-difference rates.
+        let model = contact_forces(
+            &robot,
+            (0.5 * (v0 + v1), 0.5 * (w0 + w1)),
+            ((v1 - v0) / dt, dw),
+            (0.0, 0.0),
+        );
+        e_model = e_model.max((model.lateral[0] + model.lateral[1] - f_y).abs());
+    }
+    let e_lat = lateral.iter().fold(0.0f64, |a, e| a.max(e.0));
+    let worst = lateral.iter().fold(0.0f64, |a, e| a.max(e.0 / (e.1 + 1e-3 * f_scale)));
+    println!(
+        "d = {d:+}: peak lateral {f_scale:.4} N, peak m omega' x_g {term:.4} N, peak \
+         longitudinal {x_scale:.4} N, peak I_cm omega' {yaw_scale:.5} N m"
+    );
+    println!(
+        "  worst errors: lateral {e_lat:.3e} N ({worst:.3} of its bound), longitudinal \
+         {e_lon:.3e} N, yaw {e_yaw:.3e} N m, model lateral {e_model:.3e} N"
+    );
+    // The transient exercises the omega' x_g term: it is over a fifth of the largest lateral
+    // force.
+    assert!(term > 0.2 * f_scale, "{term} vs {f_scale}");
+    // Over one step the impulse balance is exact in continuous time for the omega' and v'
+    // terms (the finite differences ARE the step's mean rates). The plant turns the body frame
+    // in each step by the PREVIOUS Rapier step's heading change (module docs of
+    // `plant::physics`, step 1), so its v omega term lags by up to one step: an error of at most
+    // m v (omega_1 - omega_0) per sample (0.04 N at 11 rad/s^2, 1 m/s), plus 1e-3 of the peak
+    // force for the mean of v omega against the product of the means and the first-order
+    // scheme. Dropping omega' x_g would be an error of up to 1 N.
+    assert!(worst <= 1.0, "lateral error {worst} of its bound");
+    // The same lag in the longitudinal balance is m x_g omega (omega_1 - omega_0) per omega
+    // (~3e-3 N here): 1 % of the peak force bounds it.
+    assert!(e_lon < 0.01 * x_scale, "longitudinal {e_lon} vs {x_scale}");
+    // The yaw moment: I_cm omega' is the moment of the impulses themselves (no lag term).
+    assert!(e_yaw < 1e-9 * yaw_scale, "yaw {e_yaw} vs {yaw_scale}");
+    // The model evaluates m (v omega + omega' x_g) at the given state and rates: rounding.
+    assert!(e_model < 1e-12 * f_scale, "model {e_model} vs {f_scale}");
+}
+
+#[test]
+fn p1_transient_forces_are_the_rigid_body_balance() {
+    check_transient(0.04, PiGains::D1);
+}
+
+#[test]
+fn p2_transient_forces_are_the_rigid_body_balance() {
+    check_transient(-0.04, PiGains::D2);
+}
+
+/// The steady turn: physics against `model::contact_forces` at the plant's own state and wheel
+/// torques (rates from `model::nonlinear_rhs`, about zero), and the lateral force against the
+/// centripetal m v omega.
+fn check_steady(d: f64, gains: PiGains) {
     let robot = Robot::table1().with_cg_offset(d);
     let mut plant = PhysicsPlant::new(robot.clone(), Pose::default());
     let mut pi = PiController::new(&robot, gains, 1e-3, Discretization::Tustin);
@@ -47,40 +282,19 @@ fn check(d: f64, gains: PiGains) {
         mot.wheel_torque(m.i_l, m.wheel_speed_l),
     );
     let model = contact_forces(&robot, (m.v, m.omega), (rate.v, rate.omega), torques);
-    println!("d = {d:+}: physics {phys:?}");
-    println!("d = {d:+}: model   {model:?}");
     let pairs = [
-        (
-            "longitudinal r",
-            phys.longitudinal[0],
-            model.longitudinal[0],
-        ),
-        (
-            "longitudinal l",
-            phys.longitudinal[1],
-            model.longitudinal[1],
-        ),
-        ("lateral r", phys.lateral[0], model.lateral[0]),
-        ("lateral l", phys.lateral[1], model.lateral[1]),
-        ("normal r", phys.normal[0], model.normal[0]),
-        (
-            "friction use r",
-            phys.friction_use[0],
-            model.friction_use[0],
-        ),
-        (
-            "friction use l",
-            phys.friction_use[1],
-            model.friction_use[1],
-        ),
+        ("longitudinal r", phys.longitudinal[0], model.longitudinal[0]),
+        ("longitudinal l", phys.longitudinal[1], model.longitudinal[1]),
+        ("friction use r", phys.friction_use[0], model.friction_use[0]),
+        ("friction use l", phys.friction_use[1], model.friction_use[1]),
     ];
     for (name, a, b) in pairs {
         let rel = (a - b).abs() / b.abs();
         println!("d = {d:+}: {name}: {a:.5} vs {b:.5} ({rel:.2e})");
         assert!(rel < 0.01, "{name}: {a} vs {b}");
     }
-    // The lateral force is the centripetal one, m v omega, to the same accuracy.
-    let centripetal = robot.total_mass() * m.v * m.omega;
+    let (mass, _) = mass_and_xg(&robot);
+    let centripetal = mass * m.v * m.omega;
     let lat = phys.lateral[0] + phys.lateral[1];
     assert!(
         (lat / centripetal - 1.0).abs() < 0.01,
@@ -90,10 +304,10 @@ fn check(d: f64, gains: PiGains) {
 
 #[test]
 fn p1_steady_turn_forces() {
-    check(0.04, PiGains::D1);
+    check_steady(0.04, PiGains::D1);
 }
 
 #[test]
 fn p2_steady_turn_forces() {
-    check(-0.04, PiGains::D2);
+    check_steady(-0.04, PiGains::D2);
 }
