@@ -12,7 +12,7 @@ use crate::report::reproduce_doc::{
 use crate::report::write_json_value;
 use crate::robot::Robot;
 use crate::scene::load_robot;
-use crate::study::claims::{model_claims, Claim};
+use crate::study::claims::{model_claims, table2_claim, Claim};
 use crate::study::tracking::{run_tracking_study, verdicts};
 use std::path::{Path, PathBuf};
 
@@ -45,75 +45,6 @@ fn variant_robot(name: &str) -> Result<Robot, CliError> {
         "table1-no-backemf.ron"
     };
     Ok(load_robot(&bundled("robots").join(file))?)
-}
-
-/// C10: Table II against our loop analysis of P1/D-I and P2/D-II at (2, 1.2) for `robot`'s
-/// motor constants. Each entry within 10 % counts as matching.
-fn table2_claim(robot: &Robot) -> Claim {
-    use crate::control::{LoopAnalysis, PaperTable2, PiGains};
-    let mut value = serde_json::Map::new();
-    let (mut ok, mut total) = (0, 0);
-    for (name, d, gains, paper) in [
-        ("D-I", 0.04, PiGains::D1, PaperTable2::D1),
-        ("D-II", -0.04, PiGains::D2, PaperTable2::D2),
-    ] {
-        let r = robot.clone().with_cg_offset(d);
-        let Ok(la) = LoopAnalysis::for_robot(&r, 2.0, 1.2, &gains) else {
-            continue;
-        };
-        let Some(ch) = la.channels else {
-            value.insert(name.into(), serde_json::json!("closed loop unstable"));
-            continue;
-        };
-        let pairs = [
-            ("B_v", ch[0].bandwidth.unwrap_or(f64::NAN), paper.b_v),
-            (
-                "B_omega",
-                ch[1].bandwidth.unwrap_or(f64::NAN),
-                paper.b_omega,
-            ),
-            ("v_overshoot", ch[0].step.overshoot, paper.v_overshoot),
-            (
-                "omega_overshoot",
-                ch[1].step.overshoot,
-                paper.omega_overshoot,
-            ),
-            ("v_settling", ch[0].step.settling_time, paper.v_ts),
-            ("omega_settling", ch[1].step.settling_time, paper.omega_ts),
-            ("v_rise", ch[0].step.rise_time, paper.v_tr),
-            ("omega_rise", ch[1].step.rise_time, paper.omega_tr),
-            ("S_e", la.peaks.s_e.gain, paper.s_e),
-            ("T_e", la.peaks.t_e.gain, paper.t_e),
-        ];
-        let mut m = serde_json::Map::new();
-        for (k, ours, theirs) in pairs {
-            total += 1;
-            ok += ((ours - theirs).abs() <= 0.1 * theirs.abs()) as usize;
-            m.insert(
-                k.into(),
-                serde_json::json!({"ours": crate::report::finite_or_null(ours), "paper": theirs}),
-            );
-        }
-        value.insert(name.into(), serde_json::Value::Object(m));
-    }
-    Claim {
-        id: "C10",
-        paper: "Table II: B_v = 9.02 / 9.05, B_omega = 18.26 / 19.05 rad/s; overshoots, settling and rise times, |S_e|, |T_e| peaks (D-I / D-II)",
-        plants: vec![
-            (
-                "lpv",
-                serde_json::Value::Object(value),
-                crate::study::verdict::Verdict::from_counts(ok, total),
-                format!("{ok} of {total} entries within 10 % (`diffdrive inner` shows all of Table II)"),
-            ),
-            (
-                "physics",
-                serde_json::Value::Null,
-                crate::study::verdict::Verdict::NotChecked,
-                "a property of the linear loop; `diffdrive validate` measures how the physics plant follows it".into(),
-            ),
-        ],
-    }
 }
 
 /// Poses at the outer ticks of a racing run and its captured horizons, as an animated lap.
