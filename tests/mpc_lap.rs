@@ -1,6 +1,7 @@
 //! One lap of ORCA x5 driven by the racing MPC on the LPV plant under the PI inner loop:
-//! P1 (d = +0.04 m) with D-I, P2 (d = -0.04 m) with D-II, H_p = 15, with the bundled racing
-//! scenes' MPC settings (the defaults, with the border inset of half the footprint diagonal).
+//! P1 (d = +0.04 m) with D-I, P2 (d = -0.04 m) with D-II, at H_p = 10, 15, 20, 25 (the paper's
+//! Fig. 10, left), with the bundled racing scenes' MPC settings (the defaults, with the border
+//! inset of half the footprint diagonal). The eight laps take about 20 s on one core.
 
 use diffdrive::control::mpc::{BorderInset, MpcConfig, RacingMpc};
 use diffdrive::control::{Discretization, PiController, PiGains};
@@ -17,6 +18,8 @@ struct LapResult {
     violating: usize,
     samples: usize,
     max_depth: f64,
+    /// Largest speed of the axle centre over the run, m/s.
+    v_peak: f64,
     qp_failures: usize,
     wall_s: f64,
     mean_tick_ms: f64,
@@ -67,6 +70,7 @@ fn run_lap(robot_file: &str, gains: PiGains, horizon: usize) -> LapResult {
         violating: rep.violations.violating,
         samples: rep.violations.samples,
         max_depth: rep.violations.max_depth,
+        v_peak: rec.v.iter().cloned().fold(0.0, f64::max),
         qp_failures: st.qp_failures,
         wall_s,
         mean_tick_ms: 1e3 * st.total_tick_s / st.ticks.max(1) as f64,
@@ -89,35 +93,76 @@ fn report(name: &str, r: &LapResult) {
     );
 }
 
-#[test]
-fn p1_and_p2_complete_a_lap_of_orca_x5() {
-    let p1 = run_lap("p1.ron", PiGains::D1, 15);
-    report("P1 / D-I, H_p = 15", &p1);
-    let p2 = run_lap("p2.ron", PiGains::D2, 15);
-    report("P2 / D-II, H_p = 15", &p2);
-    for r in [&p1, &p2] {
-        let lap = r.lap_time.expect("a lap was completed");
-        // 89 m at 2 m/s is 44.6 s along the centre line; a racing line is shorter.
-        assert!(lap > 30.0 && lap < 60.0, "lap time {lap}");
-        // The footprint may leave the track in under a tenth of the samples, by under 0.5 m
-        // (footprint corners, with the axle centre kept 0.19 m inside the borders).
-        assert!(r.violating * 10 < r.samples, "too many violations");
-        assert!(r.max_depth < 0.5, "deepest violation {} m", r.max_depth);
+/// Perimeter of the convex hull of `pts` (monotone chain), m.
+fn hull_perimeter(pts: &[nalgebra::Vector2<f64>]) -> f64 {
+    let mut p: Vec<(f64, f64)> = pts.iter().map(|v| (v.x, v.y)).collect();
+    p.sort_by(|a, b| a.partial_cmp(b).unwrap());
+    let cross = |o: (f64, f64), a: (f64, f64), b: (f64, f64)| {
+        (a.0 - o.0) * (b.1 - o.1) - (a.1 - o.1) * (b.0 - o.0)
+    };
+    let mut hull: Vec<(f64, f64)> = Vec::new();
+    for pass in 0..2 {
+        let start = hull.len();
+        let it: Vec<_> = if pass == 0 {
+            p.clone()
+        } else {
+            p.iter().rev().cloned().collect()
+        };
+        for q in it {
+            while hull.len() >= start + 2
+                && cross(hull[hull.len() - 2], hull[hull.len() - 1], q) <= 0.0
+            {
+                hull.pop();
+            }
+            hull.push(q);
+        }
+        hull.pop();
     }
+    (0..hull.len())
+        .map(|i| {
+            let (a, b) = (hull[i], hull[(i + 1) % hull.len()]);
+            (b.0 - a.0).hypot(b.1 - a.1)
+        })
+        .sum()
 }
 
-/// The lap time against the horizon (the paper's Fig. 10, left). Slow: run with --ignored.
+/// The lap time against the horizon (the paper's Fig. 10, left), for both robots.
 #[test]
-#[ignore]
 fn lap_time_against_horizon() {
-    for h in [10, 15, 20, 25] {
-        report(
-            &format!("P1 / D-I, H_p = {h}"),
-            &run_lap("p1.ron", PiGains::D1, h),
-        );
-        report(
-            &format!("P2 / D-II, H_p = {h}"),
-            &run_lap("p2.ron", PiGains::D2, h),
-        );
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let track = load_track(&root.join("scenes/tracks/orca.ron"), 5.0).unwrap();
+    // Every lap winds once around the track's inner border, so its path is at least the
+    // perimeter of that border's convex hull (a closed curve around a set is no shorter than
+    // the set's convex hull); the inner border is the one with the smaller hull.
+    let inner = hull_perimeter(track.left_border()).min(hull_perimeter(track.right_border()));
+    // The border inset: the axle centre is kept this far inside the borders, so the footprint
+    // (l x w about the axle centre) cannot leave the track while the axle centre keeps it.
+    let inset = 0.5 * 0.28f64.hypot(0.25);
+    println!("inner border hull {inner:.3} m, centre line {:.3} m", track.length());
+    for (robot, gains) in [("p1.ron", PiGains::D1), ("p2.ron", PiGains::D2)] {
+        let mut laps = Vec::new();
+        for h in [10, 15, 20, 25] {
+            let r = run_lap(robot, gains, h);
+            report(&format!("{robot} H_p = {h}"), &r);
+            let lap = r.lap_time.expect("a lap was completed");
+            // Path length <= peak speed x time.
+            assert!(lap >= inner / r.v_peak, "{robot} H_p {h}: lap {lap} s too fast");
+            // The axle centre never crosses a border: no footprint corner leaves the track by
+            // more than the inset (the MPC's margin), whatever the violations between the
+            // constraint samples.
+            assert!(r.max_depth < inset, "{robot} H_p {h}: {} m deep", r.max_depth);
+            if h >= 15 {
+                // From H_p = 15 (1 s of preview, 2 m at v_max) the MPC races: a lap at least
+                // as fast as the centre line driven at v_max = 2 m/s (the racing line is
+                // shorter than the centre line and v_max is the speed bound).
+                assert!(lap < track.length() / 2.0, "{robot} H_p {h}: lap {lap} s");
+            }
+            laps.push(lap);
+        }
+        // Fig. 10: the lap time does not grow with the horizon. Plans are made at 15 Hz, so
+        // two equally fast laps can end up to one outer tick (1/15 s) apart.
+        for w in laps.windows(2) {
+            assert!(w[1] <= w[0] + 1.0 / 15.0, "{robot}: laps {laps:?}");
+        }
     }
 }

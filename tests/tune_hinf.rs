@@ -177,6 +177,41 @@ fn unstable_or_invalid_gains_score_infinity() {
     assert!(prob.gamma(&PiGains::D2).is_finite());
 }
 
+/// The peak over a dense sweep (1e-3..1e4 rad/s, 3000 points) of sigma_max of eq. (4) evaluated
+/// pointwise from complex 2x2 matrices, blkdiag(W1, W2, W3)(j w) [S_e, PS_c; KS_e, T_c; T_e, PS_c]
+/// (the second computation of `the_weighted_system_is_eq4_evaluated_pointwise`), independent of
+/// `TuningProblem::weighted`: a lower bound on the H-infinity cost within the sweep's resolution.
+fn pointwise_gamma(p: &diffdrive::linear::StateSpace, w: &Weights, g: &PiGains) -> f64 {
+    let k = g.to_state_space();
+    let ws: Vec<Weight> = w.w1.iter().chain(&w.w2).chain(&w.w3).copied().collect();
+    let wss: Vec<_> = ws.iter().map(|x| x.to_state_space().unwrap()).collect();
+    let mut peak: f64 = 0.0;
+    for om in logspace(-3.0, 4.0, 3000) {
+        let (pj, kj) = (p.freq_response(om), k.freq_response(om));
+        let eye = DMatrix::<Complex<f64>>::identity(2, 2);
+        let s_e = (&eye + &pj * &kj).try_inverse().unwrap();
+        let s_c = (&eye + &kj * &pj).try_inverse().unwrap();
+        let blocks = [
+            [s_e.clone(), &pj * &s_c],
+            [&kj * &s_e, &kj * &pj * &s_c],
+            [&pj * &kj * &s_e, &pj * &s_c],
+        ];
+        let mut zj = DMatrix::<Complex<f64>>::zeros(6, 4);
+        for (bi, row) in blocks.iter().enumerate() {
+            for (bj, blk) in row.iter().enumerate() {
+                for r in 0..2 {
+                    let wr = wss[2 * bi + r].freq_response(om)[(0, 0)];
+                    for c in 0..2 {
+                        zj[(2 * bi + r, 2 * bj + c)] = wr * blk[(r, c)];
+                    }
+                }
+            }
+        }
+        peak = peak.max(sigma_max(&zj));
+    }
+    peak
+}
+
 #[test]
 fn tuning_p1_and_p2_meets_the_guarantees_and_the_bandwidth_targets() {
     // Targets: the crossovers of W1 (9 and 19 rad/s, Table II's B_v and B_omega).
@@ -197,6 +232,15 @@ fn tuning_p1_and_p2_meets_the_guarantees_and_the_bandwidth_targets() {
             "{name}"
         );
         assert_eq!(res.gamma, prob.gamma(&res.gains));
+        // The tuned cost against the pointwise eq. (4): the sweep is a lower bound on the true
+        // peak, within 0.5 % of it at 430 points per decade (the resolution argued in
+        // `the_weighted_system_is_eq4_evaluated_pointwise`); and the tuned design is no worse
+        // than the start, evaluated the same way.
+        let tuned = pointwise_gamma(&p, &w, &res.gains);
+        let start = pointwise_gamma(&p, &w, &first);
+        println!("{name}: gamma tuned {} (sweep {tuned}), start sweep {start}", res.gamma);
+        assert!(tuned <= res.gamma * (1.0 + 1e-9) && tuned >= 0.995 * res.gamma, "{name}");
+        assert!(res.gamma <= start / 0.995, "{name}: tuned {} vs start {start}", res.gamma);
         let ch = a.channels.unwrap();
         for k in 0..2 {
             let b = ch[k].bandwidth.unwrap();
