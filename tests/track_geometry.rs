@@ -25,9 +25,27 @@ fn orca_x5_is_1_85_m_wide_and_about_89_m_long() {
         t.length()
     );
     assert!((t.scale() - 5.0).abs() < 1e-12);
-    // The tightest centre-line radius is about 0.19 m at 1:1, 0.95 m at x5.
-    let kmax = t.kappa_max().abs().max(t.kappa_min().abs());
-    assert!(kmax > 0.7 && kmax < 1.2, "kappa max {kmax}");
+    // The curvature from the track data, computed here: the signed Menger curvature
+    // 2 (b - a) x (c - b) / (|b - a| |c - b| |c - a|) of each centre-line point and its two
+    // neighbours (the curvature of the circle through them), averaged over the 5 points
+    // centred on it (circularly; the documented smoothing). The same operations: rounding.
+    let pts = t.points();
+    let n = pts.len();
+    let raw: Vec<f64> = (0..n)
+        .map(|i| {
+            let (a, b, c) = (pts[(i + n - 1) % n], pts[i], pts[(i + 1) % n]);
+            let (u, w) = (b - a, c - b);
+            2.0 * (u.x * w.y - u.y * w.x) / (u.norm() * w.norm() * (c - a).norm())
+        })
+        .collect();
+    let smooth: Vec<f64> = (0..n)
+        .map(|i| (0..5).map(|k| raw[(i + n + k - 2) % n]).sum::<f64>() / 5.0)
+        .collect();
+    let want_max = smooth.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
+    let want_min = smooth.iter().cloned().fold(f64::INFINITY, f64::min);
+    println!("kappa in [{want_min:.6}, {want_max:.6}] 1/m");
+    assert!((t.kappa_max() - want_max).abs() < 1e-12 * want_max.abs());
+    assert!((t.kappa_min() - want_min).abs() < 1e-12 * want_min.abs());
     assert!(t.validate_for_robot(0.25).is_ok());
     let native = load_track(&tracks_dir().join("orca.ron"), 1.0).unwrap();
     assert!(native.validate_for_robot(0.37).is_err());
