@@ -2,6 +2,8 @@
 //! files and parameters exit with status 2 and a message naming the file (never a panic, which
 //! would be status 101).
 
+mod independent;
+
 use std::process::Command;
 
 fn diffdrive(args: &[&str]) -> std::process::Output {
@@ -31,6 +33,37 @@ fn analyze_json_has_the_documented_keys() {
     // paper-notes.md: without back-EMF, P2 is unstable at (2, 1.2).
     assert_eq!(v["stable"], false);
     assert_eq!(v["poles"].as_array().unwrap().len(), 4);
+    // The values against the independent model of `tests/independent` (eq. (2) with both
+    // motors, linearised here): the poles' sum is trace A and their product det A (the
+    // characteristic polynomial's s^3 and s^0 coefficients), the largest is its largest real
+    // root; the DC gain is -C A^-1 B; the singular values at 0.01 rad/s by the 2x2 closed form.
+    let robot = diffdrive::scene::load_robot(std::path::Path::new(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/scenes/robots/p2-no-backemf.ron"
+    )))
+    .unwrap();
+    let c = independent::charpoly(&independent::jacobian(&robot, 2.0, 1.2));
+    let re: Vec<f64> = (0..4)
+        .map(|k| v["poles"][k]["re"].as_f64().unwrap())
+        .collect();
+    assert!(v["poles"].as_array().unwrap().iter().all(|p| p["im"] == 0.0));
+    let (sum, prod) = (re.iter().sum::<f64>(), re.iter().product::<f64>());
+    assert!((sum + c[0]).abs() < 1e-9 * c[0].abs(), "{sum} vs {}", -c[0]);
+    assert!((prod - c[3]).abs() < 1e-6 * c[3].abs(), "{prod} vs {}", c[3]);
+    let top = re.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
+    let want = independent::largest_real_root(&robot, 2.0, 1.2).unwrap();
+    assert!((top - want).abs() < 1e-6, "{top} vs {want}");
+    let g = independent::dc_gain(&robot, 2.0, 1.2);
+    for i in 0..2 {
+        for j in 0..2 {
+            let got = v["dc_gain"][i][j].as_f64().unwrap();
+            assert!((got - g[(i, j)]).abs() < 1e-6 * g[(i, j)].abs(), "dc[{i}][{j}] {got}");
+        }
+    }
+    let (hi, lo) = independent::sigma2x2(&independent::plant_at(&robot, 2.0, 1.2, 0.01));
+    let db = &v["low_frequency_sigma"]["sigma_db"];
+    assert!((db[0].as_f64().unwrap() - 20.0 * hi.log10()).abs() < 1e-6);
+    assert!((db[1].as_f64().unwrap() - 20.0 * lo.log10()).abs() < 1e-6);
 }
 
 #[test]
