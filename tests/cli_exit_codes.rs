@@ -95,8 +95,43 @@ fn run_json_has_the_documented_keys() {
     ] {
         assert!(v["metrics"].get(k).is_some(), "missing metric {k}");
     }
-    assert!(out.join("p1-nonlinear.csv").exists());
     assert!(out.join("p1-nonlinear-path.png").exists());
+    // The metrics recomputed here from the run's CSV (every 1 kHz row, full precision): the
+    // largest |x_e|, |y_e|, |theta_e|, the RMS of y_e over the rows, the largest |e_r - e_l| and
+    // |e_r|, |e_l|, the largest friction use where the plant reports one.
+    let text = std::fs::read_to_string(out.join("p1-nonlinear.csv")).unwrap();
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| l.split(',').map(|x| x.parse::<f64>().unwrap()).collect())
+        .collect();
+    let max_abs = |k: usize| rows.iter().map(|r| r[k].abs()).fold(0.0, f64::max);
+    let (er, el) = (col("e_r"), col("e_l"));
+    let ye = col("y_e");
+    let rms = (rows.iter().map(|r| r[ye] * r[ye]).sum::<f64>() / rows.len() as f64).sqrt();
+    let fu = col("friction_use");
+    let friction = rows
+        .iter()
+        .filter(|r| !r[fu].is_nan())
+        .map(|r| r[fu])
+        .fold(0.0, f64::max);
+    let delta = rows
+        .iter()
+        .map(|r| (r[er] - r[el]).abs())
+        .fold(0.0, f64::max);
+    for (k, want) in [
+        ("max_abs_x_error", max_abs(col("x_e"))),
+        ("max_abs_y_error", max_abs(ye)),
+        ("max_abs_heading_error", max_abs(col("theta_e"))),
+        ("rms_y_error", rms),
+        ("max_abs_delta_voltage", delta),
+        ("max_abs_voltage", max_abs(er).max(max_abs(el))),
+        ("max_friction_use", friction),
+    ] {
+        let got = v["metrics"][k].as_f64().unwrap();
+        assert!((got - want).abs() <= 1e-9 * want.abs(), "{k}: {got} vs {want}");
+    }
 }
 
 #[test]
