@@ -122,9 +122,15 @@ fn c7_v_channel_dc_gain_spread() {
         let hi = gains.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
         let spread = (hi - lo) / hi.abs();
         println!("{name}: C7 {value} {verdict:?}; independent {lo} {hi} {spread}");
-        assert!(close(num(&value["dc_gain_e_bar_to_v_min"]), lo, 1e-6), "{name}");
+        assert!(
+            close(num(&value["dc_gain_e_bar_to_v_min"]), lo, 1e-6),
+            "{name}"
+        );
         assert!(close(num(&value["max"]), hi, 1e-6), "{name}");
-        assert!(close(num(&value["relative_spread"]), spread, 1e-4), "{name}");
+        assert!(
+            close(num(&value["relative_spread"]), spread, 1e-4),
+            "{name}"
+        );
         let want = if spread < 0.1 {
             Verdict::Holds
         } else {
@@ -219,14 +225,18 @@ impl Loop {
             (s + g.z2) / s * g.g2 * roll,
         );
         let l = (self.p_of)(w) * k;
-        let s_e = (Matrix2::identity() + l).try_inverse().expect("I + PK invertible");
+        let s_e = (Matrix2::identity() + l)
+            .try_inverse()
+            .expect("I + PK invertible");
         (s_e, l * s_e)
     }
 
     /// max over w of `of(w)`: a log grid (400 points per decade, 1e-3..1e4 rad/s), then golden
     /// section between the neighbours of the best point.
     fn peak(&self, of: impl Fn(f64) -> f64) -> f64 {
-        let ws: Vec<f64> = (0..=2800).map(|i| 10f64.powf(-3.0 + i as f64 / 400.0)).collect();
+        let ws: Vec<f64> = (0..=2800)
+            .map(|i| 10f64.powf(-3.0 + i as f64 / 400.0))
+            .collect();
         let best = (1..ws.len() - 1)
             .max_by(|&i, &j| of(ws[i]).total_cmp(&of(ws[j])))
             .unwrap();
@@ -368,13 +378,21 @@ fn c10_table2_against_an_independent_inner_loop() {
             for ((key, paper), (want, tol)) in TABLE2[k].iter().zip(ours) {
                 let entry = &value[design][*key];
                 let got = num(&entry["ours"]);
-                println!("{name} {design} {key}: code {got:.5}, independent {want:.5}, paper {paper}");
-                assert!((got - want).abs() <= tol, "{name} {design} {key}: {got} vs {want}");
+                println!(
+                    "{name} {design} {key}: code {got:.5}, independent {want:.5}, paper {paper}"
+                );
+                assert!(
+                    (got - want).abs() <= tol,
+                    "{name} {design} {key}: {got} vs {want}"
+                );
                 assert_eq!(num(&entry["paper"]), *paper, "{name} {design} {key}");
                 // The verdict counts an entry within 10 % of the paper's; none may sit so close
                 // to that edge that the tolerance above could flip it.
                 let edge = 0.1 * paper.abs();
-                assert!(((want - paper).abs() - edge).abs() > tol, "{key} on the edge");
+                assert!(
+                    ((want - paper).abs() - edge).abs() > tol,
+                    "{key} on the edge"
+                );
                 total += 1;
                 ok += ((want - paper).abs() <= edge) as usize;
             }

@@ -46,10 +46,18 @@ fn analyze_json_has_the_documented_keys() {
     let re: Vec<f64> = (0..4)
         .map(|k| v["poles"][k]["re"].as_f64().unwrap())
         .collect();
-    assert!(v["poles"].as_array().unwrap().iter().all(|p| p["im"] == 0.0));
+    assert!(v["poles"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .all(|p| p["im"] == 0.0));
     let (sum, prod) = (re.iter().sum::<f64>(), re.iter().product::<f64>());
     assert!((sum + c[0]).abs() < 1e-9 * c[0].abs(), "{sum} vs {}", -c[0]);
-    assert!((prod - c[3]).abs() < 1e-6 * c[3].abs(), "{prod} vs {}", c[3]);
+    assert!(
+        (prod - c[3]).abs() < 1e-6 * c[3].abs(),
+        "{prod} vs {}",
+        c[3]
+    );
     let top = re.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
     let want = independent::largest_real_root(&robot, 2.0, 1.2).unwrap();
     assert!((top - want).abs() < 1e-6, "{top} vs {want}");
@@ -57,7 +65,10 @@ fn analyze_json_has_the_documented_keys() {
     for i in 0..2 {
         for j in 0..2 {
             let got = v["dc_gain"][i][j].as_f64().unwrap();
-            assert!((got - g[(i, j)]).abs() < 1e-6 * g[(i, j)].abs(), "dc[{i}][{j}] {got}");
+            assert!(
+                (got - g[(i, j)]).abs() < 1e-6 * g[(i, j)].abs(),
+                "dc[{i}][{j}] {got}"
+            );
         }
     }
     let (hi, lo) = independent::sigma2x2(&independent::plant_at(&robot, 2.0, 1.2, 0.01));
@@ -130,7 +141,10 @@ fn run_json_has_the_documented_keys() {
         ("max_friction_use", friction),
     ] {
         let got = v["metrics"][k].as_f64().unwrap();
-        assert!((got - want).abs() <= 1e-9 * want.abs(), "{k}: {got} vs {want}");
+        assert!(
+            (got - want).abs() <= 1e-9 * want.abs(),
+            "{k}: {got} vs {want}"
+        );
     }
 }
 

@@ -138,7 +138,10 @@ fn lap_time_against_horizon() {
     // The border inset: the axle centre is kept this far inside the borders, so the footprint
     // (l x w about the axle centre) cannot leave the track while the axle centre keeps it.
     let inset = 0.5 * 0.28f64.hypot(0.25);
-    println!("inner border hull {inner:.3} m, centre line {:.3} m", track.length());
+    println!(
+        "inner border hull {inner:.3} m, centre line {:.3} m",
+        track.length()
+    );
     for (robot, gains) in [("p1.ron", PiGains::D1), ("p2.ron", PiGains::D2)] {
         let mut laps = Vec::new();
         for h in [10, 15, 20, 25] {
@@ -146,11 +149,18 @@ fn lap_time_against_horizon() {
             report(&format!("{robot} H_p = {h}"), &r);
             let lap = r.lap_time.expect("a lap was completed");
             // Path length <= peak speed x time.
-            assert!(lap >= inner / r.v_peak, "{robot} H_p {h}: lap {lap} s too fast");
+            assert!(
+                lap >= inner / r.v_peak,
+                "{robot} H_p {h}: lap {lap} s too fast"
+            );
             // The axle centre never crosses a border: no footprint corner leaves the track by
             // more than the inset (the MPC's margin), whatever the violations between the
             // constraint samples.
-            assert!(r.max_depth < inset, "{robot} H_p {h}: {} m deep", r.max_depth);
+            assert!(
+                r.max_depth < inset,
+                "{robot} H_p {h}: {} m deep",
+                r.max_depth
+            );
             if h >= 15 {
                 // From H_p = 15 (1 s of preview, 2 m at v_max) the MPC races: a lap at least
                 // as fast as the centre line driven at v_max = 2 m/s (the racing line is

@@ -59,9 +59,15 @@ fn static_normal_loads_are_the_moment_balance() {
         println!("d = {d:+}: hand N_wheel {n_w:.6} N, N_caster {n_c:.6} N");
         // Rounding only: the same sums in another order.
         let (sw, sc) = robot.static_normal_loads();
-        assert!(close(sw, n_w, 1e-12) && (sc - n_c).abs() < 1e-12, "{sw} {sc}");
+        assert!(
+            close(sw, n_w, 1e-12) && (sc - n_c).abs() < 1e-12,
+            "{sw} {sc}"
+        );
         let nl = normal_loads(&robot, 0.0, 0.0);
-        assert!(close(nl.right, n_w, 1e-12) && close(nl.left, n_w, 1e-12), "{nl:?}");
+        assert!(
+            close(nl.right, n_w, 1e-12) && close(nl.left, n_w, 1e-12),
+            "{nl:?}"
+        );
         assert!((nl.caster - n_c).abs() < 1e-12, "{nl:?}");
         let cf = contact_forces(&robot, (1.0, 0.5), (0.0, 0.0), (0.01, 0.02));
         assert!(close(cf.normal[0], n_w, 1e-12) && close(cf.normal[1], n_w, 1e-12));
@@ -205,7 +211,9 @@ fn check_transient(d: f64, gains: PiGains) {
         e_model = e_model.max((model.lateral[0] + model.lateral[1] - f_y).abs());
     }
     let e_lat = lateral.iter().fold(0.0f64, |a, e| a.max(e.0));
-    let worst = lateral.iter().fold(0.0f64, |a, e| a.max(e.0 / (e.1 + 1e-3 * f_scale)));
+    let worst = lateral
+        .iter()
+        .fold(0.0f64, |a, e| a.max(e.0 / (e.1 + 1e-3 * f_scale)));
     println!(
         "d = {d:+}: peak lateral {f_scale:.4} N, peak m omega' x_g {term:.4} N, peak \
          longitudinal {x_scale:.4} N, peak I_cm omega' {yaw_scale:.5} N m"
@@ -283,10 +291,26 @@ fn check_steady(d: f64, gains: PiGains) {
     );
     let model = contact_forces(&robot, (m.v, m.omega), (rate.v, rate.omega), torques);
     let pairs = [
-        ("longitudinal r", phys.longitudinal[0], model.longitudinal[0]),
-        ("longitudinal l", phys.longitudinal[1], model.longitudinal[1]),
-        ("friction use r", phys.friction_use[0], model.friction_use[0]),
-        ("friction use l", phys.friction_use[1], model.friction_use[1]),
+        (
+            "longitudinal r",
+            phys.longitudinal[0],
+            model.longitudinal[0],
+        ),
+        (
+            "longitudinal l",
+            phys.longitudinal[1],
+            model.longitudinal[1],
+        ),
+        (
+            "friction use r",
+            phys.friction_use[0],
+            model.friction_use[0],
+        ),
+        (
+            "friction use l",
+            phys.friction_use[1],
+            model.friction_use[1],
+        ),
     ];
     for (name, a, b) in pairs {
         let rel = (a - b).abs() / b.abs();

@@ -96,7 +96,10 @@ fn p2_without_back_emf_grows_at_the_lpv_pole() {
         "growth rate {rate:.4} 1/s vs LPV pole {pole:.4} 1/s ({:+.2} %), deviation at the end {dev_end:.3e} rad/s",
         100.0 * (rate / pole - 1.0)
     );
-    println!("LPV pole along the two runs: [{:.5}, {:.5}]", pole_range.0, pole_range.1);
+    println!(
+        "LPV pole along the two runs: [{:.5}, {:.5}]",
+        pole_range.0, pole_range.1
+    );
     assert!(dev_end < 0.01, "the deviation left the linear range");
     // The difference of two nearby runs grows at the unstable pole of the linearisation
     // between them (mean-value theorem), which moves with the runs' slow drift from (2, 1.2):
@@ -108,5 +111,8 @@ fn p2_without_back_emf_grows_at_the_lpv_pole() {
         rate >= pole_range.0 && rate <= pole_range.1,
         "rate {rate} outside the pole range {pole_range:?}"
     );
-    assert!(pole_range.1 - pole_range.0 < 0.01 * pole, "the runs left the operating point");
+    assert!(
+        pole_range.1 - pole_range.0 < 0.01 * pole,
+        "the runs left the operating point"
+    );
 }

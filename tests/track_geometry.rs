@@ -45,7 +45,10 @@ fn orca_x5_is_1_85_m_wide_and_about_89_m_long() {
     let want_min = smooth.iter().cloned().fold(f64::INFINITY, f64::min);
     println!("kappa in [{want_min:.6}, {want_max:.6}] 1/m");
     for (i, (got, want)) in t.curvature().iter().zip(&smooth).enumerate() {
-        assert!((got - want).abs() < 1e-12 * want_max, "kappa[{i}] {got} vs {want}");
+        assert!(
+            (got - want).abs() < 1e-12 * want_max,
+            "kappa[{i}] {got} vs {want}"
+        );
     }
     assert!((t.kappa_max() - want_max).abs() < 1e-12 * want_max.abs());
     assert!((t.kappa_min() - want_min).abs() < 1e-12 * want_min.abs());

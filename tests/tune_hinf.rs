@@ -238,9 +238,19 @@ fn tuning_p1_and_p2_meets_the_guarantees_and_the_bandwidth_targets() {
         // than the start, evaluated the same way.
         let tuned = pointwise_gamma(&p, &w, &res.gains);
         let start = pointwise_gamma(&p, &w, &first);
-        println!("{name}: gamma tuned {} (sweep {tuned}), start sweep {start}", res.gamma);
-        assert!(tuned <= res.gamma * (1.0 + 1e-9) && tuned >= 0.995 * res.gamma, "{name}");
-        assert!(res.gamma <= start / 0.995, "{name}: tuned {} vs start {start}", res.gamma);
+        println!(
+            "{name}: gamma tuned {} (sweep {tuned}), start sweep {start}",
+            res.gamma
+        );
+        assert!(
+            tuned <= res.gamma * (1.0 + 1e-9) && tuned >= 0.995 * res.gamma,
+            "{name}"
+        );
+        assert!(
+            res.gamma <= start / 0.995,
+            "{name}: tuned {} vs start {start}",
+            res.gamma
+        );
         let ch = a.channels.unwrap();
         for k in 0..2 {
             let b = ch[k].bandwidth.unwrap();
