@@ -1,6 +1,7 @@
 //! `reproduce`'s claims table on the model claims (`diffdrive reproduce` has no reduced mode:
-//! its simulated claims take minutes, so this assembles the table from the cheap claims, C1-C11,
-//! C16 and Table II's C10, as `cli::reproduce` does): one row per claim and plant, in order; the
+//! its simulated claims take minutes, so this builds the table with the function `reproduce`
+//! calls, `report::reproduce_doc::claims_table`, from the cheap claims C1-C9, C11, C16 and
+//! Table II's C10): one row per claim and plant, in order; the
 //! verdict cell is the label of the verdict `study::claims` computed; the value cell carries each
 //! of our numbers (four significant digits, read back here) followed by its SI unit, the units
 //! typed in this file from the quantities' physics; the Markdown report holds the same rows.
@@ -48,6 +49,8 @@ fn unit(key: &str) -> Option<&'static str> {
 }
 
 fn claims(robot: &Robot) -> Vec<Claim> {
+    // Our D-I and D-II bandwidths (B_v, B_omega), rounded from C10, so that C16 has its
+    // `our_max_bandwidth` entry.
     let mut cs = model_claims(robot, Some([(10.4, 112.5), (10.4, 93.1)]));
     cs.push(table2_claim(robot));
     cs

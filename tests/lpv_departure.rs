@@ -3,8 +3,8 @@
 //! nonlinearity is c2 a^2 + c3 a^3 + ... in the departure a, so the exponent
 //! p(a) = log2(D(2a) / D(a)) of the difference D tends to 2 as a -> 0, its distance from 2
 //! shrinking in proportion to a (the cubic term's relative weight c3 a / c2), so the
-//! extrapolated limit of p is 2 (a first-order error, say a mis-frozen operating point, would
-//! make it 1); at zero departure
+//! extrapolated limit of p is 2 (a first-order error, a wrong entry of A say, adds a term
+//! linear in a, whose exponent is 1); at zero departure
 //! both rest at the same equilibrium. (Against the physics plant the same study has a floor of a
 //! few mrad/s from its first-order 1 ms step, which `diffdrive validate` reports.)
 

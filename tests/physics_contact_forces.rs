@@ -15,7 +15,8 @@
 //!    (d_w/2)(F_x,r - F_x,l) - x_g F_y = I_cm omega'. `model::contact_forces` at the same state
 //!    and rates against the same lateral balance.
 //! 3. On a steady turn at (2 m/s, 1.2 rad/s), the physics plant's longitudinal forces and
-//!    friction use agree with `model::contact_forces` at the plant's state and wheel torques.
+//!    friction use agree within 1 % with `model::contact_forces` at the plant's state and wheel
+//!    torques, and its lateral forces sum to the centripetal m v omega.
 
 use diffdrive::control::{Command, ScriptedCommands};
 use diffdrive::control::{Discretization, PiController, PiGains};
@@ -50,7 +51,7 @@ fn close(a: f64, b: f64, rel: f64) -> bool {
     (a - b).abs() <= rel * b.abs().max(1e-300)
 }
 
-/// Static loads of P1 and P2 (and the caster off its default place) from the hand balance.
+/// Static loads for c.g. offsets ahead, behind and on the axle from the hand balance.
 #[test]
 fn static_normal_loads_are_the_moment_balance() {
     for d in [0.04, -0.04, 0.025, 0.0] {
@@ -112,9 +113,9 @@ fn steady_turn_load_transfer_is_the_moment_balance() {
             "d = {d:+}: hand N_r {n_r:.5} N_l {n_l:.5} N_c {caster:.5}; plant {:?}",
             tel.loads
         );
-        // The plant takes the acceleration from the last contact step's impulses; on the
-        // steady turn they equal the balance to the inner loop's residual (|v - 1.5|, ~1e-6):
-        // 1e-4 of a load (1.4e-3 N) is far below the 1.8 N load transfer being checked.
+        // The plant takes the acceleration from the last contact step's impulses, which on the
+        // steady turn carry the centre of mass round the circle; 1e-4 of the weight (3.3e-3 N)
+        // is far below the 2 N difference between the wheels being checked.
         for (got, want) in [
             (tel.loads.right, n_r),
             (tel.loads.left, n_l),
@@ -231,10 +232,11 @@ fn check_transient(d: f64, gains: PiGains) {
     // `plant::physics`, step 1), so its v omega term lags by up to one step: an error of at most
     // m v (omega_1 - omega_0) per sample (0.04 N at 11 rad/s^2, 1 m/s), plus 1e-3 of the peak
     // force for the mean of v omega against the product of the means and the first-order
-    // scheme. Dropping omega' x_g would be an error of up to 1 N.
+    // scheme. Dropping omega' x_g would be an error of up to 1.3 N.
     assert!(worst <= 1.0, "lateral error {worst} of its bound");
-    // The same lag in the longitudinal balance is m x_g omega (omega_1 - omega_0) per omega
-    // (~3e-3 N here): 1 % of the peak force bounds it.
+    // The same lag in the longitudinal balance is m x_g omega (omega_1 - omega_0), the lateral
+    // velocity x_g omega turned by one step (at most 1.5e-3 N here): 1 % of the peak force
+    // (0.034 N) bounds it.
     assert!(e_lon < 0.01 * x_scale, "longitudinal {e_lon} vs {x_scale}");
     // The yaw moment: I_cm omega' is the moment of the impulses themselves (no lag term).
     assert!(e_yaw < 1e-9 * yaw_scale, "yaw {e_yaw} vs {yaw_scale}");
