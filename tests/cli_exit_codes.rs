@@ -2,6 +2,8 @@
 //! files and parameters exit with status 2 and a message naming the file (never a panic, which
 //! would be status 101).
 
+mod independent;
+
 use std::process::Command;
 
 fn diffdrive(args: &[&str]) -> std::process::Output {
@@ -31,6 +33,48 @@ fn analyze_json_has_the_documented_keys() {
     // paper-notes.md: without back-EMF, P2 is unstable at (2, 1.2).
     assert_eq!(v["stable"], false);
     assert_eq!(v["poles"].as_array().unwrap().len(), 4);
+    // The values against the independent model of `tests/independent` (eq. (2) with both
+    // motors, linearised here): the poles' sum is trace A and their product det A (the
+    // characteristic polynomial's s^3 and s^0 coefficients), the largest is its largest real
+    // root; the DC gain is -C A^-1 B; the singular values at 0.01 rad/s by the 2x2 closed form.
+    let robot = diffdrive::scene::load_robot(std::path::Path::new(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/scenes/robots/p2-no-backemf.ron"
+    )))
+    .unwrap();
+    let c = independent::charpoly(&independent::jacobian(&robot, 2.0, 1.2));
+    let re: Vec<f64> = (0..4)
+        .map(|k| v["poles"][k]["re"].as_f64().unwrap())
+        .collect();
+    assert!(v["poles"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .all(|p| p["im"] == 0.0));
+    let (sum, prod) = (re.iter().sum::<f64>(), re.iter().product::<f64>());
+    assert!((sum + c[0]).abs() < 1e-9 * c[0].abs(), "{sum} vs {}", -c[0]);
+    assert!(
+        (prod - c[3]).abs() < 1e-6 * c[3].abs(),
+        "{prod} vs {}",
+        c[3]
+    );
+    let top = re.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
+    let want = independent::largest_real_root(&robot, 2.0, 1.2).unwrap();
+    assert!((top - want).abs() < 1e-6, "{top} vs {want}");
+    let g = independent::dc_gain(&robot, 2.0, 1.2);
+    for i in 0..2 {
+        for j in 0..2 {
+            let got = v["dc_gain"][i][j].as_f64().unwrap();
+            assert!(
+                (got - g[(i, j)]).abs() < 1e-6 * g[(i, j)].abs(),
+                "dc[{i}][{j}] {got}"
+            );
+        }
+    }
+    let (hi, lo) = independent::sigma2x2(&independent::plant_at(&robot, 2.0, 1.2, 0.01));
+    let db = &v["low_frequency_sigma"]["sigma_db"];
+    assert!((db[0].as_f64().unwrap() - 20.0 * hi.log10()).abs() < 1e-6);
+    assert!((db[1].as_f64().unwrap() - 20.0 * lo.log10()).abs() < 1e-6);
 }
 
 #[test]
@@ -62,8 +106,46 @@ fn run_json_has_the_documented_keys() {
     ] {
         assert!(v["metrics"].get(k).is_some(), "missing metric {k}");
     }
-    assert!(out.join("p1-nonlinear.csv").exists());
     assert!(out.join("p1-nonlinear-path.png").exists());
+    // The metrics recomputed here from the run's CSV (every 1 kHz row, full precision): the
+    // largest |x_e|, |y_e|, |theta_e|, the RMS of y_e over the rows, the largest |e_r - e_l| and
+    // |e_r|, |e_l|, the largest friction use where the plant reports one.
+    let text = std::fs::read_to_string(out.join("p1-nonlinear.csv")).unwrap();
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| l.split(',').map(|x| x.parse::<f64>().unwrap()).collect())
+        .collect();
+    let max_abs = |k: usize| rows.iter().map(|r| r[k].abs()).fold(0.0, f64::max);
+    let (er, el) = (col("e_r"), col("e_l"));
+    let ye = col("y_e");
+    let rms = (rows.iter().map(|r| r[ye] * r[ye]).sum::<f64>() / rows.len() as f64).sqrt();
+    let fu = col("friction_use");
+    let friction = rows
+        .iter()
+        .filter(|r| !r[fu].is_nan())
+        .map(|r| r[fu])
+        .fold(0.0, f64::max);
+    let delta = rows
+        .iter()
+        .map(|r| (r[er] - r[el]).abs())
+        .fold(0.0, f64::max);
+    for (k, want) in [
+        ("max_abs_x_error", max_abs(col("x_e"))),
+        ("max_abs_y_error", max_abs(ye)),
+        ("max_abs_heading_error", max_abs(col("theta_e"))),
+        ("rms_y_error", rms),
+        ("max_abs_delta_voltage", delta),
+        ("max_abs_voltage", max_abs(er).max(max_abs(el))),
+        ("max_friction_use", friction),
+    ] {
+        let got = v["metrics"][k].as_f64().unwrap();
+        assert!(
+            (got - want).abs() <= 1e-9 * want.abs(),
+            "{k}: {got} vs {want}"
+        );
+    }
 }
 
 #[test]
