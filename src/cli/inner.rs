@@ -75,7 +75,8 @@ pub struct InnerArgs {
     /// Robot and operating point.
     #[command(flatten)]
     pub plant: PlantArgs,
-    /// The paper's design: d1 (D-I, for P1) or d2 (D-II, for P2).
+    /// The paper's design: d1 (D-I, for P1) or d2 (D-II, for P2). Default (without `--design`
+    /// or `--gains`): the design for the sign of d, D-I for d >= 0 and D-II for d < 0.
     #[arg(long, conflicts_with = "gains")]
     pub design: Option<String>,
     /// Explicit gains g1,z1,g2,z2.
@@ -85,6 +86,7 @@ pub struct InnerArgs {
     #[arg(long, allow_hyphen_values = true)]
     pub rolloff: Option<f64>,
     /// Write the Figure 5 singular-value plot, step responses and the analysis as JSON here.
+    /// Without `--out` nothing is written (the analysis is printed only).
     #[arg(long)]
     pub out: Option<PathBuf>,
     /// Print one JSON object on stdout.
@@ -314,7 +316,7 @@ pub fn print_comparison(a: &LoopAnalysis, paper: &PaperTable2) {
     }
     println!(
         "note: \"matches\" means within 10 % (0.5 dB for KS_e, PS_c). With Table I's back-EMF \
-         the plant is far more damped than the paper's analysis implies (paper-notes.md), so \
+         the plant is far more damped than the paper's analysis implies (docs/paper-notes.md), so \
          differences are expected; the model is not tuned to match."
     );
 }
@@ -385,6 +387,7 @@ pub fn write_inner_outputs(
         let (mx, _) = sigma_db(sys, &w);
         sens = sens.line(name, w.clone(), mx);
     }
+    let sens = sens.mark_coincident(super::analyze::COINCIDE_DB, "dB");
     files.extend(Figure::single(sens).save(dir, "inner-sensitivities")?);
 
     if a.stable {

@@ -50,13 +50,15 @@ pub struct Cli {
 /// The subcommands.
 #[derive(Debug, Subcommand)]
 pub enum Command {
-    /// Poles, stability, DC gain and singular values of the LPV plant; or the paper's maps.
+    /// Poles, stability, DC gain and singular values of the LPV plant (printed); or the
+    /// paper's maps (`--map`, written to `--out`).
     Analyze(analyze::AnalyzeArgs),
     /// Every figure, table and claim of the paper, for Table I and its back-EMF-free variant.
     Reproduce(reproduce::ReproduceArgs),
     /// Run a scene on one or all plants; write CSV and figures.
     Run(run::RunArgs),
-    /// Run a study over the bundled scenes (tracking) and give verdicts on the paper's claims.
+    /// Run a study over the bundled scenes (tracking or racing) and give verdicts on the
+    /// paper's claims.
     Study(study::StudyArgs),
     /// Drive all three plants with the same inner loop and commands; compare them.
     Validate(validate::ValidateArgs),
@@ -64,7 +66,8 @@ pub enum Command {
     Inner(inner::InnerArgs),
     /// Design sweeps: run a sweep file (`sweep SWEEP.ron --out DIR`), `merge` or `compare` results.
     Sweep(sweep::SweepArgs),
-    /// Tune the PI inner loop by fixed-structure H-infinity synthesis (eq. 4).
+    /// Tune the PI inner loop by fixed-structure H-infinity synthesis (eq. 4); prints the
+    /// result and writes no files.
     Tune(tune::TuneArgs),
 }
 
@@ -142,23 +145,66 @@ pub fn view(r: &crate::study::RunResult) -> crate::report::run_report::RunView<'
         plant: r.plant.name(),
         record: &r.record,
         borders: &r.borders,
+        mpc_horizon: r.mpc_horizon,
         horizons: &r.horizons,
         outcome: r.label(),
         completed: r.outcome.is_completed(),
     }
 }
 
-/// A progress bar on stderr for a run of `total` simulated seconds, hidden when `quiet`.
+/// A progress bar on stderr for a run of `total` simulated seconds, hidden when `quiet`: it
+/// counts simulated time in seconds ("12.3/43.2 s simulated"), its position set in ms.
 pub fn progress_bar(total: f64, label: &str, quiet: bool) -> indicatif::ProgressBar {
     if quiet {
         return indicatif::ProgressBar::hidden();
     }
     let pb = indicatif::ProgressBar::new((total * 1000.0).round().max(1.0) as u64);
+    let seconds = |ms: u64| format!("{:.1}", ms as f64 / 1000.0);
     pb.set_style(
-        indicatif::ProgressStyle::with_template("{prefix:>24} [{bar:30}] {pos}/{len} ms {elapsed}")
+        indicatif::ProgressStyle::with_template(
+            "{prefix:>24} [{bar:30}] {sim_pos}/{sim_len} s simulated {elapsed}",
+        )
+        .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar())
+        .with_key(
+            "sim_pos",
+            move |s: &indicatif::ProgressState, w: &mut dyn std::fmt::Write| {
+                let _ = w.write_str(&seconds(s.pos()));
+            },
+        )
+        .with_key(
+            "sim_len",
+            move |s: &indicatif::ProgressState, w: &mut dyn std::fmt::Write| {
+                let _ = w.write_str(&seconds(s.len().unwrap_or(0)));
+            },
+        )
+        .progress_chars("=> "),
+    );
+    pb.set_prefix(label.to_string());
+    pb
+}
+
+/// A progress bar on stderr counting `total` runs, hidden when `quiet`.
+pub fn runs_bar(total: usize, label: &str, quiet: bool) -> indicatif::ProgressBar {
+    if quiet {
+        return indicatif::ProgressBar::hidden();
+    }
+    let pb = indicatif::ProgressBar::new(total as u64);
+    pb.set_style(
+        indicatif::ProgressStyle::with_template("{prefix:>24} [{bar:30}] {pos}/{len} runs {elapsed}")
             .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar())
             .progress_chars("=> "),
     );
     pb.set_prefix(label.to_string());
+    pb
+}
+
+/// A spinner on stderr for work without a count, hidden when `quiet`.
+pub fn spinner(message: &str, quiet: bool) -> indicatif::ProgressBar {
+    if quiet {
+        return indicatif::ProgressBar::hidden();
+    }
+    let pb = indicatif::ProgressBar::new_spinner();
+    pb.set_message(message.to_string());
+    pb.enable_steady_tick(std::time::Duration::from_millis(200));
     pb
 }

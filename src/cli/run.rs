@@ -84,10 +84,12 @@ pub fn run(a: RunArgs) -> Result<(), CliError> {
             let r = run_case_with(&scene, i, p, &opts, |t| {
                 pb.set_position((t * 1000.0) as u64)
             });
-            pb.finish();
+            pb.finish_and_clear();
             r
         })
         .collect();
+    // The bars are cleared before the summary is printed, so the two never interleave.
+    let _ = multi.clear();
     for r in &results {
         let files = write_run(&view(r), &out)?;
         print_result(r, &files, a.json);
@@ -126,8 +128,9 @@ fn print_result(r: &RunResult, files: &[PathBuf], json: bool) {
         for n in &r.notes {
             println!("  {n}");
         }
-        for (k, v) in r.metrics.entries() {
-            println!("  {k:<24} {v:.6}");
+        for (k, v, unit) in r.metrics.entries() {
+            let unit = if unit == "count" { "" } else { unit };
+            println!("  {k:<24} {v} {unit}");
         }
     }
 }

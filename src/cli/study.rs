@@ -1,25 +1,40 @@
-//! `diffdrive study tracking [--plant ...] [--out DIR] [--scenes DIR]`.
+//! `diffdrive study tracking|racing [--plant ...] [--out DIR] [--scenes DIR]`.
 
 use super::{CliError, PlantChoice};
 use crate::plant::PlantKind;
 use crate::report::{finite_or_null, write_json_value, Figure, Panel};
+use crate::study::metrics::unit as metric_unit;
 use crate::study::tracking::{
     metric as tracking_metric, run_tracking_study, verdicts, Getter, CURVATURES, DESIGNS, TABLE,
 };
 use std::path::{Path, PathBuf};
 
+/// The studies.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum Which {
+    /// Trajectory tracking (claims C12, C13): P1 with D-I and P2 with D-II on the six bundled
+    /// tracking scenes.
+    Tracking,
+    /// Racing (claims C14, C15): both bundled race scenes at every horizon of `--horizons`.
+    Racing,
+}
+
 /// Arguments of `study`.
 #[derive(Debug, clap::Args)]
 pub struct StudyArgs {
-    /// Which study: `tracking`.
-    pub which: String,
-    /// Which plant (default: all for `tracking`, lpv for `racing`).
+    /// Which study.
+    #[arg(value_enum)]
+    pub which: Which,
+    /// Which plant (default: all three for `tracking`, lpv for `racing`; every choice works
+    /// for both).
     #[arg(long, value_enum)]
     pub plant: Option<PlantChoice>,
-    /// Output directory (default out/study-<which>).
+    /// Output directory for the study's JSON, text, figures and runs (default
+    /// out/study-<which>); created once the runs are done.
     #[arg(long)]
     pub out: Option<PathBuf>,
-    /// Folder of the bundled scenes (default scenes/tracking, or the crate's own copy).
+    /// Folder of the bundled scenes (default scenes/tracking or scenes/racing, or the crate's
+    /// own copy).
     #[arg(long)]
     pub scenes: Option<PathBuf>,
     /// Print the result as one JSON object.
@@ -48,12 +63,9 @@ pub fn bundled(sub: &str) -> PathBuf {
 
 /// Runs the command.
 pub fn run(a: StudyArgs) -> Result<(), CliError> {
-    match a.which.as_str() {
-        "tracking" => tracking(a),
-        "racing" => racing(a),
-        other => Err(CliError::Input(format!(
-            "unknown study `{other}` (expected tracking or racing)"
-        ))),
+    match a.which {
+        Which::Tracking => tracking(a),
+        Which::Racing => racing(a),
     }
 }
 
@@ -67,12 +79,10 @@ fn tracking(a: StudyArgs) -> Result<(), CliError> {
         .out
         .clone()
         .unwrap_or_else(|| PathBuf::from("out/study-tracking"));
-    std::fs::create_dir_all(&out)
-        .map_err(|e| CliError::Runtime(format!("cannot create {}: {e}", out.display())))?;
-    let pb = super::progress_bar(0.0, "tracking study", a.json);
-    pb.set_length((6 * plants.len()) as u64);
+    let pb = super::runs_bar(6 * plants.len(), "tracking study", a.json);
     let results = run_tracking_study(&dir, &plants, a.no_back_emf, || pb.inc(1))?;
     pb.finish_and_clear();
+    create_dir(&out)?;
     let mut json_rows = Vec::new();
     let mut json_verdicts = Vec::new();
     let mut text = String::new();
@@ -83,6 +93,11 @@ fn tracking(a: StudyArgs) -> Result<(), CliError> {
             text.push_str(&format!(" {:>22}", m));
         }
         text.push_str("  outcome\n");
+        text.push_str(&format!("{:<8} {:<8}", "", "(rad/m)"));
+        for (m, _) in &TABLE {
+            text.push_str(&format!(" {:>22}", format!("({})", metric_unit(m))));
+        }
+        text.push('\n');
         for r in rows {
             text.push_str(&format!("{:<8} {:<8.4}", r.design, r.curvature));
             let mut mj = serde_json::Map::new();
@@ -121,6 +136,12 @@ fn tracking(a: StudyArgs) -> Result<(), CliError> {
     }
     let obj = serde_json::json!({"rows": json_rows, "verdicts": json_verdicts});
     finish(&out, "tracking", &obj, &text, a.json)
+}
+
+/// Creates the output folder (once there is something to write into it).
+fn create_dir(out: &Path) -> Result<(), CliError> {
+    std::fs::create_dir_all(out)
+        .map_err(|e| CliError::Runtime(format!("cannot create {}: {e}", out.display())))
 }
 
 /// Writes a study's `<stem>.json` and `<stem>.txt` into `out`, then prints the JSON or the text.
@@ -208,14 +229,20 @@ fn tracking_figure(
                 .iter()
                 .map(|&k| tracking_metric(rows, design, k, get))
                 .collect();
-            p = p.line(design, ks.clone(), ys);
+            p = p.series(crate::report::Series::new(
+                design,
+                ks.clone(),
+                ys,
+                crate::report::SeriesStyle::LineMarkers,
+            ));
         }
         panels.push(p);
     }
     Figure::grid(
         format!(
-            "Tracking study on the {} plant (P1 D-I vs P2 D-II)",
-            plant.name()
+            "Tracking study on the {} plant (P1 D-I vs P2 D-II): {}",
+            plant.name(),
+            outcome_counts(rows.iter().map(|r| r.result.label()))
         ),
         panels,
         2,
@@ -223,6 +250,20 @@ fn tracking_figure(
     .with_size(1100, 800)
     .save(out, &format!("tracking-{}", plant.name()))?;
     Ok(())
+}
+
+/// "6 runs: 4 completed+slip, 2 completed" (labels in first-seen order).
+fn outcome_counts(labels: impl Iterator<Item = String>) -> String {
+    let mut counts: Vec<(String, usize)> = Vec::new();
+    for l in labels {
+        match counts.iter_mut().find(|(k, _)| *k == l) {
+            Some((_, n)) => *n += 1,
+            None => counts.push((l, 1)),
+        }
+    }
+    let total: usize = counts.iter().map(|c| c.1).sum();
+    let parts: Vec<String> = counts.iter().map(|(k, n)| format!("{n} {k}")).collect();
+    format!("{total} runs: {}", parts.join(", "))
 }
 
 fn racing(a: StudyArgs) -> Result<(), CliError> {
@@ -233,35 +274,20 @@ fn racing(a: StudyArgs) -> Result<(), CliError> {
         .out
         .clone()
         .unwrap_or_else(|| PathBuf::from("out/study-racing"));
-    std::fs::create_dir_all(&out)
-        .map_err(|e| CliError::Runtime(format!("cannot create {}: {e}", out.display())))?;
-    let pb = super::progress_bar(0.0, "racing study", a.json);
-    pb.set_length((2 * horizons.len() * plants.len()) as u64);
+    let pb = super::runs_bar(2 * horizons.len() * plants.len(), "racing study", a.json);
     let dir = a.scenes.clone().unwrap_or_else(|| bundled("racing"));
     let results = run_racing_study(&dir, &horizons, &plants, a.no_back_emf, || pb.inc(1))?;
     pb.finish_and_clear();
+    create_dir(&out)?;
     let mut text = String::new();
     let mut json_rows = Vec::new();
     let mut json_verdicts = Vec::new();
     for (plant, rows) in &results {
         text.push_str(&format!("\n== plant: {} ==\n", plant.name()));
-        text.push_str("robot  H_p  lap_time_s  violations  max_violation_m  qp_failures  max|delta_e|  mpc_ms_median  outcome\n");
         let mut sorted = rows.clone();
         sorted.sort_by_key(|r| (r.robot, r.horizon));
+        text.push_str(&racing_table_text(&sorted));
         for r in &sorted {
-            let rm = r.result.metrics.racing().copied().unwrap_or_default();
-            text.push_str(&format!(
-                "{:<6} {:>3} {:>11.2} {:>11} {:>16.3} {:>12} {:>13.2} {:>14.3}  {}\n",
-                r.robot,
-                r.horizon,
-                rm.lap_time_s,
-                rm.track_violations,
-                rm.max_violation_m,
-                rm.qp_failures,
-                rm.common.max_abs_delta_voltage,
-                rm.mpc_step_ms_median,
-                r.result.label()
-            ));
             let mj = r.result.metrics.to_json();
             json_rows.push(serde_json::json!({"plant": plant.name(), "robot": r.robot,
                 "horizon": r.horizon, "outcome": r.result.label(), "metrics": mj}));
@@ -274,27 +300,7 @@ fn racing(a: StudyArgs) -> Result<(), CliError> {
             json_verdicts.push(serde_json::json!({"claim": claim, "plant": plant.name(),
                 "verdict": v.label(), "reasons": reasons}));
         }
-        let mut p = Panel::new(
-            format!("Lap time against horizon ({} plant)", plant.name()),
-            "prediction horizon H_p",
-            "lap time (s)",
-        );
-        for robot in ["P1", "P2"] {
-            let mut pts: Vec<(f64, f64)> = sorted
-                .iter()
-                .filter(|r| r.robot == robot)
-                .map(|r| {
-                    (
-                        r.horizon as f64,
-                        r.result.metrics.racing().map_or(f64::NAN, |m| m.lap_time_s),
-                    )
-                })
-                .collect();
-            pts.sort_by(|a, b| a.0.total_cmp(&b.0));
-            let (x, y): (Vec<f64>, Vec<f64>) = pts.into_iter().unzip();
-            p = p.line(robot, x, y);
-        }
-        Figure::single(p).save(&out, &format!("lap-time-vs-horizon-{}", plant.name()))?;
+        crate::report::lap_time_figure::lap_time_figure(*plant, rows, &horizons, &out)?;
         for r in rows.iter().filter(|r| r.horizon == 15 || r.horizon == 25) {
             crate::report::run_report::write_run(
                 &super::view(&r.result),
@@ -305,4 +311,27 @@ fn racing(a: StudyArgs) -> Result<(), CliError> {
     let obj =
         serde_json::json!({"horizons": horizons, "rows": json_rows, "verdicts": json_verdicts});
     finish(&out, "racing", &obj, &text, a.json)
+}
+
+/// The racing rows as a text table, each column with its unit.
+fn racing_table_text(sorted: &[crate::study::racing::RacingRow]) -> String {
+    let mut text = String::from(
+        "robot  H_p  lap_time_s  violations  max_violation_m  qp_failures  max|delta_e|_V  mpc_ms_median  outcome\n",
+    );
+    for r in sorted {
+        let rm = r.result.metrics.racing().copied().unwrap_or_default();
+        text.push_str(&format!(
+            "{:<6} {:>3} {:>11.2} {:>11} {:>16.3} {:>12} {:>15.2} {:>14.3}  {}\n",
+            r.robot,
+            r.horizon,
+            rm.lap_time_s,
+            rm.track_violations,
+            rm.max_violation_m,
+            rm.qp_failures,
+            rm.common.max_abs_delta_voltage,
+            rm.mpc_step_ms_median,
+            r.result.label()
+        ));
+    }
+    text
 }

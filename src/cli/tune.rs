@@ -78,82 +78,13 @@ pub fn run(a: TuneArgs) -> Result<(), CliError> {
     let analysis = LoopAnalysis::new(&plant, &result.gains)
         .map_err(|e| CliError::Runtime(format!("loop analysis of the tuned gains: {e}")))?;
     let targets = weights.targets();
-    let g = &result.gains;
     if a.json {
-        let mut obj = analysis_json(&analysis);
-        obj["gamma"] = finite_or_null(result.gamma);
-        obj["gains"] = json!([g.g1, g.z1, g.g2, g.z2]);
-        obj["rolloff"] = json!(g.rolloff);
-        obj["targets"] = json!({
-            "v": targets[0].map_or(serde_json::Value::Null, finite_or_null),
-            "omega": targets[1].map_or(serde_json::Value::Null, finite_or_null),
-        });
-        obj["starts"] = json!(result
-            .starts
-            .iter()
-            .map(|s| json!({
-                "random": s.random,
-                "initial": [s.initial.g1, s.initial.z1, s.initial.g2, s.initial.z2],
-                "initial_rolloff": s.initial.rolloff,
-                "initial_gamma": finite_or_null(s.initial_gamma),
-                "gains": [s.gains.g1, s.gains.z1, s.gains.g2, s.gains.z2],
-                "rolloff": s.gains.rolloff,
-                "gamma": finite_or_null(s.gamma),
-                "evaluations": s.evaluations,
-            }))
-            .collect::<Vec<_>>());
-        obj["seed"] = json!(a.seed);
-        obj["seconds"] = json!(elapsed);
-        obj["robot"] = json!(a.plant.robot.display().to_string());
-        obj["cg_offset"] = json!(robot.cg_offset);
-        obj["operating_point"] = json!({"v": a.plant.v, "omega": a.plant.omega});
-        println!("{obj}");
+        println!(
+            "{}",
+            tune_json(&a, &robot, &result, &analysis, targets, elapsed)
+        );
     } else {
-        println!(
-            "tuning the PI inner loop of {} (d = {} m) at v = {} m/s, omega = {} rad/s",
-            a.plant.robot.display(),
-            robot.cg_offset,
-            a.plant.v,
-            a.plant.omega
-        );
-        for (k, s) in result.starts.iter().enumerate() {
-            println!(
-                "  start {k} ({}): gamma {:.5} -> {:.5} in {} evaluations, gains {:.4}, {:.4}, \
-                 {:.4}, {:.4}, roll-off {:.2}",
-                if s.random { "random" } else { "paper" },
-                s.initial_gamma,
-                s.gamma,
-                s.evaluations,
-                s.gains.g1,
-                s.gains.z1,
-                s.gains.g2,
-                s.gains.z2,
-                s.gains.rolloff
-            );
-        }
-        println!(
-            "tuned: gamma = {:.5}, g1 = {:.4}, z1 = {:.4}, g2 = {:.4}, z2 = {:.4}, roll-off {:.2} \
-             rad/s ({:.2} s)",
-            result.gamma, g.g1, g.z1, g.g2, g.z2, g.rolloff, elapsed
-        );
-        if let Some(ch) = &analysis.channels {
-            for (k, name) in ["B_v", "B_omega"].iter().enumerate() {
-                let b = ch[k].bandwidth.unwrap_or(f64::NAN);
-                match targets[k] {
-                    Some(t) => println!(
-                        "  {name} = {b:.3} rad/s, target {t} rad/s ({:+.1} %)",
-                        100.0 * (b / t - 1.0)
-                    ),
-                    None => println!("  {name} = {b:.3} rad/s"),
-                }
-            }
-        }
-        let paper = if robot.cg_offset < 0.0 {
-            PaperTable2::D2
-        } else {
-            PaperTable2::D1
-        };
-        print_comparison(&analysis, &paper);
+        print_tune(&a, &robot, &result, &analysis, targets, elapsed);
     }
     if !analysis.stable {
         return Err(CliError::Runtime(
@@ -161,4 +92,101 @@ pub fn run(a: TuneArgs) -> Result<(), CliError> {
         ));
     }
     Ok(())
+}
+
+/// The `tune --json` object: the `inner` analysis of the tuned loop and the tuning record.
+fn tune_json(
+    a: &TuneArgs,
+    robot: &crate::robot::Robot,
+    result: &crate::control::TuneResult,
+    analysis: &LoopAnalysis,
+    targets: [Option<f64>; 2],
+    elapsed: f64,
+) -> serde_json::Value {
+    let g = &result.gains;
+    let mut obj = analysis_json(analysis);
+    obj["gamma"] = finite_or_null(result.gamma);
+    obj["gains"] = json!([g.g1, g.z1, g.g2, g.z2]);
+    obj["rolloff"] = json!(g.rolloff);
+    obj["targets"] = json!({
+        "v": targets[0].map_or(serde_json::Value::Null, finite_or_null),
+        "omega": targets[1].map_or(serde_json::Value::Null, finite_or_null),
+    });
+    obj["starts"] = json!(result
+        .starts
+        .iter()
+        .map(|s| json!({
+            "random": s.random,
+            "initial": [s.initial.g1, s.initial.z1, s.initial.g2, s.initial.z2],
+            "initial_rolloff": s.initial.rolloff,
+            "initial_gamma": finite_or_null(s.initial_gamma),
+            "gains": [s.gains.g1, s.gains.z1, s.gains.g2, s.gains.z2],
+            "rolloff": s.gains.rolloff,
+            "gamma": finite_or_null(s.gamma),
+            "evaluations": s.evaluations,
+        }))
+        .collect::<Vec<_>>());
+    obj["seed"] = json!(a.seed);
+    obj["seconds"] = json!(elapsed);
+    obj["robot"] = json!(a.plant.robot.display().to_string());
+    obj["cg_offset"] = json!(robot.cg_offset);
+    obj["operating_point"] = json!({"v": a.plant.v, "omega": a.plant.omega});
+    obj
+}
+
+/// The tuning as text: each start, the tuned gains, the bandwidths and Table II.
+fn print_tune(
+    a: &TuneArgs,
+    robot: &crate::robot::Robot,
+    result: &crate::control::TuneResult,
+    analysis: &LoopAnalysis,
+    targets: [Option<f64>; 2],
+    elapsed: f64,
+) {
+    let g = &result.gains;
+    println!(
+        "tuning the PI inner loop of {} (d = {} m) at v = {} m/s, omega = {} rad/s",
+        a.plant.robot.display(),
+        robot.cg_offset,
+        a.plant.v,
+        a.plant.omega
+    );
+    for (k, s) in result.starts.iter().enumerate() {
+        println!(
+            "  start {k} ({}): gamma {:.5} -> {:.5} in {} evaluations, gains {:.4}, {:.4}, \
+             {:.4}, {:.4}, roll-off {:.2}",
+            if s.random { "random" } else { "paper" },
+            s.initial_gamma,
+            s.gamma,
+            s.evaluations,
+            s.gains.g1,
+            s.gains.z1,
+            s.gains.g2,
+            s.gains.z2,
+            s.gains.rolloff
+        );
+    }
+    println!(
+        "tuned: gamma = {:.5}, g1 = {:.4}, z1 = {:.4}, g2 = {:.4}, z2 = {:.4}, roll-off {:.2} \
+         rad/s ({:.2} s)",
+        result.gamma, g.g1, g.z1, g.g2, g.z2, g.rolloff, elapsed
+    );
+    if let Some(ch) = &analysis.channels {
+        for (k, name) in ["B_v", "B_omega"].iter().enumerate() {
+            let b = ch[k].bandwidth.unwrap_or(f64::NAN);
+            match targets[k] {
+                Some(t) => println!(
+                    "  {name} = {b:.3} rad/s, target {t} rad/s ({:+.1} %)",
+                    100.0 * (b / t - 1.0)
+                ),
+                None => println!("  {name} = {b:.3} rad/s"),
+            }
+        }
+    }
+    let paper = if robot.cg_offset < 0.0 {
+        PaperTable2::D2
+    } else {
+        PaperTable2::D1
+    };
+    print_comparison(analysis, &paper);
 }

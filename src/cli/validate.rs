@@ -37,13 +37,12 @@ pub fn run(a: ValidateArgs) -> Result<(), CliError> {
         .out
         .clone()
         .unwrap_or_else(|| PathBuf::from("out").join(&scene.spec.name));
-    std::fs::create_dir_all(&out)
-        .map_err(|e| CliError::Runtime(format!("cannot create {}: {e}", out.display())))?;
-    let pb = super::progress_bar(0.0, "validate", a.json);
-    pb.set_message("running");
+    let pb = super::spinner("validate: running the three plants", a.json);
     let (runs, cmp) = validate(&scene);
     let dep = departure_study(&scene, PlantKind::Physics, &AMPLITUDES);
     pb.finish_and_clear();
+    std::fs::create_dir_all(&out)
+        .map_err(|e| CliError::Runtime(format!("cannot create {}: {e}", out.display())))?;
     overlay_figures(&scene, &runs, &dep, &out)?;
     let grip = grip_map_figure(&scene, &out)?;
     let coulomb = coulomb_against_nonlinear(&scene, &runs);
@@ -115,7 +114,15 @@ fn overlay_figures(
         }
         panels.push(path);
         Figure::grid(
-            format!("{}: {} on the three plants", scene.spec.name, case.name),
+            format!(
+                "{}: {} on the three plants ({})",
+                scene.spec.name,
+                case.name,
+                mine.iter()
+                    .map(|r| format!("{} {}", r.plant.name(), r.label()))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            ),
             panels,
             2,
         )
@@ -123,17 +130,21 @@ fn overlay_figures(
         .save(out, &format!("overlay-{}", case.name))?;
     }
     let mut dep_panel = Panel::new(
-        "LPV frozen at (2, 1.2) vs physics",
+        format!(
+            "{}: LPV model frozen at (2, 1.2) against the physics plant ({:?} wheel contact)",
+            scene.spec.name, scene.spec.plant.wheel_contact
+        ),
         "step in omega_c (rad/s)",
         "max |omega_lpv - omega_physics| (rad/s)",
     );
     for (case, _) in &scene.robots {
         let pts: Vec<_> = dep.iter().filter(|d| d.robot == case.name).collect();
-        dep_panel = dep_panel.line(
+        dep_panel = dep_panel.series(crate::report::Series::new(
             case.name.clone(),
             pts.iter().map(|d| d.amplitude).collect::<Vec<_>>(),
             pts.iter().map(|d| d.max_abs_omega).collect::<Vec<_>>(),
-        );
+            crate::report::SeriesStyle::LineMarkers,
+        ));
     }
     Figure::single(dep_panel).save(out, "departure")?;
     Ok(())

@@ -21,6 +21,14 @@ pub enum ReportError {
         /// The underlying I/O error.
         source: std::io::Error,
     },
+    /// A file written a moment before could not be read back.
+    #[error("cannot read {path}: {source}")]
+    Read {
+        /// The file that could not be read.
+        path: PathBuf,
+        /// The underlying I/O error.
+        source: std::io::Error,
+    },
     /// The plotting library failed while drawing or encoding a file.
     #[error("cannot draw {path}: {message}")]
     Draw {

@@ -12,6 +12,8 @@ pub enum SeriesStyle {
     /// A solid line through the points.
     #[default]
     Line,
+    /// A solid line with a filled marker at every point (for series of few points).
+    LineMarkers,
     /// A dashed line through the points.
     Dashed,
     /// Filled circular markers at the points, no line.
@@ -130,6 +132,26 @@ impl Panel {
         self
     }
 
+    /// Make series that repeat an earlier series distinguishable: a later series with the same
+    /// abscissae whose every ordinate lies within `tol` (in `unit`) of the earlier one's is
+    /// drawn as markers at about 30 of its points, on top of the earlier curve, and its legend
+    /// entry says which curve it lies on.
+    pub fn mark_coincident(mut self, tol: f64, unit: &str) -> Self {
+        for j in 1..self.series.len() {
+            let Some(i) = (0..j).find(|&i| coincide(&self.series[i], &self.series[j], tol)) else {
+                continue;
+            };
+            let earlier = self.series[i].label.clone();
+            let s = &mut self.series[j];
+            let step = (s.x.len() / 30).max(1);
+            s.x = s.x.iter().step_by(step).copied().collect();
+            s.y = s.y.iter().step_by(step).copied().collect();
+            s.style = SeriesStyle::Points;
+            s.label = format!("{} (dots: on {earlier}, within {tol} {unit})", s.label);
+        }
+        self
+    }
+
     /// Add a series.
     pub fn series(mut self, series: Series) -> Self {
         self.series.push(series);
@@ -165,6 +187,18 @@ impl Panel {
     ) -> Self {
         self.series(Series::new(label, x, y, SeriesStyle::Points))
     }
+}
+
+/// Whether `b` lies on `a`: same abscissae, every ordinate within `tol` (non-finite in both
+/// counts as equal), and at least one point.
+fn coincide(a: &Series, b: &Series, tol: f64) -> bool {
+    !a.x.is_empty()
+        && a.x == b.x
+        && a.y.len() == b.y.len()
+        && a.y
+            .iter()
+            .zip(&b.y)
+            .all(|(p, q)| (p - q).abs() <= tol || (!p.is_finite() && !q.is_finite()))
 }
 
 /// Default figure width in pixels.

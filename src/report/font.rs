@@ -9,6 +9,9 @@ use super::error::ReportError;
 /// The font family name figures use for all their text.
 pub(crate) const FAMILY: &str = "sans-serif";
 
+/// The bundled DejaVu Sans (`assets/`, Bitstream Vera licence).
+pub(crate) const DEJAVU_SANS: &[u8] = include_bytes!("../../assets/DejaVuSans.ttf");
+
 static REGISTERED: OnceLock<bool> = OnceLock::new();
 
 /// Register the bundled font once per process; later calls are free.
@@ -17,7 +20,7 @@ pub(crate) fn ensure_font() -> Result<(), ReportError> {
         plotters::style::register_font(
             FAMILY,
             FontStyle::Normal,
-            include_bytes!("../../assets/DejaVuSans.ttf"),
+            DEJAVU_SANS,
         )
         .is_ok()
     });

@@ -11,6 +11,7 @@ use super::contour::{class_boundary, zero_contour, Segment};
 use super::error::{DrawError, ReportError};
 use super::figure::{DEFAULT_HEIGHT, DEFAULT_WIDTH};
 use super::font::FAMILY;
+use super::heatmap_legend::draw_legend_rows;
 use super::output::{self, Render};
 use super::palette::{viridis, BINARY_FALSE, BINARY_TRUE, UNDEFINED_GREY};
 use super::range::{
@@ -211,7 +212,7 @@ fn edges(c: &[f64]) -> Vec<f64> {
     }
 }
 
-const MARGIN_TOP: u32 = 10;
+pub(crate) const MARGIN_TOP: u32 = 10;
 const MARGIN_BOTTOM: u32 = 8;
 const MARGIN_LEFT: u32 = 8;
 const MARGIN_RIGHT: u32 = 16;
@@ -220,9 +221,9 @@ const Y_LABEL_AREA: u32 = 78;
 const TITLE_PX: f64 = 22.0;
 const AXIS_LABEL_PX: f64 = 16.0;
 const TICK_PX: f64 = 14.0;
-const LEGEND_PX: f64 = 14.0;
+pub(crate) const LEGEND_PX: f64 = 14.0;
 /// Height of one legend row (swatch plus text) in pixels.
-const ROW_PX: i32 = 26;
+pub(crate) const ROW_PX: i32 = 26;
 /// Width of the colour bar in pixels.
 const BAR_PX: u32 = 22;
 
@@ -242,24 +243,7 @@ impl Render for Heatmap {
         let any_undefined = cells.iter().flatten().any(|&c| c == Cell::Undefined);
         let (ex, ey) = (edges(&self.x), edges(&self.y));
 
-        let contour: Vec<Segment> = if !self.contour_zero {
-            Vec::new()
-        } else if let HeatKind::Binary { .. } = self.kind {
-            let class: Vec<Vec<Option<bool>>> = cells
-                .iter()
-                .map(|r| {
-                    r.iter()
-                        .map(|c| match c {
-                            Cell::Undefined => None,
-                            Cell::Level(k) => Some(*k == 1),
-                        })
-                        .collect()
-                })
-                .collect();
-            class_boundary(&ex, &ey, &class)
-        } else {
-            zero_contour(&self.x, &self.y, &self.z)
-        };
+        let contour = self.contour(&cells, &ex, &ey);
 
         // Side column: colour bar or legend, sized to its text.
         let legend_texts: Vec<&str> = match &self.kind {
@@ -327,6 +311,28 @@ impl Render for Heatmap {
 }
 
 impl Heatmap {
+    /// The zero contour (continuous) or the class boundary (binary), if asked for.
+    fn contour(&self, cells: &[Vec<Cell>], ex: &[f64], ey: &[f64]) -> Vec<Segment> {
+        if !self.contour_zero {
+            Vec::new()
+        } else if let HeatKind::Binary { .. } = self.kind {
+            let class: Vec<Vec<Option<bool>>> = cells
+                .iter()
+                .map(|r| {
+                    r.iter()
+                        .map(|c| match c {
+                            Cell::Undefined => None,
+                            Cell::Level(k) => Some(*k == 1),
+                        })
+                        .collect()
+                })
+                .collect();
+            class_boundary(ex, ey, &class)
+        } else {
+            zero_contour(&self.x, &self.y, &self.z)
+        }
+    }
+
     /// Draw the cells, axes and contour.
     fn draw_map<DB: DrawingBackend>(
         &self,
@@ -457,45 +463,4 @@ impl Heatmap {
             .draw()?;
         Ok(())
     }
-}
-
-/// Draw legend rows (swatch or line sample plus text) from the top of `area`, under an optional
-/// heading. A row with no colour shows a black line sample (the contour).
-fn draw_legend_rows<DB: DrawingBackend>(
-    area: &DrawingArea<DB, Shift>,
-    heading: &str,
-    rows: &[(Option<RGBColor>, &str)],
-) -> Result<(), DrawError> {
-    let text = (FAMILY, LEGEND_PX)
-        .into_font()
-        .color(&BLACK)
-        .pos(Pos::new(HPos::Left, VPos::Center));
-    let x0 = 12;
-    let mut y = MARGIN_TOP as i32 + ROW_PX / 2;
-    if !heading.is_empty() {
-        area.draw_text(heading, &text, (x0, y))?;
-        y += ROW_PX;
-    }
-    for (colour, label) in rows {
-        match colour {
-            Some(c) => {
-                area.draw(&Rectangle::new([(x0, y - 8), (x0 + 16, y + 8)], c.filled()))?;
-                area.draw(&Rectangle::new(
-                    [(x0, y - 8), (x0 + 16, y + 8)],
-                    BLACK.mix(0.5),
-                ))?;
-            }
-            None => {
-                let style = ShapeStyle {
-                    color: BLACK.to_rgba(),
-                    filled: false,
-                    stroke_width: 2,
-                };
-                area.draw(&PathElement::new(vec![(x0, y), (x0 + 16, y)], style))?;
-            }
-        }
-        area.draw_text(label, &text, (x0 + 24, y))?;
-        y += ROW_PX;
-    }
-    Ok(())
 }

@@ -53,12 +53,8 @@ impl Map {
     }
 }
 
-/// The animation as SVG markup (one `<svg>` element), or `None` without poses.
-pub fn lap_svg(a: &LapAnimation) -> Option<String> {
-    let n = a.t.len().min(a.x.len()).min(a.y.len()).min(a.theta.len());
-    if n < 2 {
-        return None;
-    }
+/// The bounding box (x0, x1, y0, y1) of the borders and the first `n` poses (finite points).
+fn bounds(a: &LapAnimation, n: usize) -> (f64, f64, f64, f64) {
     let all = a
         .borders
         .iter()
@@ -74,6 +70,16 @@ pub fn lap_svg(a: &LapAnimation) -> Option<String> {
     for (x, y) in all.filter(|p| p.0.is_finite() && p.1.is_finite()) {
         (x0, x1, y0, y1) = (x0.min(x), x1.max(x), y0.min(y), y1.max(y));
     }
+    (x0, x1, y0, y1)
+}
+
+/// The animation as SVG markup (one `<svg>` element), or `None` without poses.
+pub fn lap_svg(a: &LapAnimation) -> Option<String> {
+    let n = a.t.len().min(a.x.len()).min(a.y.len()).min(a.theta.len());
+    if n < 2 {
+        return None;
+    }
+    let (x0, x1, y0, y1) = bounds(a, n);
     let s = (WIDTH - 2.0 * PAD) / (x1 - x0).max(1e-9);
     let m = Map { x0, y1, s };
     let height = TITLE_H + 2.0 * PAD + (y1 - y0) * s;
@@ -97,6 +103,14 @@ pub fn lap_svg(a: &LapAnimation) -> Option<String> {
     }
     let driven: Vec<(f64, f64)> = (0..n).map(|i| (a.x[i], a.y[i])).collect();
     let _ = write!(svg, "<polyline points=\"{}\" fill=\"none\" stroke=\"#1f77b4\" stroke-width=\"1\" stroke-opacity=\"0.5\"/>", m.polyline(&driven));
+    write_horizons(&mut svg, a, &m, t0, dur);
+    write_footprint(&mut svg, a, &m, n, &key, dur);
+    Some(svg)
+}
+
+/// Each predicted horizon, shown from its outer tick until the next captured one.
+fn write_horizons(svg: &mut String, a: &LapAnimation, m: &Map, t0: f64, dur: f64) {
+    let key = |t: f64| ((t - t0) / dur).clamp(0.0, 1.0);
     for (i, (th, pts)) in a.horizons.iter().enumerate() {
         let end = a.horizons.get(i + 1).map_or(t0 + dur, |h| h.0);
         let (k0, k1) = (key(*th), key(end));
@@ -114,6 +128,17 @@ pub fn lap_svg(a: &LapAnimation) -> Option<String> {
             m.polyline(pts)
         );
     }
+}
+
+/// The footprint moving and turning through the `n` poses, and the closing tags.
+fn write_footprint(
+    svg: &mut String,
+    a: &LapAnimation,
+    m: &Map,
+    n: usize,
+    key: &dyn Fn(f64) -> f64,
+    dur: f64,
+) {
     let moves: Vec<String> = (0..n)
         .map(|i| {
             let (p, q) = m.pt(a.x[i], a.y[i]);
@@ -125,7 +150,7 @@ pub fn lap_svg(a: &LapAnimation) -> Option<String> {
         .map(|i| format!("{:.1}", -a.theta[i].to_degrees()))
         .collect();
     let times: Vec<String> = (0..n).map(|i| format!("{:.5}", key(a.t[i]))).collect();
-    let (l, w) = (a.footprint.0 * s, a.footprint.1 * s);
+    let (l, w) = (a.footprint.0 * m.s, a.footprint.1 * m.s);
     let _ = write!(
         svg,
         "<g><animateTransform attributeName=\"transform\" type=\"translate\" values=\"{}\" keyTimes=\"{}\" \
@@ -141,7 +166,6 @@ pub fn lap_svg(a: &LapAnimation) -> Option<String> {
         -w / 2.0,
         l / 2.0,
     );
-    Some(svg)
 }
 
 #[cfg(test)]

@@ -3,11 +3,15 @@
 //! Figures are described declaratively ([`Figure`], [`Panel`], [`Series`], [`Heatmap`]) and drawn
 //! by plotters with the bundled DejaVu Sans font, so no system font library is needed.
 
+mod bitmap_text;
 mod clip;
 mod contour;
 mod font;
+mod heatmap_legend;
+mod legend;
 mod output;
 mod render;
+mod series_draw;
 
 pub mod claim_text;
 pub mod csv;
@@ -19,8 +23,10 @@ pub mod json;
 pub mod lap_svg;
 pub mod lap_time_figure;
 pub mod palette;
+pub mod plant_text;
 pub mod range;
 pub mod reproduce_doc;
+pub mod reproduce_files;
 pub mod run_report;
 pub mod sweep_figures;
 

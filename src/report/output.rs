@@ -6,6 +6,7 @@ use plotters::coord::Shift;
 use plotters::prelude::{BitMapBackend, DrawingArea, DrawingBackend, IntoDrawingArea, SVGBackend};
 use plotters::style::WHITE;
 
+use super::bitmap_text::TextFix;
 use super::error::{DrawError, ReportError};
 use super::font::ensure_font;
 
@@ -87,7 +88,8 @@ pub(crate) fn save_both<R: Render>(
 
     let png_path = dir.join(format!("{stem}.png"));
     {
-        let root = BitMapBackend::new(&png_path, (width, height)).into_drawing_area();
+        let root =
+            TextFix(BitMapBackend::new(&png_path, (width, height))).into_drawing_area();
         root.fill(&WHITE)
             .map_err(|e| DrawError::from(e).at(png_path.clone()))?;
         item.render(&root).map_err(|e| e.at(png_path.clone()))?;

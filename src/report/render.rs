@@ -9,6 +9,8 @@ use super::clip::Window;
 use super::error::{DrawError, ReportError};
 use super::figure::{Figure, Panel, PanelLayout, SeriesStyle};
 use super::font::FAMILY;
+use super::legend::legend_corner;
+use super::series_draw::{draw_series, Chart};
 use super::output::Render;
 use super::palette::tab10;
 use super::range::{
@@ -34,9 +36,9 @@ const LEGEND_PX: f64 = 14.0;
 /// Space above a figure title, in pixels.
 const TITLE_TOP_PX: u32 = 6;
 /// Line width of series, in pixels.
-const LINE_WIDTH: u32 = 2;
+pub(crate) const LINE_WIDTH: u32 = 2;
 /// Marker radius of point series, in pixels.
-const MARKER_RADIUS: i32 = 3;
+pub(crate) const MARKER_RADIUS: i32 = 3;
 /// Smallest grid cell a panel may get, in pixels.
 const MIN_CELL: (u32, u32) = (180, 140);
 
@@ -184,7 +186,21 @@ fn plan_ranges(panel: &Panel, plot_px: (u32, u32)) -> Plan {
         }
     };
     let (x, y) = if panel.equal_aspect {
-        equal_aspect_ranges(x, y, plot_px.0, plot_px.1)
+        // The widened axis keeps the data at its low end (left, bottom) unless its range was
+        // fixed: the slack is then on the right or at the top, where the legend goes on ties
+        // (upper right), so the legend sits beside a path (a race track) rather than on it.
+        let (wx, wy) = equal_aspect_ranges(x, y, plot_px.0, plot_px.1);
+        let at_low_end = |fixed: bool, data: (f64, f64), wide: (f64, f64)| {
+            if fixed {
+                wide
+            } else {
+                (data.0, data.0 + (wide.1 - wide.0))
+            }
+        };
+        (
+            at_low_end(panel.x_range.is_some(), x, wx),
+            at_low_end(panel.y_range.is_some(), y, wy),
+        )
     } else {
         (x, y)
     };
@@ -218,11 +234,15 @@ fn draw_panel<DB: DrawingBackend>(
 }
 
 /// A series prepared for drawing: clipped pieces (lines) or visible points, in data space.
-struct Prepared {
-    label: String,
-    style: SeriesStyle,
-    color: RGBColor,
-    pieces: Vec<Vec<(f64, f64)>>,
+pub(crate) struct Prepared {
+    /// Legend text (empty: not in the legend).
+    pub(crate) label: String,
+    /// How it is drawn.
+    pub(crate) style: SeriesStyle,
+    /// Its colour.
+    pub(crate) color: RGBColor,
+    /// Clipped polyline pieces, or (for markers) one piece of the visible points.
+    pub(crate) pieces: Vec<Vec<(f64, f64)>>,
 }
 
 /// Split each series into finite runs and clip them to the visible window.
@@ -257,7 +277,10 @@ fn prepare(panel: &Panel, plan: &Plan) -> (Vec<Prepared>, Window) {
                     .flatten()
                     .filter(|&p| win.contains(p))
                     .collect()],
-                SeriesStyle::Line | SeriesStyle::Dashed | SeriesStyle::Faint => {
+                SeriesStyle::Line
+                | SeriesStyle::LineMarkers
+                | SeriesStyle::Dashed
+                | SeriesStyle::Faint => {
                     runs.iter().flat_map(|r| win.clip_polyline(r)).collect()
                 }
             };
@@ -297,7 +320,60 @@ where
         .y_label_area_size(Y_LABEL_AREA)
         .build_cartesian_2d(x_spec, plan.y.0..plan.y.1)?;
     let plot_px = chart.plotting_area().dim_in_pixel();
+    draw_mesh(&mut chart, panel, plan, plot_px)?;
+    let (prepared, win) = prepare(panel, plan);
+    // Reference lines first, so data is drawn over them.
+    draw_hlines(&mut chart, panel, plan)?;
+    for s in &prepared {
+        draw_series(&mut chart, s)?;
+    }
+    if !plan.has_data {
+        let centre_x = if panel.log_x {
+            (plan.x.0 * plan.x.1).sqrt()
+        } else {
+            0.5 * (plan.x.0 + plan.x.1)
+        };
+        let centre = (centre_x, 0.5 * (plan.y.0 + plan.y.1));
+        let style = (FAMILY, AXIS_LABEL_PX)
+            .into_font()
+            .color(&RGBColor(110, 110, 110))
+            .pos(Pos::new(HPos::Center, VPos::Center));
+        chart.draw_series(std::iter::once(Text::new("no data", centre, style)))?;
+    }
+    // Frame the plotting area (plotters only draws the left and bottom axes).
+    chart.draw_series(std::iter::once(Rectangle::new(
+        [(plan.x.0, plan.y.0), (plan.x.1, plan.y.1)],
+        BLACK.mix(0.8),
+    )))?;
+    if prepared.iter().any(|s| !s.label.is_empty()) {
+        let position = legend_corner(&prepared, &win, panel.log_x, plot_px);
+        chart
+            .configure_series_labels()
+            .position(position)
+            .margin(10)
+            .label_font((FAMILY, LEGEND_PX))
+            .background_style(WHITE.mix(0.88))
+            .border_style(BLACK.mix(0.45))
+            .draw()?;
+    }
+    Ok(PanelLayout {
+        plot_px,
+        x_range: plan.x,
+        y_range: plan.y,
+    })
+}
 
+/// Grid, axes, tick labels and axis labels.
+fn draw_mesh<DB, X>(
+    chart: &mut Chart<'_, DB, X>,
+    panel: &Panel,
+    plan: &Plan,
+    plot_px: (u32, u32),
+) -> Result<(), DrawError>
+where
+    DB: DrawingBackend,
+    X: Ranged<ValueType = f64> + ValueFormatter<f64>,
+{
     let x_span = plan.x.1 - plan.x.0;
     let y_span = plan.y.1 - plan.y.0;
     let log_x = panel.log_x;
@@ -323,10 +399,19 @@ where
         .light_line_style(BLACK.mix(0.05))
         .axis_style(BLACK.mix(0.8))
         .draw()?;
+    Ok(())
+}
 
-    let (prepared, win) = prepare(panel, plan);
-
-    // Reference lines first, so data is drawn over them.
+/// The panel's horizontal reference lines, dashed grey, each with its label at the right end.
+fn draw_hlines<DB, X>(
+    chart: &mut Chart<'_, DB, X>,
+    panel: &Panel,
+    plan: &Plan,
+) -> Result<(), DrawError>
+where
+    DB: DrawingBackend,
+    X: Ranged<ValueType = f64> + ValueFormatter<f64>,
+{
     let grey = RGBColor(90, 90, 90);
     let ref_style = ShapeStyle {
         color: grey.to_rgba(),
@@ -354,163 +439,5 @@ where
             ))?;
         }
     }
-
-    for s in &prepared {
-        let style = ShapeStyle {
-            color: s.color.to_rgba(),
-            filled: false,
-            stroke_width: LINE_WIDTH,
-        };
-        let filled = s.color.filled();
-        let faint = ShapeStyle {
-            color: s.color.mix(0.35),
-            filled: false,
-            stroke_width: 1,
-        };
-        let annotation =
-            match s.style {
-                SeriesStyle::Line => chart
-                    .draw_series(s.pieces.iter().map(|p| PathElement::new(p.clone(), style)))?,
-                SeriesStyle::Faint => chart
-                    .draw_series(s.pieces.iter().map(|p| PathElement::new(p.clone(), faint)))?,
-                SeriesStyle::Dashed => chart.draw_series(
-                    s.pieces
-                        .iter()
-                        .flat_map(|p| DashedLineSeries::new(p.clone(), 8, 5, style)),
-                )?,
-                SeriesStyle::Points => chart.draw_series(
-                    s.pieces
-                        .iter()
-                        .flatten()
-                        .map(|&p| Circle::new(p, MARKER_RADIUS, filled)),
-                )?,
-            };
-        if s.label.is_empty() {
-            continue;
-        }
-        annotation.label(s.label.as_str());
-        match s.style {
-            SeriesStyle::Line => {
-                annotation.legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 22, y)], style));
-            }
-            SeriesStyle::Faint => {
-                annotation.legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 22, y)], faint));
-            }
-            SeriesStyle::Dashed => {
-                annotation.legend(move |(x, y)| {
-                    EmptyElement::at((x, y))
-                        + PathElement::new(vec![(0, 0), (8, 0)], style)
-                        + PathElement::new(vec![(13, 0), (22, 0)], style)
-                });
-            }
-            SeriesStyle::Points => {
-                annotation.legend(move |(x, y)| Circle::new((x + 11, y), MARKER_RADIUS, filled));
-            }
-        }
-    }
-
-    if !plan.has_data {
-        let centre_x = if panel.log_x {
-            (plan.x.0 * plan.x.1).sqrt()
-        } else {
-            0.5 * (plan.x.0 + plan.x.1)
-        };
-        let centre = (centre_x, 0.5 * (plan.y.0 + plan.y.1));
-        let style = (FAMILY, AXIS_LABEL_PX)
-            .into_font()
-            .color(&RGBColor(110, 110, 110))
-            .pos(Pos::new(HPos::Center, VPos::Center));
-        chart.draw_series(std::iter::once(Text::new("no data", centre, style)))?;
-    }
-
-    // Frame the plotting area (plotters only draws the left and bottom axes).
-    chart.draw_series(std::iter::once(Rectangle::new(
-        [(plan.x.0, plan.y.0), (plan.x.1, plan.y.1)],
-        BLACK.mix(0.8),
-    )))?;
-
-    if prepared.iter().any(|s| !s.label.is_empty()) {
-        let position = legend_corner(&prepared, &win, panel.log_x, plot_px);
-        chart
-            .configure_series_labels()
-            .position(position)
-            .margin(10)
-            .label_font((FAMILY, LEGEND_PX))
-            .background_style(WHITE.mix(0.88))
-            .border_style(BLACK.mix(0.45))
-            .draw()?;
-    }
-
-    Ok(PanelLayout {
-        plot_px,
-        x_range: plan.x,
-        y_range: plan.y,
-    })
-}
-
-/// Pick the corner where the legend covers the fewest data samples (upper right on ties).
-fn legend_corner(
-    prepared: &[Prepared],
-    win: &Window,
-    log_x: bool,
-    plot_px: (u32, u32),
-) -> SeriesLabelPosition {
-    let labelled: Vec<&Prepared> = prepared.iter().filter(|s| !s.label.is_empty()).collect();
-    let longest = labelled
-        .iter()
-        .map(|s| s.label.chars().count())
-        .max()
-        .unwrap_or(0);
-    // Legend box estimate in pixels (glyph + text + padding, one row per entry) plus margin.
-    let box_w = 50.0 + 8.5 * longest as f64 + 10.0;
-    let box_h = 14.0 + 20.0 * labelled.len() as f64 + 10.0;
-    let (pw, ph) = (f64::from(plot_px.0.max(1)), f64::from(plot_px.1.max(1)));
-    let (bw, bh) = (box_w / pw, box_h / ph);
-
-    let norm = |(x, y): (f64, f64)| {
-        let ax = if log_x { x.log10() } else { x };
-        (
-            (ax - win.x0) / (win.x1 - win.x0),
-            (y - win.y0) / (win.y1 - win.y0),
-        )
-    };
-    let mut samples: Vec<(f64, f64)> = Vec::new();
-    for s in prepared {
-        for piece in &s.pieces {
-            let pts: Vec<(f64, f64)> = piece.iter().map(|&p| norm(p)).collect();
-            samples.extend(pts.iter().copied());
-            if s.style != SeriesStyle::Points {
-                for pair in pts.windows(2) {
-                    let (a, b) = (pair[0], pair[1]);
-                    let len = (b.0 - a.0).hypot(b.1 - a.1);
-                    let steps = (len / 0.02).ceil().min(100.0) as usize;
-                    for k in 1..steps {
-                        let t = k as f64 / steps as f64;
-                        samples.push((a.0 + t * (b.0 - a.0), a.1 + t * (b.1 - a.1)));
-                    }
-                }
-            }
-        }
-    }
-    let corners = [
-        (SeriesLabelPosition::UpperRight, true, true),
-        (SeriesLabelPosition::UpperLeft, false, true),
-        (SeriesLabelPosition::LowerRight, true, false),
-        (SeriesLabelPosition::LowerLeft, false, false),
-    ];
-    let mut best = (SeriesLabelPosition::UpperRight, usize::MAX);
-    for (pos, right, upper) in corners {
-        let count = samples
-            .iter()
-            .filter(|&&(u, v)| {
-                let in_x = if right { u >= 1.0 - bw } else { u <= bw };
-                let in_y = if upper { v >= 1.0 - bh } else { v <= bh };
-                in_x && in_y
-            })
-            .count();
-        if count < best.1 {
-            best = (pos, count);
-        }
-    }
-    best.0
+    Ok(())
 }

@@ -19,6 +19,8 @@ pub struct RunView<'a> {
     pub record: &'a Record,
     /// Track borders (polylines, m), empty without a track.
     pub borders: &'a [Vec<(f64, f64)>],
+    /// The MPC's prediction horizon H_p (shown in the titles); `None` without an MPC.
+    pub mpc_horizon: Option<usize>,
     /// Predicted horizons (polylines, m) to draw on the path, empty without an MPC.
     pub horizons: &'a [Vec<(f64, f64)>],
     /// How the run ended (`completed`, `aborted+slip`, ...), shown in the titles.
@@ -41,10 +43,7 @@ pub fn write_run(r: &RunView, dir: &Path) -> Result<Vec<PathBuf>, ReportError> {
     let csv = dir.join(format!("{stem}.csv"));
     table.write(&csv)?;
     let mut files = vec![csv];
-    let title = format!(
-        "{} — {} on the {} plant: {}",
-        r.scene, r.robot, r.plant, r.outcome
-    );
+    let title = run_title(r);
     let t = &rec.t;
     let path = path_panel(r);
     files.extend(Figure::grid(title.clone(), vec![path], 1).save(dir, &format!("{stem}-path"))?);
@@ -148,6 +147,17 @@ fn csv_table(rec: &Record) -> CsvTable {
         }
     }
     table
+}
+
+/// A run figure's title: scene, robot, plant, H_p (racing) and outcome.
+pub fn run_title(r: &RunView) -> String {
+    let horizon = r
+        .mpc_horizon
+        .map_or(String::new(), |h| format!(", H_p = {h}"));
+    format!(
+        "{} — {} on the {} plant{horizon}: {}",
+        r.scene, r.robot, r.plant, r.outcome
+    )
 }
 
 /// The path panel: track borders, reference, faint predicted horizons, the driven path on top,

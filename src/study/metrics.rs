@@ -135,11 +135,63 @@ impl Metrics {
         }
     }
 
-    /// (key, value) pairs in key order, counts as f64, for text tables.
-    pub fn entries(&self) -> Vec<(String, f64)> {
+    /// (key, value, unit) in key order, for text tables: counts as integers, non-finite
+    /// values as `null` (as in the JSON), each with its unit from [`unit`].
+    pub fn entries(&self) -> Vec<(String, String, &'static str)> {
         self.to_json()
             .into_iter()
-            .map(|(k, v)| (k, v.as_f64().unwrap_or(f64::NAN)))
+            .map(|(k, v)| {
+                let text = match (&v, v.as_u64(), v.as_f64()) {
+                    (_, Some(n), _) => n.to_string(),
+                    (_, None, Some(x)) => format!("{x:.6}"),
+                    _ => v.to_string(),
+                };
+                let u = unit(&k);
+                (k, text, u)
+            })
             .collect()
+    }
+}
+
+/// The unit of metric `key` as printed: `s`, `m`, `m/s`, `V`, `rad`, `ms`, `%`, `1` for a
+/// share from 0 to 1 (or a friction use |F| / (mu N)), `count` for an integer count; `?` for
+/// a key this table does not know. `docs/json-units.md` lists the same.
+pub fn unit(key: &str) -> &'static str {
+    match key {
+        k if k.starts_with("t_") || k.ends_with("_s") => "s",
+        k if k.ends_with("_ms_median") || k.ends_with("_ms_p99") || k.ends_with("_ms_max") => {
+            "ms"
+        }
+        "max_abs_delta_voltage" | "max_abs_voltage" => "V",
+        "max_abs_x_error" | "max_abs_y_error" | "rms_y_error" | "max_violation_m" => "m",
+        "max_abs_heading_error" => "rad",
+        "max_lateral_slip" | "max_wheel_slip" => "m/s",
+        "omega_overshoot" => "%",
+        "max_friction_use" | "saturated_fraction" | "sliding_fraction" => "1",
+        "laps_completed" | "track_violations" | "qp_failures" | "mpc_reinitializations"
+        | "mpc_reinit_solves" | "mpc_inset_crossings" | "wall_collisions" => "count",
+        _ => "?",
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_metric_key_has_a_unit_and_is_documented() {
+        let docs = include_str!("../../docs/json-units.md");
+        for m in [
+            Metrics::Commands(CommonMetrics::default()),
+            Metrics::Tracking(TrackingMetrics::default()),
+            Metrics::Racing(RacingMetrics::default()),
+        ] {
+            for (key, value, unit) in m.entries() {
+                assert_ne!(unit, "?", "{key} has no unit");
+                assert!(docs.contains(&format!("`{key}`")), "{key} is not in docs/json-units.md");
+                // Counts print as integers, the others with six decimals.
+                assert_eq!(unit == "count", !value.contains('.'), "{key} prints as {value}");
+            }
+        }
     }
 }

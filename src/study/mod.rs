@@ -7,6 +7,7 @@ pub mod grip_map;
 pub mod maps;
 pub mod metrics;
 pub mod observers;
+pub mod plant_analysis;
 pub mod racing;
 pub mod run;
 pub mod tracking;

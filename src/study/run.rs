@@ -36,6 +36,8 @@ pub struct RunResult {
     pub notes: Vec<String>,
     /// Track borders (for figures), empty without a track.
     pub borders: Vec<Vec<(f64, f64)>>,
+    /// The racing MPC's prediction horizon H_p; `None` without an MPC.
+    pub mpc_horizon: Option<usize>,
     /// MPC predicted horizons (x, y), one every [`super::observers::HORIZON_EVERY`] steps; empty
     /// without an MPC.
     pub horizons: Vec<Vec<(f64, f64)>>,
@@ -262,6 +264,10 @@ pub fn run_case_with(
         outcome,
         notes: s.notes,
         borders: s.walls,
+        mpc_horizon: match &scene.task {
+            SceneTask::Racing { mpc, .. } => Some(mpc.horizon),
+            _ => None,
+        },
         horizons,
     }
 }
