@@ -28,7 +28,7 @@ fn analyze_json_has_the_documented_keys() {
     ] {
         assert!(v.get(k).is_some(), "missing {k}");
     }
-    // paper-notes.md: without back-EMF, P2 is unstable at (2, 1.2).
+    // docs/paper-notes.md: without back-EMF, P2 is unstable at (2, 1.2).
     assert_eq!(v["stable"], false);
     assert_eq!(v["poles"].as_array().unwrap().len(), 4);
 }

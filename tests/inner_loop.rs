@@ -225,7 +225,7 @@ fn bandwidth_is_the_minus_3_db_point_of_each_diagonal_channel() {
 
 #[test]
 fn table1_p2_is_stable_under_d2_and_no_backemf_p2_is_open_loop_unstable() {
-    // paper-notes.md: with Table I's back-EMF P2 is stable at (2, 1.2); without it the d < 0
+    // docs/paper-notes.md: with Table I's back-EMF P2 is stable at (2, 1.2); without it the d < 0
     // robot has a right-half-plane pole (about 1.39).
     let open = |name: &str| LpvPlant::new(&robot(name), 2.0, 1.2).to_state_space();
     assert!(open("p2").is_stable());

@@ -1,6 +1,6 @@
 //! The paper's structural claims about its models: d = 0 decouples eq. (2) and eq. (3) (claim
 //! C1); the closed-form eigenvalues of eq. (2) and their sign (C2); and the facts measured in
-//! paper-notes.md (with k_b = 0 the d = -0.04 m robot at omega_eq = 1.2 loses stability near
+//! docs/paper-notes.md (with k_b = 0 the d = -0.04 m robot at omega_eq = 1.2 loses stability near
 //! v_eq = 1.35 m/s, RHP pole about 1.39 at v_eq = 2; with Table I's k_b it is stable at (2, 1.2)).
 
 use diffdrive::model::{mechanical_eigenvalues, LinearDynamics, LpvPlant};
@@ -98,16 +98,16 @@ fn without_back_emf_p2_loses_stability_near_1_35_m_per_s() {
             hi = mid;
         }
     }
-    // paper-notes.md: "about 1.35 m/s" (the paper's C4 number); measured there to 2 digits.
+    // docs/paper-notes.md: "about 1.35 m/s" (the paper's C4 number); measured there to 2 digits.
     assert!((lo - 1.35).abs() < 0.02, "marginal v_eq = {lo}");
-    // paper-notes.md: RHP pole "about 1.39" at v_eq = 2 (the paper prints 1.15).
+    // docs/paper-notes.md: RHP pole "about 1.39" at v_eq = 2 (the paper prints 1.15).
     let p = max_real_pole(&robot, 2.0, 1.2);
     assert!((p - 1.39).abs() < 0.01, "RHP pole {p}");
 }
 
 #[test]
 fn with_table1_back_emf_p2_is_stable_at_the_paper_operating_point() {
-    // paper-notes.md: the back-EMF path adds ~25 1/s of yaw damping, so P2 is stable at
+    // docs/paper-notes.md: the back-EMF path adds ~25 1/s of yaw damping, so P2 is stable at
     // (2, 1.2) and only becomes unstable above roughly 13 m/s.
     let robot = Robot::table1().with_cg_offset(-0.04);
     assert!(max_real_pole(&robot, 2.0, 1.2) < 0.0);

@@ -2,7 +2,7 @@
 //! open loop at the equilibrium (v_eq, omega_eq) = (2 m/s, 1.2 rad/s), at a 0.1 ms physics step,
 //! departs from it at the rate of the LPV model's unstable pole: the measured exponential growth rate of a 1e-4 rad/s
 //! yaw-rate perturbation matches the largest real eigenvalue of `LpvPlant::a` (eq. 3, about
-//! 1.39 1/s per paper-notes.md) within 5 %. The reference numbers are the eigenvalues of
+//! 1.39 1/s per docs/paper-notes.md) within 5 %. The reference numbers are the eigenvalues of
 //! `LpvPlant::new(..).a` computed here with nalgebra; the holding voltages and currents come from
 //! `LpvPlant::equilibrium`.
 

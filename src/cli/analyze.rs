@@ -108,9 +108,8 @@ pub fn run(a: AnalyzeArgs) -> Result<(), CliError> {
         }
         return Ok(());
     }
-    let analysis =
-        analyze_plant(&a.robot.display().to_string(), &robot, a.v, a.omega)
-            .map_err(|e| CliError::Runtime(format!("the poles of the plant: {e}")))?;
+    let analysis = analyze_plant(&a.robot.display().to_string(), &robot, a.v, a.omega)
+        .map_err(|e| CliError::Runtime(format!("the poles of the plant: {e}")))?;
     if a.json {
         let obj = serde_json::to_value(&analysis)
             .map_err(|e| CliError::Runtime(format!("the analysis as JSON: {e}")))?;
@@ -227,8 +226,8 @@ fn write_dc_gain(
 }
 
 /// Largest gap (dB) between two singular-value curves below which `sigma.png` and
-/// `inner-sensitivities.png` draw the later one as dots on the earlier: 0.1 dB is about one
-/// pixel on their axes (some 45 dB over about 480 px).
+/// `inner-sensitivities.png` draw the later one as dots on the earlier: 0.1 dB is at most about
+/// one pixel on their axes (45 dB or more over about 480 px).
 pub const COINCIDE_DB: f64 = 0.1;
 
 /// Figure 4: the singular values of P1 and P2 at (2, 1.2) and their CSV.

@@ -370,7 +370,11 @@ pub fn write_inner_outputs(
     let mut files = Figure::single(fig5.hline(-3.0, "-3 dB")).save(dir, "figure5")?;
 
     let mut sens = Panel::new(
-        "This loop: sigma_max of the closed-loop transfers",
+        format!(
+            "This loop (d = {} m, v = {v_eq} m/s, omega = {omega_eq} rad/s): sigma_max of the \
+             closed-loop transfers",
+            robot.cg_offset
+        ),
         "frequency (rad/s)",
         "sigma_max (dB)",
     )

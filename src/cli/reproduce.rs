@@ -282,8 +282,7 @@ fn variant_section(
     let tracking_figs = tracking_part(a, plants, variant, &dir, &mut claims)?;
     claims.push(table2_claim(&robot));
     let horizons = [10usize, 15, 20, 25];
-    let (racing, racing_figs, laps) =
-        racing_part(a, plants, variant, &horizons, out, &mut claims)?;
+    let (racing, racing_figs, laps) = racing_part(a, plants, variant, &horizons, out, &mut claims)?;
     claims.sort_by_key(|c| c.id[1..].parse::<u32>().unwrap_or(99));
     let mut doc = Doc::new("");
     doc.heading(1, label);

@@ -223,7 +223,7 @@ fn tracking_figure(
         ("omega_overshoot", "%", |m| m.omega_overshoot),
     ];
     for (m, unit, get) in figure {
-        let mut p = Panel::new(m, "corner curvature (rad/m)", unit);
+        let mut p = Panel::new(m, "corner curvature (rad/m)", format!("{m} ({unit})"));
         for &(_, design, _) in &DESIGNS {
             let ys: Vec<f64> = ks
                 .iter()

@@ -270,3 +270,44 @@ impl Figure {
         output::svg_string(self, self.width, self.height).map(|(_, layout)| layout)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_repeated_series_becomes_dots_and_says_on_which_curve() {
+        let x: Vec<f64> = (0..300).map(f64::from).collect();
+        let y: Vec<f64> = x.iter().map(|v| v.sin()).collect();
+        let near: Vec<f64> = y.iter().map(|v| v + 0.05).collect();
+        let far: Vec<f64> = y.iter().map(|v| v + 0.2).collect();
+        let p = Panel::new("", "", "")
+            .line("a", x.clone(), y)
+            .dashed("b", x.clone(), near)
+            .line("c", x, far)
+            .mark_coincident(0.1, "dB");
+        // b lies within 0.1 of a: markers at every 10th of its 300 points, named after a.
+        assert_eq!(p.series[1].style, SeriesStyle::Points);
+        assert_eq!(p.series[1].x.len(), 30);
+        assert_eq!(p.series[1].label, "b (dots: on a, within 0.1 dB)");
+        // c is 0.2 away from a (and 0.15 from b): unchanged.
+        assert_eq!(p.series[2].style, SeriesStyle::Line);
+        assert_eq!(p.series[2].label, "c");
+        assert_eq!(p.series[2].x.len(), 300);
+    }
+
+    #[test]
+    fn equal_aspect_puts_the_slack_on_the_right_where_the_legend_goes() {
+        // A path 1 m wide and 10 m tall on a wide figure: x is widened. The data's x range
+        // padded by 5 % is (-0.05, 1.05); the widened range starts there, so the empty strip
+        // (for the upper-right legend) is on the right, not split on both sides.
+        let fig = Figure::single(
+            Panel::new("", "x (m)", "y (m)")
+                .equal_aspect()
+                .line("path", [0.0, 1.0], [0.0, 10.0]),
+        );
+        let l = fig.layout().expect("layout")[0];
+        assert!((l.x_range.0 + 0.05).abs() < 1e-12, "{:?}", l.x_range);
+        assert!(l.x_range.1 > 5.0, "{:?}", l.x_range);
+    }
+}

@@ -17,12 +17,7 @@ static REGISTERED: OnceLock<bool> = OnceLock::new();
 /// Register the bundled font once per process; later calls are free.
 pub(crate) fn ensure_font() -> Result<(), ReportError> {
     let ok = REGISTERED.get_or_init(|| {
-        plotters::style::register_font(
-            FAMILY,
-            FontStyle::Normal,
-            DEJAVU_SANS,
-        )
-        .is_ok()
+        plotters::style::register_font(FAMILY, FontStyle::Normal, DEJAVU_SANS).is_ok()
     });
     if *ok {
         Ok(())

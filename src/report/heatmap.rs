@@ -5,7 +5,6 @@ use std::path::{Path, PathBuf};
 use plotters::coord::ranged1d::{AsRangedCoord, ValueFormatter};
 use plotters::coord::Shift;
 use plotters::prelude::*;
-use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use super::contour::{class_boundary, zero_contour, Segment};
 use super::error::{DrawError, ReportError};

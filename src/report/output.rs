@@ -88,8 +88,7 @@ pub(crate) fn save_both<R: Render>(
 
     let png_path = dir.join(format!("{stem}.png"));
     {
-        let root =
-            TextFix(BitMapBackend::new(&png_path, (width, height))).into_drawing_area();
+        let root = TextFix(BitMapBackend::new(&png_path, (width, height))).into_drawing_area();
         root.fill(&WHITE)
             .map_err(|e| DrawError::from(e).at(png_path.clone()))?;
         item.render(&root).map_err(|e| e.at(png_path.clone()))?;

@@ -10,13 +10,13 @@ use super::error::{DrawError, ReportError};
 use super::figure::{Figure, Panel, PanelLayout, SeriesStyle};
 use super::font::FAMILY;
 use super::legend::legend_corner;
-use super::series_draw::{draw_series, Chart};
 use super::output::Render;
 use super::palette::tab10;
 use super::range::{
     equal_aspect_ranges, finite_extent, format_log_tick, format_tick, on_linear_axis, on_log_axis,
     pad_log_range, pad_range, AXIS_MAX_ABS, LOG_AXIS_MIN,
 };
+use super::series_draw::{draw_series, Chart};
 
 /// Space between a panel's border and its axes, in pixels.
 const MARGIN_TOP: u32 = 8;
@@ -280,9 +280,7 @@ fn prepare(panel: &Panel, plan: &Plan) -> (Vec<Prepared>, Window) {
                 SeriesStyle::Line
                 | SeriesStyle::LineMarkers
                 | SeriesStyle::Dashed
-                | SeriesStyle::Faint => {
-                    runs.iter().flat_map(|r| win.clip_polyline(r)).collect()
-                }
+                | SeriesStyle::Faint => runs.iter().flat_map(|r| win.clip_polyline(r)).collect(),
             };
             let pieces = pieces
                 .into_iter()

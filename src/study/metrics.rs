@@ -159,17 +159,20 @@ impl Metrics {
 pub fn unit(key: &str) -> &'static str {
     match key {
         k if k.starts_with("t_") || k.ends_with("_s") => "s",
-        k if k.ends_with("_ms_median") || k.ends_with("_ms_p99") || k.ends_with("_ms_max") => {
-            "ms"
-        }
+        k if k.ends_with("_ms_median") || k.ends_with("_ms_p99") || k.ends_with("_ms_max") => "ms",
         "max_abs_delta_voltage" | "max_abs_voltage" => "V",
         "max_abs_x_error" | "max_abs_y_error" | "rms_y_error" | "max_violation_m" => "m",
         "max_abs_heading_error" => "rad",
         "max_lateral_slip" | "max_wheel_slip" => "m/s",
         "omega_overshoot" => "%",
         "max_friction_use" | "saturated_fraction" | "sliding_fraction" => "1",
-        "laps_completed" | "track_violations" | "qp_failures" | "mpc_reinitializations"
-        | "mpc_reinit_solves" | "mpc_inset_crossings" | "wall_collisions" => "count",
+        "laps_completed"
+        | "track_violations"
+        | "qp_failures"
+        | "mpc_reinitializations"
+        | "mpc_reinit_solves"
+        | "mpc_inset_crossings"
+        | "wall_collisions" => "count",
         _ => "?",
     }
 }
@@ -188,9 +191,16 @@ mod tests {
         ] {
             for (key, value, unit) in m.entries() {
                 assert_ne!(unit, "?", "{key} has no unit");
-                assert!(docs.contains(&format!("`{key}`")), "{key} is not in docs/json-units.md");
+                assert!(
+                    docs.contains(&format!("`{key}`")),
+                    "{key} is not in docs/json-units.md"
+                );
                 // Counts print as integers, the others with six decimals.
-                assert_eq!(unit == "count", !value.contains('.'), "{key} prints as {value}");
+                assert_eq!(
+                    unit == "count",
+                    !value.contains('.'),
+                    "{key} prints as {value}"
+                );
             }
         }
     }
