@@ -103,34 +103,8 @@ pub fn run(a: RunArgs) -> Result<(), CliError> {
 /// Prints one run: a JSON object on one line, or a text summary.
 fn print_result(r: &RunResult, files: &[PathBuf], json: bool) {
     if json {
-        let obj = serde_json::json!({
-            "scene": r.scene,
-            "robot": r.robot,
-            "plant": r.plant.name(),
-            "completed": r.outcome.is_completed(),
-            "outcome": r.label(),
-            "end": r.outcome,
-            "flags": r.flags,
-            "outer_ticks": r.record.outer_tick.iter().filter(|&&b| b).count(),
-            "notes": r.notes,
-            "metrics": r.metrics.to_json(),
-            "files": files.iter().map(|f| f.display().to_string()).collect::<Vec<_>>(),
-        });
-        println!("{obj}");
+        println!("{}", crate::report::run_summary::run_json(r, files));
     } else {
-        println!(
-            "{} / {} on {}: {}",
-            r.scene,
-            r.robot,
-            r.plant.name(),
-            r.label()
-        );
-        for n in &r.notes {
-            println!("  {n}");
-        }
-        for (k, v, unit) in r.metrics.entries() {
-            let unit = if unit == "count" { "" } else { unit };
-            println!("  {k:<24} {v} {unit}");
-        }
+        print!("{}", crate::report::run_summary::run_text(r));
     }
 }

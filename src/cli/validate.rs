@@ -110,18 +110,17 @@ fn overlay_figures(
         }
         let mut path = Panel::new("path", "x (m)", "y (m)").equal_aspect();
         for r in &mine {
-            path = path.line(r.plant.name(), r.record.x.clone(), r.record.y.clone());
+            path = path.line(
+                format!("{}: {}", r.plant.name(), r.label()),
+                r.record.x.clone(),
+                r.record.y.clone(),
+            );
         }
         panels.push(path);
         Figure::grid(
             format!(
-                "{}: {} on the three plants ({})",
-                scene.spec.name,
-                case.name,
-                mine.iter()
-                    .map(|r| format!("{} {}", r.plant.name(), r.label()))
-                    .collect::<Vec<_>>()
-                    .join(", ")
+                "{}: {} on the three plants (outcomes in the path legend)",
+                scene.spec.name, case.name
             ),
             panels,
             2,
@@ -151,6 +150,18 @@ fn overlay_figures(
 }
 
 /// The text report of `validate`.
+/// The unit of a compared signal.
+fn signal_unit(signal: &str) -> &'static str {
+    match signal {
+        "v" => "m/s",
+        "omega" => "rad/s",
+        "x" | "y" => "m",
+        "theta" => "rad",
+        "i_r" | "i_l" => "A",
+        _ => "?",
+    }
+}
+
 fn print_text(
     scene: &crate::scene::Scene,
     runs: &[crate::study::RunResult],
@@ -160,18 +171,19 @@ fn print_text(
     grip: &[GripPoint],
 ) {
     println!(
-        "{:<6} {:<10} {:<10} {:<7} {:>12} {:>12} {:>10}",
-        "robot", "a", "b", "signal", "max_abs", "rms", "% range"
+        "{:<6} {:<10} {:<10} {:<7} {:>12} {:>12} {:<6} {:>10}",
+        "robot", "a", "b", "signal", "max_abs", "rms", "unit", "% range"
     );
     for c in cmp {
         println!(
-            "{:<6} {:<10} {:<10} {:<7} {:>12.3e} {:>12.3e} {:>9.3}%",
+            "{:<6} {:<10} {:<10} {:<7} {:>12.3e} {:>12.3e} {:<6} {:>9.3}%",
             c.robot,
             c.a.name(),
             c.b.name(),
             c.signal,
             c.max_abs,
             c.rms,
+            signal_unit(c.signal),
             100.0 * c.max_abs / c.range
         );
     }
@@ -185,14 +197,15 @@ fn print_text(
     println!("\nCoulomb physics (feedback as the scene says) against nonlinear, same commands:");
     for c in coulomb {
         println!(
-            "  {} mu = {:<4} {:<6} max |d| = {:>10.3e} ({:>8.3}% of range), rms {:>10.3e}  [{}]",
+            "  {} mu = {:<4} {:<6} max |d| = {:>10.3e} {unit} ({:>8.3}% of range), rms {:>10.3e} {unit}  [{}]",
             c.robot,
             c.mu,
             c.signal,
             c.max_abs,
             100.0 * c.max_abs / c.range,
             c.rms,
-            c.label
+            c.label,
+            unit = signal_unit(c.signal)
         );
     }
     println!("\nGrip map ({}): steady-turn slide speed, closed form and physics onset (ramp {ONSET_RAMP} m/s^2):", scene.robots[0].0.name);

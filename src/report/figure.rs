@@ -301,11 +301,11 @@ mod tests {
         // A path 1 m wide and 10 m tall on a wide figure: x is widened. The data's x range
         // padded by 5 % is (-0.05, 1.05); the widened range starts there, so the empty strip
         // (for the upper-right legend) is on the right, not split on both sides.
-        let fig = Figure::single(
-            Panel::new("", "x (m)", "y (m)")
-                .equal_aspect()
-                .line("path", [0.0, 1.0], [0.0, 10.0]),
-        );
+        let fig = Figure::single(Panel::new("", "x (m)", "y (m)").equal_aspect().line(
+            "path",
+            [0.0, 1.0],
+            [0.0, 10.0],
+        ));
         let l = fig.layout().expect("layout")[0];
         assert!((l.x_range.0 + 0.05).abs() < 1e-12, "{:?}", l.x_range);
         assert!(l.x_range.1 > 5.0, "{:?}", l.x_range);

@@ -28,6 +28,7 @@ pub mod range;
 pub mod reproduce_doc;
 pub mod reproduce_files;
 pub mod run_report;
+pub mod run_summary;
 pub mod sweep_figures;
 
 pub use csv::{format_value, write_rows, CsvTable};

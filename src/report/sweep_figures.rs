@@ -217,7 +217,7 @@ pub fn axis_figures(
                     Series::new(format!("{plant}, cases"), x, y, SeriesStyle::Points).with_color(c),
                 );
                 p = p.series(
-                    Series::new(format!("{plant}, best"), xs, best, SeriesStyle::Line)
+                    Series::new(format!("{plant}, best"), xs, best, SeriesStyle::LineMarkers)
                         .with_color(c),
                 );
             }
