@@ -11,11 +11,11 @@ use super::CliError;
 use crate::control::{LoopAnalysis, PaperTable2, PiGains};
 use crate::linear::{logspace, sigma, step_response, StateSpace};
 use crate::model::LpvPlant;
-use crate::report::json::finite_or_null;
+pub use crate::report::loop_report::{analysis_json, comparison_text};
 use crate::report::{write_json_value, Figure, Panel};
 use crate::robot::Robot;
 use crate::scene::load_robot;
-use serde_json::{json, Value};
+use serde_json::json;
 use std::path::{Path, PathBuf};
 
 /// The robot and operating point shared by `inner` and `tune`.
@@ -177,150 +177,6 @@ pub fn paper_column(gains: &PiGains, d: f64) -> PaperTable2 {
     }
 }
 
-fn gains_json(g: &PiGains) -> Value {
-    json!({"g1": g.g1, "z1": g.z1, "g2": g.g2, "z2": g.z2, "rolloff": g.rolloff})
-}
-
-/// The analysis as the JSON object of `inner --json` (non-finite numbers as null).
-pub fn analysis_json(a: &LoopAnalysis) -> Value {
-    let poles: Vec<Value> = a
-        .poles
-        .iter()
-        .map(|p| json!({"re": finite_or_null(p.re), "im": finite_or_null(p.im)}))
-        .collect();
-    let channel = |k: usize| match &a.channels {
-        Some(ch) => {
-            let c = &ch[k];
-            json!({
-                "rise_time": finite_or_null(c.step.rise_time),
-                "settling_time": finite_or_null(c.step.settling_time),
-                "overshoot": finite_or_null(c.step.overshoot),
-                "peak": finite_or_null(c.step.peak),
-                "peak_time": finite_or_null(c.step.peak_time),
-                "bandwidth": c.bandwidth.map_or(Value::Null, finite_or_null),
-            })
-        }
-        None => Value::Null,
-    };
-    let mut peaks = serde_json::Map::new();
-    let mut peaks_db = serde_json::Map::new();
-    let mut peak_freq = serde_json::Map::new();
-    for (name, p) in a.peaks.named() {
-        peaks.insert(name.into(), finite_or_null(p.gain));
-        peaks_db.insert(name.into(), finite_or_null(p.db));
-        peak_freq.insert(name.into(), finite_or_null(p.omega));
-    }
-    json!({
-        "stable": a.stable,
-        "gains": gains_json(&a.gains),
-        "closed_loop_poles": poles,
-        "channels": {"v": channel(0), "omega": channel(1)},
-        "peaks": peaks,
-        "peaks_db": peaks_db,
-        "peak_frequencies": peak_freq,
-    })
-}
-
-fn fmt(x: f64, digits: usize) -> String {
-    if x.is_finite() {
-        format!("{x:.digits$}")
-    } else {
-        format!("{x}")
-    }
-}
-
-fn differs(ours: f64, paper: f64, rel: f64) -> &'static str {
-    if !ours.is_finite() {
-        return "differs";
-    }
-    let scale = paper.abs().max(1e-12);
-    if ((ours - paper) / scale).abs() <= rel {
-        "matches"
-    } else {
-        "differs"
-    }
-}
-
-/// Prints the human comparison with Table II (10 % relative agreement counts as "matches";
-/// 0.5 dB for the two quantities the paper prints in dB).
-pub fn print_comparison(a: &LoopAnalysis, paper: &PaperTable2) {
-    println!(
-        "closed loop: {} ({} poles, slowest Re = {})",
-        if a.stable {
-            "internally stable"
-        } else {
-            "NOT internally stable"
-        },
-        a.poles.len(),
-        fmt(
-            a.poles
-                .iter()
-                .map(|p| p.re)
-                .fold(f64::NEG_INFINITY, f64::max),
-            4
-        )
-    );
-    println!(
-        "{:<22} {:>12} {:>12}  (paper's {} in Table II)",
-        "quantity", "ours", "paper", paper.design
-    );
-    let row = |name: &str, ours: f64, paper_v: f64, verdict: &str| {
-        println!(
-            "{:<22} {:>12} {:>12}  {}",
-            name,
-            fmt(ours, 4),
-            fmt(paper_v, 4),
-            verdict
-        );
-    };
-    let pk = &a.peaks;
-    for (name, ours, pv) in [
-        ("|S_e| peak", pk.s_e.gain, paper.s_e),
-        ("|S_c| peak", pk.s_c.gain, paper.s_c),
-        ("|T_e| peak", pk.t_e.gain, paper.t_e),
-        ("|T_c| peak", pk.t_c.gain, paper.t_c),
-    ] {
-        row(name, ours, pv, differs(ours, pv, 0.1));
-    }
-    for (name, ours, pv) in [
-        ("KS_e peak (dB)", pk.ks_e.db, paper.ks_e_db),
-        ("PS_c peak (dB)", pk.ps_c.db, paper.ps_c_db),
-    ] {
-        let verdict = if ours.is_finite() && (ours - pv).abs() <= 0.5 {
-            "matches"
-        } else {
-            "differs"
-        };
-        row(name, ours, pv, verdict);
-    }
-    if let Some(ch) = &a.channels {
-        let (v, w) = (&ch[0], &ch[1]);
-        let bv = v.bandwidth.unwrap_or(f64::NAN);
-        let bw = w.bandwidth.unwrap_or(f64::NAN);
-        for (name, ours, pv) in [
-            ("v settling (s)", v.step.settling_time, paper.v_ts),
-            ("omega settling (s)", w.step.settling_time, paper.omega_ts),
-            ("v rise (s)", v.step.rise_time, paper.v_tr),
-            ("omega rise (s)", w.step.rise_time, paper.omega_tr),
-            ("B_v (rad/s)", bv, paper.b_v),
-            ("B_omega (rad/s)", bw, paper.b_omega),
-            ("v overshoot (%)", v.step.overshoot, paper.v_overshoot),
-            (
-                "omega overshoot (%)",
-                w.step.overshoot,
-                paper.omega_overshoot,
-            ),
-        ] {
-            row(name, ours, pv, differs(ours, pv, 0.1));
-        }
-    }
-    println!(
-        "note: \"matches\" means within 10 % (0.5 dB for KS_e, PS_c). With Table I's back-EMF \
-         the plant is far more damped than the paper's analysis implies (docs/paper-notes.md), so \
-         differences are expected; the model is not tuned to match."
-    );
-}
-
 /// Singular values in dB of `sys` on `w`: (sigma_max, sigma_min).
 fn sigma_db(sys: &StateSpace, w: &[f64]) -> (Vec<f64>, Vec<f64>) {
     let sv = sigma(sys, w);
@@ -333,17 +189,9 @@ fn sigma_db(sys: &StateSpace, w: &[f64]) -> (Vec<f64>, Vec<f64>) {
     )
 }
 
-/// Writes Figure 5 (closed-loop singular values of T_e for D-I on P1 and D-II on P2, derived
-/// from `robot` with d = +|d| and -|d|, 0.04 m if d = 0), this loop's sensitivities and step
-/// responses, and `inner.json`. Returns the files written.
-pub fn write_inner_outputs(
-    dir: &Path,
-    robot: &Robot,
-    v_eq: f64,
-    omega_eq: f64,
-    a: &LoopAnalysis,
-) -> Result<Vec<PathBuf>, CliError> {
-    let w = logspace(-2.0, 3.0, 400);
+/// Figure 5: sigma of T_e for D-I on P1 and D-II on P2 (d = +|d| and -|d| of `robot`, 0.04 m
+/// if d = 0) at (v_eq, omega_eq) on the frequencies `w`.
+fn figure5_panel(robot: &Robot, v_eq: f64, omega_eq: f64, w: &[f64]) -> Result<Panel, CliError> {
     let d = if robot.cg_offset == 0.0 {
         0.04
     } else {
@@ -362,11 +210,26 @@ pub fn write_inner_outputs(
         let r = robot.clone().with_cg_offset(dd);
         let an = LoopAnalysis::for_robot(&r, v_eq, omega_eq, &g)
             .map_err(|e| CliError::Runtime(format!("loop analysis of {name}: {e}")))?;
-        let (mx, mn) = sigma_db(&an.transfers.t_e, &w);
+        let (mx, mn) = sigma_db(&an.transfers.t_e, w);
         fig5 = fig5
-            .line(format!("{name} sigma_max"), w.clone(), mx)
-            .dashed(format!("{name} sigma_min"), w.clone(), mn);
+            .line(format!("{name} sigma_max"), w.to_vec(), mx)
+            .dashed(format!("{name} sigma_min"), w.to_vec(), mn);
     }
+    Ok(fig5)
+}
+
+/// Writes Figure 5 (closed-loop singular values of T_e for D-I on P1 and D-II on P2, derived
+/// from `robot` with d = +|d| and -|d|, 0.04 m if d = 0), this loop's sensitivities and step
+/// responses, and `inner.json`. Returns the files written.
+pub fn write_inner_outputs(
+    dir: &Path,
+    robot: &Robot,
+    v_eq: f64,
+    omega_eq: f64,
+    a: &LoopAnalysis,
+) -> Result<Vec<PathBuf>, CliError> {
+    let w = logspace(-2.0, 3.0, 400);
+    let fig5 = figure5_panel(robot, v_eq, omega_eq, &w)?;
     let mut files = Figure::single(fig5.hline(-3.0, "-3 dB")).save(dir, "figure5")?;
 
     let mut sens = Panel::new(
@@ -453,7 +316,10 @@ pub fn run(a: InnerArgs) -> Result<(), CliError> {
             gains.z2,
             gains.rolloff
         );
-        print_comparison(&analysis, &paper_column(&gains, robot.cg_offset));
+        print!(
+            "{}",
+            comparison_text(&analysis, &paper_column(&gains, robot.cg_offset))
+        );
         for f in &files {
             println!("wrote {}", f.display());
         }

@@ -3,7 +3,7 @@
 //! PI inner loop (problem (4), see [`crate::control::hinf_tuning`]), then the `inner` analysis
 //! of the tuned loop.
 
-use super::inner::{analysis_json, check_gains, paper_design_for, print_comparison, PlantArgs};
+use super::inner::{analysis_json, check_gains, comparison_text, paper_design_for, PlantArgs};
 use super::CliError;
 use crate::control::{tune, LoopAnalysis, PaperTable2, TuneOptions, TuningProblem, Weights};
 use crate::report::json::finite_or_null;
@@ -188,5 +188,5 @@ fn print_tune(
     } else {
         PaperTable2::D1
     };
-    print_comparison(analysis, &paper);
+    print!("{}", comparison_text(analysis, &paper));
 }

@@ -22,6 +22,7 @@ pub mod heatmap;
 pub mod json;
 pub mod lap_svg;
 pub mod lap_time_figure;
+pub mod loop_report;
 pub mod palette;
 pub mod plant_text;
 pub mod range;
