@@ -81,10 +81,12 @@ pub fn run(a: RunArgs) -> Result<(), CliError> {
             let r = run_case_with(&scene, i, p, &opts, |t| {
                 pb.set_position((t * 1000.0) as u64)
             });
-            pb.finish();
+            pb.finish_and_clear();
             r
         })
         .collect();
+    // The bars are cleared before the summary is printed, so the two never interleave.
+    let _ = multi.clear();
     for r in &results {
         let files = write_run(&view(r), &out)?;
         print_result(r, &files, a.json);
@@ -134,33 +136,8 @@ fn dump_folders(
 /// Prints one run: a JSON object on one line, or a text summary.
 fn print_result(r: &RunResult, files: &[PathBuf], json: bool) {
     if json {
-        let obj = serde_json::json!({
-            "scene": r.scene,
-            "robot": r.robot,
-            "plant": r.plant.name(),
-            "completed": r.outcome.is_completed(),
-            "outcome": r.label(),
-            "end": r.outcome,
-            "flags": r.flags,
-            "outer_ticks": r.record.outer_tick.iter().filter(|&&b| b).count(),
-            "notes": r.notes,
-            "metrics": r.metrics.to_json(),
-            "files": files.iter().map(|f| f.display().to_string()).collect::<Vec<_>>(),
-        });
-        println!("{obj}");
+        println!("{}", crate::report::run_summary::run_json(r, files));
     } else {
-        println!(
-            "{} / {} on {}: {}",
-            r.scene,
-            r.robot,
-            r.plant.name(),
-            r.label()
-        );
-        for n in &r.notes {
-            println!("  {n}");
-        }
-        for (k, v) in r.metrics.entries() {
-            println!("  {k:<24} {v:.6}");
-        }
+        print!("{}", crate::report::run_summary::run_text(r));
     }
 }

@@ -38,13 +38,12 @@ pub fn run(a: ValidateArgs) -> Result<(), CliError> {
         None => crate::scene::names::join_inside(std::path::Path::new("out"), &scene.name)
             .map_err(CliError::Input)?,
     };
-    std::fs::create_dir_all(&out)
-        .map_err(|e| CliError::Runtime(format!("cannot create {}: {e}", out.display())))?;
-    let pb = super::progress_bar(0.0, "validate", a.json);
-    pb.set_message("running");
+    let pb = super::spinner("validate: running the three plants", a.json);
     let (runs, cmp) = validate(&scene);
     let dep = departure_study(&scene, PlantKind::Physics, &AMPLITUDES);
     pb.finish_and_clear();
+    std::fs::create_dir_all(&out)
+        .map_err(|e| CliError::Runtime(format!("cannot create {}: {e}", out.display())))?;
     overlay_figures(&scene, &runs, &dep, &out)?;
     let grip = grip_map_figure(&scene, &out)?;
     let coulomb = coulomb_against_nonlinear(&scene, &runs);
@@ -112,11 +111,18 @@ fn overlay_figures(
         }
         let mut path = Panel::new("path", "x (m)", "y (m)").equal_aspect();
         for r in &mine {
-            path = path.line(r.plant.name(), r.record.x.clone(), r.record.y.clone());
+            path = path.line(
+                format!("{}: {}", r.plant.name(), r.label()),
+                r.record.x.clone(),
+                r.record.y.clone(),
+            );
         }
         panels.push(path);
         Figure::grid(
-            format!("{}: {} on the three plants", scene.name, case.name),
+            format!(
+                "{}: {} on the three plants (outcomes in the path legend)",
+                scene.name, case.name
+            ),
             panels,
             2,
         )
@@ -124,23 +130,39 @@ fn overlay_figures(
         .save(out, &format!("overlay-{}", case.name))?;
     }
     let mut dep_panel = Panel::new(
-        "LPV frozen at (2, 1.2) vs physics",
+        format!(
+            "{}: LPV model frozen at (2, 1.2) against the physics plant ({:?} wheel contact)",
+            scene.name, scene.plant.wheel_contact
+        ),
         "step in omega_c (rad/s)",
         "max |omega_lpv - omega_physics| (rad/s)",
     );
     for (case, _) in &scene.robots {
         let pts: Vec<_> = dep.iter().filter(|d| d.robot == case.name).collect();
-        dep_panel = dep_panel.line(
+        dep_panel = dep_panel.series(crate::report::Series::new(
             case.name.clone(),
             pts.iter().map(|d| d.amplitude).collect::<Vec<_>>(),
             pts.iter().map(|d| d.max_abs_omega).collect::<Vec<_>>(),
-        );
+            crate::report::SeriesStyle::LineMarkers,
+        ));
     }
     Figure::single(dep_panel).save(out, "departure")?;
     Ok(())
 }
 
 /// The text report of `validate`.
+/// The unit of a compared signal.
+fn signal_unit(signal: &str) -> &'static str {
+    match signal {
+        "v" => "m/s",
+        "omega" => "rad/s",
+        "x" | "y" => "m",
+        "theta" => "rad",
+        "i_r" | "i_l" => "A",
+        _ => "?",
+    }
+}
+
 fn print_text(
     scene: &crate::scene::Scene,
     runs: &[crate::study::RunResult],
@@ -150,18 +172,19 @@ fn print_text(
     grip: &[GripPoint],
 ) {
     println!(
-        "{:<6} {:<10} {:<10} {:<7} {:>12} {:>12} {:>10}",
-        "robot", "a", "b", "signal", "max_abs", "rms", "% range"
+        "{:<6} {:<10} {:<10} {:<7} {:>12} {:>12} {:<6} {:>10}",
+        "robot", "a", "b", "signal", "max_abs", "rms", "unit", "% range"
     );
     for c in cmp {
         println!(
-            "{:<6} {:<10} {:<10} {:<7} {:>12.3e} {:>12.3e} {:>9.3}%",
+            "{:<6} {:<10} {:<10} {:<7} {:>12.3e} {:>12.3e} {:<6} {:>9.3}%",
             c.robot,
             c.a.name(),
             c.b.name(),
             c.signal,
             c.max_abs,
             c.rms,
+            signal_unit(c.signal),
             100.0 * c.max_abs / c.range
         );
     }
@@ -175,14 +198,15 @@ fn print_text(
     println!("\nCoulomb physics (feedback as the scene says) against nonlinear, same commands:");
     for c in coulomb {
         println!(
-            "  {} mu = {:<4} {:<6} max |d| = {:>10.3e} ({:>8.3}% of range), rms {:>10.3e}  [{}]",
+            "  {} mu = {:<4} {:<6} max |d| = {:>10.3e} {unit} ({:>8.3}% of range), rms {:>10.3e} {unit}  [{}]",
             c.robot,
             c.mu,
             c.signal,
             c.max_abs,
             100.0 * c.max_abs / c.range,
             c.rms,
-            c.label
+            c.label,
+            unit = signal_unit(c.signal)
         );
     }
     println!("\nGrip map ({}): steady-turn slide speed, closed form and physics onset (ramp {ONSET_RAMP} m/s^2):", scene.robots[0].0.name);

@@ -12,6 +12,8 @@ pub enum SeriesStyle {
     /// A solid line through the points.
     #[default]
     Line,
+    /// A solid line with a filled marker at every point (for series of few points).
+    LineMarkers,
     /// A dashed line through the points.
     Dashed,
     /// Filled circular markers at the points, no line.
@@ -130,6 +132,26 @@ impl Panel {
         self
     }
 
+    /// Make series that repeat an earlier series distinguishable: a later series with the same
+    /// abscissae whose every ordinate lies within `tol` (in `unit`) of the earlier one's is
+    /// drawn as markers at about 30 of its points, on top of the earlier curve, and its legend
+    /// entry says which curve it lies on.
+    pub fn mark_coincident(mut self, tol: f64, unit: &str) -> Self {
+        for j in 1..self.series.len() {
+            let Some(i) = (0..j).find(|&i| coincide(&self.series[i], &self.series[j], tol)) else {
+                continue;
+            };
+            let earlier = self.series[i].label.clone();
+            let s = &mut self.series[j];
+            let step = (s.x.len() / 30).max(1);
+            s.x = s.x.iter().step_by(step).copied().collect();
+            s.y = s.y.iter().step_by(step).copied().collect();
+            s.style = SeriesStyle::Points;
+            s.label = format!("{} (dots: on {earlier}, within {tol} {unit})", s.label);
+        }
+        self
+    }
+
     /// Add a series.
     pub fn series(mut self, series: Series) -> Self {
         self.series.push(series);
@@ -165,6 +187,18 @@ impl Panel {
     ) -> Self {
         self.series(Series::new(label, x, y, SeriesStyle::Points))
     }
+}
+
+/// Whether `b` lies on `a`: same abscissae, every ordinate within `tol` (non-finite in both
+/// counts as equal), and at least one point.
+fn coincide(a: &Series, b: &Series, tol: f64) -> bool {
+    !a.x.is_empty()
+        && a.x == b.x
+        && a.y.len() == b.y.len()
+        && a.y
+            .iter()
+            .zip(&b.y)
+            .all(|(p, q)| (p - q).abs() <= tol || (!p.is_finite() && !q.is_finite()))
 }
 
 /// Default figure width in pixels.
@@ -234,5 +268,46 @@ impl Figure {
     pub fn layout(&self) -> Result<Vec<PanelLayout>, ReportError> {
         render::check_figure(self)?;
         output::svg_string(self, self.width, self.height).map(|(_, layout)| layout)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_repeated_series_becomes_dots_and_says_on_which_curve() {
+        let x: Vec<f64> = (0..300).map(f64::from).collect();
+        let y: Vec<f64> = x.iter().map(|v| v.sin()).collect();
+        let near: Vec<f64> = y.iter().map(|v| v + 0.05).collect();
+        let far: Vec<f64> = y.iter().map(|v| v + 0.2).collect();
+        let p = Panel::new("", "", "")
+            .line("a", x.clone(), y)
+            .dashed("b", x.clone(), near)
+            .line("c", x, far)
+            .mark_coincident(0.1, "dB");
+        // b lies within 0.1 of a: markers at every 10th of its 300 points, named after a.
+        assert_eq!(p.series[1].style, SeriesStyle::Points);
+        assert_eq!(p.series[1].x.len(), 30);
+        assert_eq!(p.series[1].label, "b (dots: on a, within 0.1 dB)");
+        // c is 0.2 away from a (and 0.15 from b): unchanged.
+        assert_eq!(p.series[2].style, SeriesStyle::Line);
+        assert_eq!(p.series[2].label, "c");
+        assert_eq!(p.series[2].x.len(), 300);
+    }
+
+    #[test]
+    fn equal_aspect_puts_the_slack_on_the_right_where_the_legend_goes() {
+        // A path 1 m wide and 10 m tall on a wide figure: x is widened. The data's x range
+        // padded by 5 % is (-0.05, 1.05); the widened range starts there, so the empty strip
+        // (for the upper-right legend) is on the right, not split on both sides.
+        let fig = Figure::single(Panel::new("", "x (m)", "y (m)").equal_aspect().line(
+            "path",
+            [0.0, 1.0],
+            [0.0, 10.0],
+        ));
+        let l = fig.layout().expect("layout")[0];
+        assert!((l.x_range.0 + 0.05).abs() < 1e-12, "{:?}", l.x_range);
+        assert!(l.x_range.1 > 5.0, "{:?}", l.x_range);
     }
 }
