@@ -28,7 +28,9 @@ fn lpv_of<'a>(claims: &'a [diffdrive::study::claims::Claim], id: &str) -> (&'a V
 }
 
 fn count(v: &Value, key: &str) -> usize {
-    v[key].as_u64().unwrap_or_else(|| panic!("{key} is not a count: {v}")) as usize
+    v[key]
+        .as_u64()
+        .unwrap_or_else(|| panic!("{key} is not a count: {v}")) as usize
 }
 
 /// (trace, determinant) of eq. (2)'s A at (v, omega) for `robot` (module docs).
@@ -36,9 +38,12 @@ fn trace_det(robot: &Robot, v: f64, w: f64) -> (f64, f64) {
     let mc_d = robot.chassis_mass * robot.cg_offset;
     let r2 = robot.wheel_radius * robot.wheel_radius;
     let m_hat = robot.chassis_mass + 2.0 * robot.wheel_mass + 2.0 * robot.wheel_inertia / r2;
-    let i_hat = robot.yaw_inertia
-        + 2.0 * robot.wheel_inertia * (robot.wheel_separation / 2.0).powi(2) / r2;
-    let a = [[0.0, 2.0 * mc_d * w / m_hat], [-mc_d * w / i_hat, -mc_d * v / i_hat]];
+    let i_hat =
+        robot.yaw_inertia + 2.0 * robot.wheel_inertia * (robot.wheel_separation / 2.0).powi(2) / r2;
+    let a = [
+        [0.0, 2.0 * mc_d * w / m_hat],
+        [-mc_d * w / i_hat, -mc_d * v / i_hat],
+    ];
     (a[0][0] + a[1][1], a[0][0] * a[1][1] - a[0][1] * a[1][0])
 }
 
@@ -48,7 +53,11 @@ fn c1_zero_offset_gives_a_zero_a_and_no_cross_dc_gain() {
         let claims = model_claims(&robot, None);
         let (value, verdict) = lpv_of(&claims, "C1");
         // A is m_c d times constants (module docs): exactly zero at d = 0.
-        assert_eq!(value["max_abs_A_eq2"].as_f64(), Some(0.0), "{name}: {value}");
+        assert_eq!(
+            value["max_abs_A_eq2"].as_f64(),
+            Some(0.0),
+            "{name}: {value}"
+        );
         // With A zero the mechanical channels decouple and eq. (3)'s off-diagonal DC gains
         // vanish (up to rounding in -C A^-1 B).
         let cross = value["max_cross_dc_gain_eq3"].as_f64().expect("a number");
@@ -85,9 +94,17 @@ fn c2_counts_match_the_sign_of_the_trace_on_the_stated_grid() {
         assert_eq!(count(value, "d_positive_points"), pos[0], "{name}: {value}");
         assert_eq!(count(value, "d_positive_stable"), pos[1], "{name}: {value}");
         assert_eq!(count(value, "d_negative_points"), neg[0], "{name}: {value}");
-        assert_eq!(count(value, "d_negative_unstable"), neg[1], "{name}: {value}");
+        assert_eq!(
+            count(value, "d_negative_unstable"),
+            neg[1],
+            "{name}: {value}"
+        );
         assert_eq!(count(value, "grid_points"), 40, "{name}");
-        assert_eq!(count(value, "grid_points_agreeing"), pos[1] + neg[1], "{name}");
+        assert_eq!(
+            count(value, "grid_points_agreeing"),
+            pos[1] + neg[1],
+            "{name}"
+        );
         // Every point agrees in both worlds (det > 0 and the trace has the sign of -d), so
         // the claim holds; a miscount or a wrong grid fails the counts above first.
         assert_eq!(pos[1] + neg[1], 40, "{name}: the closed form");
