@@ -111,3 +111,23 @@ fn c2_counts_match_the_sign_of_the_trace_on_the_stated_grid() {
         assert_eq!(verdict, Verdict::Holds, "{name}");
     }
 }
+
+#[test]
+fn a_claim_as_json_carries_its_id_statement_and_every_plant() {
+    // claims.json is these objects: the id, the paper's words, and per plant the value, the
+    // verdict's label and the note, exactly as the claim holds them.
+    let claims = model_claims(&Robot::table1(), None);
+    let c1 = claims.iter().find(|c| c.id == "C1").expect("C1");
+    let j = c1.to_json();
+    assert_eq!(j["id"], "C1");
+    assert_eq!(j["paper"], c1.paper);
+    let plants = j["plants"].as_object().expect("plants object");
+    assert_eq!(plants.len(), c1.plants.len());
+    for (plant, value, verdict, note) in &c1.plants {
+        let p = &plants[*plant];
+        assert_eq!(&p["value"], value, "{plant}");
+        assert_eq!(p["verdict"], verdict.label(), "{plant}");
+        assert_eq!(p["note"], note.as_str(), "{plant}");
+    }
+    assert_eq!(plants["lpv"]["verdict"], Verdict::Holds.label());
+}

@@ -47,6 +47,22 @@ fn c3_stable_for_all_non_negative_offsets() {
         }
         println!("{name}: C3 {value} {verdict:?}; independent {stable} of {n}");
         assert_eq!(num(&value["stable_points"]) as usize, stable, "{name}");
+        // The grid the claim reports is the one its statement gives (a wrong grid that stays
+        // inside the stable region would pass the counts).
+        let range = |key: &str| -> Vec<f64> {
+            value[key]
+                .as_array()
+                .unwrap_or_else(|| panic!("{key}: {value}"))
+                .iter()
+                .map(num)
+                .collect()
+        };
+        // (To rounding: the grid's last point is a + (b - a) (n - 1) / (n - 1).)
+        let near = |got: Vec<f64>, want: [f64; 2]| {
+            got.len() == 2 && got.iter().zip(want).all(|(g, w)| (g - w).abs() <= 1e-12)
+        };
+        assert!(near(range("v_eq_range"), [0.0, 5.0]), "{name}: {value}");
+        assert!(near(range("d_range"), [0.0, 0.06]), "{name}: {value}");
         assert_eq!(num(&value["points"]) as usize, n, "{name}");
         let want = if stable == n {
             Verdict::Holds
@@ -79,6 +95,19 @@ fn c5_omega_dc_gain_grows_as_d_falls() {
             .count();
         println!("{name}: C5 {value} {verdict:?}; independent {mono} of 6");
         assert_eq!(num(&value["speeds_monotone"]) as usize, mono, "{name}");
+        let d_range: Vec<f64> = value["d_range"]
+            .as_array()
+            .expect("d_range")
+            .iter()
+            .map(num)
+            .collect();
+        // The stated offsets, -6 to 6 cm (to the rounding of the grid formula).
+        assert!(
+            d_range.len() == 2
+                && (d_range[0] + 0.06).abs() <= 1e-12
+                && (d_range[1] - 0.06).abs() <= 1e-12,
+            "{name}: d_range {d_range:?}"
+        );
         assert_eq!(num(&value["speeds"]) as usize, speeds.len(), "{name}");
         assert_eq!(*verdict, counts(mono, speeds.len()), "{name}");
     }

@@ -19,6 +19,9 @@ const UNITS: &[(&str, &str)] = &[
     ("v_eq", "m/s"),
     ("rho_at_v_2_3_4_5", "m"),
     ("eps", "m"),
+    // The grids a claim was checked on.
+    ("v_eq_range", "m/s"),
+    ("d_range", "m"),
     // DC gains of delta_e -> omega and e_bar -> v.
     ("d_plus", "(rad/s)/V"),
     ("d_minus", "(rad/s)/V"),

@@ -7,8 +7,8 @@ use serde_json::Value;
 /// The SI unit of a claim value's key, or `""` when it is a count, a ratio or not known here.
 pub fn unit_of(key: &str) -> &'static str {
     match key {
-        "onset_v_for_d_minus_0_04" | "v_eq" => "m/s",
-        "rho_at_v_2_3_4_5" | "eps" => "m",
+        "onset_v_for_d_minus_0_04" | "v_eq" | "v_eq_range" => "m/s",
+        "rho_at_v_2_3_4_5" | "eps" | "d_range" => "m",
         "d_plus" | "d_minus" => "(rad/s)/V",
         "dc_gain_e_bar_to_v_min" | "max" => "(m/s)/V",
         "max_real_pole" => "1/s",

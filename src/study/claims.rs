@@ -150,7 +150,8 @@ fn claim_c3(robot: &Robot, out: &mut Vec<Claim>) {
     out.push(Claim::model(
         "C3",
         "with motors, eq. (3) is stable for all d >= 0 (omega = 1.2, v in [0, 5])",
-        json!({"stable_points": st, "points": n}),
+        json!({"stable_points": st, "points": n, "v_eq_range": [vs[0], vs[vs.len() - 1]],
+               "d_range": [ds_pos[0], ds_pos[ds_pos.len() - 1]]}),
         if st == n {
             Verdict::Holds
         } else {
@@ -228,7 +229,7 @@ fn claim_c5_c6(robot: &Robot, out: &mut Vec<Claim>) {
     out.push(Claim::model(
         "C5",
         "the DC gain of P(delta_e -> omega) grows as d decreases, up to marginal stability",
-        json!({"speeds_monotone": mono, "speeds": rows}),
+        json!({"speeds_monotone": mono, "speeds": rows, "d_range": [ds[0], ds[ds.len() - 1]]}),
         Verdict::from_counts(mono, rows),
         "d from -6 to 6 cm over the stable part, v_eq in {0.5, 1, 2, 3, 4, 5}".into(),
     ));
