@@ -5,8 +5,9 @@
 
 use diffdrive::control::{Discretization, PiController, PiGains};
 use diffdrive::model::{steady_turn_forces, steady_turn_slide_speed, Pose, GRAVITY};
-use diffdrive::plant::{measured_slide_onset, PhysicsPlant, Plant, WheelContact, MAX_SWEEPS};
+use diffdrive::plant::{PhysicsPlant, Plant, WheelContact, MAX_SWEEPS};
 use diffdrive::robot::Robot;
+use diffdrive::study::slide_onset::measured_slide_onset;
 
 const DT: f64 = 1e-3;
 

@@ -3,9 +3,9 @@
 
 use super::CliError;
 use crate::report::sweep_figures::{axis_figures, pareto_figures};
+use crate::report::sweep_summary::summary_csv;
 use crate::sweep::merge::{compare, merge, read_dir};
 use crate::sweep::runner::RunError;
-use crate::sweep::summary::summary_csv;
 use crate::sweep::{load_plan, run_plan, Shard};
 use std::path::{Path, PathBuf};
 

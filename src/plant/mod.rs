@@ -18,8 +18,7 @@ pub use factory::build_plant;
 pub use lpv::LpvModelPlant;
 pub use nonlinear::NonlinearPlant;
 pub use physics::{
-    measured_slide_onset, PhysicsPlant, WheelContact, CONTACT_DISTANCE, MAX_SWEEPS,
-    WALL_SOLVER_ITERATIONS,
+    PhysicsPlant, WheelContact, CONTACT_DISTANCE, MAX_SWEEPS, WALL_SOLVER_ITERATIONS,
 };
 pub use settings::{Feedback, PlantKind, PlantSettings};
 

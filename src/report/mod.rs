@@ -31,6 +31,7 @@ pub mod reproduce_files;
 pub mod run_report;
 pub mod run_summary;
 pub mod sweep_figures;
+pub mod sweep_summary;
 
 pub use csv::{format_value, write_rows, CsvTable};
 pub use error::ReportError;

@@ -420,7 +420,8 @@ pub fn table2_claim(robot: &Robot) -> Claim {
             ok += ((ours - theirs).abs() <= 0.1 * theirs.abs()) as usize;
             m.insert(
                 k.into(),
-                serde_json::json!({"ours": crate::report::finite_or_null(ours), "paper": theirs}),
+                // serde_json writes a non-finite f64 as null, as report::finite_or_null does.
+                serde_json::json!({"ours": ours, "paper": theirs}),
             );
         }
         value.insert(name.into(), serde_json::Value::Object(m));

@@ -3,9 +3,9 @@
 //! forces against the two wheels' friction cones) beside the Coulomb physics plant's measured
 //! onset ([`measured_slide_onset`]: a slow speed ramp on the circle under the inner loop).
 
+use super::slide_onset::measured_slide_onset;
 use crate::control::PiGains;
 use crate::model::steady_turn_slide_speed;
-use crate::plant::measured_slide_onset;
 use crate::robot::Robot;
 use rayon::prelude::*;
 

@@ -10,6 +10,7 @@ pub mod observers;
 pub mod plant_analysis;
 pub mod racing;
 pub mod run;
+pub mod slide_onset;
 pub mod tracking;
 pub mod validate;
 pub mod verdict;

@@ -13,7 +13,6 @@ pub mod runner;
 pub mod sample;
 pub mod spec;
 pub mod stability;
-pub mod summary;
 
 pub use plan::{load_plan, Plan};
 pub use runner::{run_plan, Shard};

@@ -106,13 +106,11 @@
 //! `sim::simulate` turns into `Outcome::Diverged`; nothing panics.
 
 mod friction;
-mod onset;
 mod steps;
 mod walls;
 mod wheels;
 
 pub use friction::MAX_SWEEPS;
-pub use onset::measured_slide_onset;
 pub use walls::{CONTACT_DISTANCE, WALL_SOLVER_ITERATIONS};
 use wheels::WheelConstraints;
 pub use wheels::WheelContact;

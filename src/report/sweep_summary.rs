@@ -1,10 +1,10 @@
 //! `summary.csv`: one row per case, the swept values, the outcome, the stability facts, every
 //! metric and whether the case is on the Pareto front of its plant.
 
-use super::pareto::front_by_plant;
-use super::results::CaseResult;
-use super::spec::SweepSpec;
-use crate::report::format_value;
+use super::csv::format_value;
+use crate::sweep::pareto::front_by_plant;
+use crate::sweep::results::CaseResult;
+use crate::sweep::spec::SweepSpec;
 use std::collections::BTreeSet;
 use std::fmt::Write;
 

@@ -1,10 +1,9 @@
 //! The measured slide onset of a steady turn on the physics plant: the experiment the grip map
 //! sets beside the closed form [`crate::model::steady_turn_slide_speed`].
 
-use super::PhysicsPlant;
 use crate::control::{Discretization, PiController, PiGains};
 use crate::model::Pose;
-use crate::plant::Plant;
+use crate::plant::{PhysicsPlant, Plant};
 use crate::robot::Robot;
 
 /// Inner-loop sample time of the experiment, s (the paper's 1 kHz).
