@@ -97,6 +97,8 @@ fn claim_c1(robot: &Robot, out: &mut Vec<Claim>) {
         "C1",
         "d = 0 makes the A matrix of eq. (2) zero: a decoupled gain-integrator plant",
         json!({"max_abs_A_eq2": a_max, "max_cross_dc_gain_eq3": cross}),
+        // `cross < 1e-12` and `<=` differ only at exactly 1e-12; the cross gain at d = 0 is
+        // rounding (about 1e-17), so cargo-mutants' `<` -> `<=` is equivalent here.
         Verdict::from_counts((a_max == 0.0) as usize + (cross < 1e-12) as usize, 2),
         "eq. (2) A and the off-diagonal DC gains of eq. (3) at d = 0, (2, 1.2)".into(),
     ));
@@ -107,6 +109,9 @@ fn claim_c2(robot: &Robot, out: &mut Vec<Claim>) {
     let w = 1.2;
     let at = |d: f64| robot.clone().with_cg_offset(d);
     // Per sign of d: [points, points agreeing] (stable for d > 0, unstable for d < 0).
+    // The grid has no d = 0 and every v > 0, so the trace -m_c d v / I_hat is never zero and no
+    // eigenvalue has a zero real part: `< 0` / `<= 0`, `> 0` / `>= 0` and `d > 0` / `d >= 0`
+    // below give the same counts (cargo-mutants' boundary mutants of them are equivalent).
     let (mut pos, mut neg) = ([0usize; 2], [0usize; 2]);
     for &d in &[-0.06, -0.04, -0.02, -0.005, 0.005, 0.02, 0.04, 0.06] {
         for &v in &[0.5, 1.0, 2.0, 3.0, 5.0] {
