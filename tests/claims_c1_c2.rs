@@ -61,6 +61,7 @@ fn c1_zero_offset_gives_a_zero_a_and_no_cross_dc_gain() {
         // With A zero the mechanical channels decouple and eq. (3)'s off-diagonal DC gains
         // vanish (up to rounding in -C A^-1 B).
         let cross = value["max_cross_dc_gain_eq3"].as_f64().expect("a number");
+        println!("{name}: C1 max cross DC gain {cross:e}");
         assert!(cross.abs() < 1e-12, "{name}: cross DC gain {cross}");
         assert_eq!(verdict, Verdict::Holds, "{name}");
     }

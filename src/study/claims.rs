@@ -97,8 +97,9 @@ fn claim_c1(robot: &Robot, out: &mut Vec<Claim>) {
         "C1",
         "d = 0 makes the A matrix of eq. (2) zero: a decoupled gain-integrator plant",
         json!({"max_abs_A_eq2": a_max, "max_cross_dc_gain_eq3": cross}),
-        // `cross < 1e-12` and `<=` differ only at exactly 1e-12; the cross gain at d = 0 is
-        // rounding (about 1e-17), so cargo-mutants' `<` -> `<=` is equivalent here.
+        // `cross < 1e-12` and `<=` differ only at exactly 1e-12; the cross gain at d = 0 comes out
+        // exactly 0 for both bundled motor sets (tests/claims_c1_c2.rs prints it), so
+        // cargo-mutants' `<` -> `<=` is equivalent here.
         Verdict::from_counts((a_max == 0.0) as usize + (cross < 1e-12) as usize, 2),
         "eq. (2) A and the off-diagonal DC gains of eq. (3) at d = 0, (2, 1.2)".into(),
     ));
