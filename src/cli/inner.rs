@@ -15,7 +15,7 @@ pub use crate::report::loop_report::{analysis_json, comparison_text};
 use crate::report::{write_json_value, Figure, Panel};
 use crate::robot::Robot;
 use crate::scene::load_robot;
-use serde_json::json;
+use crate::report::loop_summary::{to_json, AnalysisJson, InnerJson, LoopContext, OperatingPoint};
 use std::path::{Path, PathBuf};
 
 /// The robot and operating point shared by `inner` and `tune`.
@@ -293,15 +293,19 @@ pub fn run(a: InnerArgs) -> Result<(), CliError> {
         None => Vec::new(),
     };
     if a.json {
-        let mut obj = analysis_json(&analysis);
-        obj["robot"] = json!(a.plant.robot.display().to_string());
-        obj["cg_offset"] = json!(robot.cg_offset);
-        obj["operating_point"] = json!({"v": a.plant.v, "omega": a.plant.omega});
-        obj["files"] = json!(files
-            .iter()
-            .map(|f| f.display().to_string())
-            .collect::<Vec<_>>());
-        println!("{obj}");
+        let obj = InnerJson {
+            analysis: AnalysisJson::new(&analysis),
+            context: LoopContext {
+                cg_offset: robot.cg_offset,
+                operating_point: OperatingPoint {
+                    omega: a.plant.omega,
+                    v: a.plant.v,
+                },
+                robot: a.plant.robot.display().to_string(),
+            },
+            files: files.iter().map(|f| f.display().to_string()).collect(),
+        };
+        println!("{}", to_json(&obj));
     } else {
         println!(
             "inner loop of {} (d = {} m) at v = {} m/s, omega = {} rad/s, gains g1 = {}, z1 = {}, \

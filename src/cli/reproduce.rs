@@ -7,9 +7,12 @@ use super::CliError;
 use crate::plant::PlantKind;
 use crate::report::doc::{Block, Doc};
 use crate::report::reproduce_doc::{
-    caption, claims_table, racing_table, racing_timings, table2_table,
+    caption, claims_table, racing_table, table2_table,
 };
 use crate::report::reproduce_files::{write_run_csv, write_text};
+use crate::report::reproduce_json::{
+    racing_timings, to_json, ClaimsFile, TimingsFile, VariantClaims, VariantTimings,
+};
 use crate::report::write_json_value;
 use crate::robot::Robot;
 use crate::scene::load_robot;
@@ -142,17 +145,17 @@ pub fn run(a: ReproduceArgs) -> Result<(), CliError> {
         timings.push(v.timings);
         all_json.push(v.claims);
     }
-    let claims_json = serde_json::json!({
-        "claims": all_json[0]["claims"].clone(),
-        "variants": all_json,
-    });
+    let claims_json = to_json(&ClaimsFile::new(all_json));
     write_json_value(&out.join("claims.json"), &claims_json)?;
     write_text(&out.join("report.md"), &doc.to_markdown())?;
     write_text(&out.join("report.html"), &doc.to_html())?;
     let wall = t0.elapsed().as_secs_f64();
     write_json_value(
         &out.join("timings.json"),
-        &serde_json::json!({"wall_time_s": wall, "variants": timings}),
+        &to_json(&TimingsFile {
+            variants: timings,
+            wall_time_s: wall,
+        }),
     )?;
     println!(
         "wrote {}, {}, {} and {} in {wall:.1} s",
@@ -168,8 +171,8 @@ pub fn run(a: ReproduceArgs) -> Result<(), CliError> {
 /// the variant's name) and its racing timings.
 struct VariantSection {
     blocks: Vec<Block>,
-    claims: serde_json::Value,
-    timings: serde_json::Value,
+    claims: VariantClaims,
+    timings: VariantTimings,
 }
 
 /// `files`' PNGs as figure blocks, with paths relative to `out`.
@@ -246,12 +249,11 @@ fn variant_section(
     doc.push(claims_table(&claims));
     Ok(VariantSection {
         blocks: doc.blocks,
-        claims: serde_json::json!({
-            "variant": variant,
-            "description": label,
-            "claims": claims.iter().map(Claim::to_json).collect::<Vec<_>>(),
-        }),
-        timings: serde_json::json!({"variant": variant, "racing": racing_timings(&racing)}),
+        claims: VariantClaims::new(variant, label, &claims),
+        timings: VariantTimings {
+            racing: racing_timings(&racing),
+            variant: variant.to_string(),
+        },
     })
 }
 

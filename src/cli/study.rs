@@ -2,8 +2,11 @@
 
 use super::{CliError, PlantChoice};
 use crate::plant::PlantKind;
-use crate::report::{finite_or_null, write_json_value, Figure, Panel};
+use crate::report::{write_json_value, Figure, Panel};
 use crate::study::metrics::unit as metric_unit;
+use crate::study::study_summary::{
+    to_json, RacingRunRow, RacingSummary, TrackingRunRow, TrackingSummary, VerdictRow,
+};
 use crate::study::tracking::{
     curvatures, metric as tracking_metric, run_tracking_study, verdicts, Getter, DESIGNS, TABLE,
 };
@@ -83,8 +86,7 @@ fn tracking(a: StudyArgs) -> Result<(), CliError> {
     let results = run_tracking_study(&dir, &plants, a.no_back_emf, || pb.inc(1))?;
     pb.finish_and_clear();
     create_dir(&out)?;
-    let mut json_rows = Vec::new();
-    let mut json_verdicts = Vec::new();
+    let mut summary = TrackingSummary::default();
     let mut text = String::new();
     for (plant, rows) in &results {
         text.push_str(&format!("\n== plant: {} ==\n", plant.name()));
@@ -100,17 +102,12 @@ fn tracking(a: StudyArgs) -> Result<(), CliError> {
         text.push('\n');
         for r in rows {
             text.push_str(&format!("{:<8} {:<8.4}", r.design, r.curvature));
-            let mut mj = serde_json::Map::new();
-            for (m, get) in &TABLE {
+            for (_, get) in &TABLE {
                 let v = r.result.metrics.tracking().map_or(f64::NAN, get);
                 text.push_str(&format!(" {v:>22.5}"));
-                mj.insert(m.to_string(), finite_or_null(v));
             }
             text.push_str(&format!("  {}\n", r.result.label()));
-            json_rows.push(serde_json::json!({
-                "plant": plant.name(), "design": r.design, "curvature": r.curvature,
-                "outcome": r.result.label(), "metrics": mj,
-            }));
+            summary.rows.push(TrackingRunRow::new(*plant, r));
         }
         for v in verdicts(*plant, rows) {
             text.push_str(&format!(
@@ -122,9 +119,12 @@ fn tracking(a: StudyArgs) -> Result<(), CliError> {
             for reason in &v.reasons {
                 text.push_str(&format!("    {reason}\n"));
             }
-            json_verdicts.push(serde_json::json!({
-                "claim": v.claim, "plant": plant.name(), "verdict": v.verdict.label(), "reasons": v.reasons,
-            }));
+            summary.verdicts.push(VerdictRow::new(
+                v.claim,
+                *plant,
+                v.verdict,
+                &v.reasons,
+            ));
         }
         tracking_figure(*plant, rows, &out)?;
         for r in rows {
@@ -134,8 +134,7 @@ fn tracking(a: StudyArgs) -> Result<(), CliError> {
             )?;
         }
     }
-    let obj = serde_json::json!({"rows": json_rows, "verdicts": json_verdicts});
-    finish(&out, "tracking", &obj, &text, a.json)
+    finish(&out, "tracking", &to_json(&summary), &text, a.json)
 }
 
 /// Creates the output folder (once there is something to write into it).
@@ -280,25 +279,26 @@ fn racing(a: StudyArgs) -> Result<(), CliError> {
     pb.finish_and_clear();
     create_dir(&out)?;
     let mut text = String::new();
-    let mut json_rows = Vec::new();
-    let mut json_verdicts = Vec::new();
+    let mut summary = RacingSummary {
+        horizons: horizons.clone(),
+        ..RacingSummary::default()
+    };
     for (plant, rows) in &results {
         text.push_str(&format!("\n== plant: {} ==\n", plant.name()));
         let mut sorted = rows.clone();
         sorted.sort_by_key(|r| (r.robot, r.horizon));
         text.push_str(&racing_table_text(&sorted));
         for r in &sorted {
-            let mj = r.result.metrics.to_json();
-            json_rows.push(serde_json::json!({"plant": plant.name(), "robot": r.robot,
-                "horizon": r.horizon, "outcome": r.result.label(), "metrics": mj}));
+            summary.rows.push(RacingRunRow::new(*plant, r));
         }
         for (claim, v, reasons) in racing_verdicts(rows, &horizons) {
             text.push_str(&format!("{claim} on {}: {}\n", plant.name(), v.label()));
             for reason in &reasons {
                 text.push_str(&format!("    {reason}\n"));
             }
-            json_verdicts.push(serde_json::json!({"claim": claim, "plant": plant.name(),
-                "verdict": v.label(), "reasons": reasons}));
+            summary
+                .verdicts
+                .push(VerdictRow::new(claim, *plant, v, &reasons));
         }
         crate::report::lap_time_figure::lap_time_figure(*plant, rows, &horizons, &out)?;
         for r in rows.iter().filter(|r| r.horizon == 15 || r.horizon == 25) {
@@ -308,9 +308,7 @@ fn racing(a: StudyArgs) -> Result<(), CliError> {
             )?;
         }
     }
-    let obj =
-        serde_json::json!({"horizons": horizons, "rows": json_rows, "verdicts": json_verdicts});
-    finish(&out, "racing", &obj, &text, a.json)
+    finish(&out, "racing", &to_json(&summary), &text, a.json)
 }
 
 /// The racing rows as a text table, each column with its unit.

@@ -3,12 +3,11 @@
 //! PI inner loop (problem (4), see [`crate::control::hinf_tuning`]), then the `inner` analysis
 //! of the tuned loop.
 
-use super::inner::{analysis_json, check_gains, comparison_text, paper_design_for, PlantArgs};
+use super::inner::{check_gains, comparison_text, paper_design_for, PlantArgs};
 use super::CliError;
 use crate::control::{tune, LoopAnalysis, PaperTable2, TuneOptions, TuningProblem, Weights};
-use crate::report::json::finite_or_null;
+use crate::report::loop_summary::{to_json, LoopContext, OperatingPoint, TuneJson};
 use crate::scene::load_weights;
-use serde_json::json;
 use std::path::PathBuf;
 
 /// Largest `--starts`: each start costs at most 50 draws and 400 evaluations of gamma (the
@@ -103,35 +102,17 @@ fn tune_json(
     targets: [Option<f64>; 2],
     elapsed: f64,
 ) -> serde_json::Value {
-    let g = &result.gains;
-    let mut obj = analysis_json(analysis);
-    obj["gamma"] = finite_or_null(result.gamma);
-    obj["gains"] = json!([g.g1, g.z1, g.g2, g.z2]);
-    obj["rolloff"] = json!(g.rolloff);
-    obj["targets"] = json!({
-        "v": targets[0].map_or(serde_json::Value::Null, finite_or_null),
-        "omega": targets[1].map_or(serde_json::Value::Null, finite_or_null),
-    });
-    obj["starts"] = json!(result
-        .starts
-        .iter()
-        .map(|s| json!({
-            "random": s.random,
-            "initial": [s.initial.g1, s.initial.z1, s.initial.g2, s.initial.z2],
-            "initial_rolloff": s.initial.rolloff,
-            "initial_gamma": finite_or_null(s.initial_gamma),
-            "gains": [s.gains.g1, s.gains.z1, s.gains.g2, s.gains.z2],
-            "rolloff": s.gains.rolloff,
-            "gamma": finite_or_null(s.gamma),
-            "evaluations": s.evaluations,
-        }))
-        .collect::<Vec<_>>());
-    obj["seed"] = json!(a.seed);
-    obj["seconds"] = json!(elapsed);
-    obj["robot"] = json!(a.plant.robot.display().to_string());
-    obj["cg_offset"] = json!(robot.cg_offset);
-    obj["operating_point"] = json!({"v": a.plant.v, "omega": a.plant.omega});
-    obj
+    let context = LoopContext {
+        cg_offset: robot.cg_offset,
+        operating_point: OperatingPoint {
+            omega: a.plant.omega,
+            v: a.plant.v,
+        },
+        robot: a.plant.robot.display().to_string(),
+    };
+    to_json(&TuneJson::new(
+        analysis, context, result, a.seed, targets, elapsed,
+    ))
 }
 
 /// The tuning as text: each start, the tuned gains, the bandwidths and Table II.

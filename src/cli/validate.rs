@@ -2,10 +2,11 @@
 
 use super::CliError;
 use crate::plant::PlantKind;
-use crate::report::{finite_or_null, write_json_value, Figure, Panel};
+use crate::report::{write_json_value, Figure, Panel};
 use crate::scene::{load_scene, SceneTask};
 use crate::study::grip_map::{grip_map, GripPoint, ONSET_RAMP};
 use crate::study::validate::{departure_study, signal, validate};
+use crate::study::validate_summary::{CoulombRow, ValidateSummary};
 use std::path::PathBuf;
 
 /// Arguments of `validate`.
@@ -47,37 +48,21 @@ pub fn run(a: ValidateArgs) -> Result<(), CliError> {
     overlay_figures(&scene, &runs, &dep, &out)?;
     let grip = grip_map_figure(&scene, &out)?;
     let coulomb = coulomb_against_nonlinear(&scene, &runs);
-    let obj = serde_json::json!({
-        "comparisons": cmp.iter().map(|c| serde_json::json!({
-            "a": c.a.name(), "b": c.b.name(), "robot": c.robot, "signal": c.signal,
-            "max_abs": finite_or_null(c.max_abs), "rms": finite_or_null(c.rms),
-            "range": finite_or_null(c.range),
-        })).collect::<Vec<_>>(),
-        "outcomes": runs.iter().map(|r| serde_json::json!({
-            "robot": r.robot, "plant": r.plant.name(), "outcome": r.label(),
-        })).collect::<Vec<_>>(),
-        "coulomb": coulomb.iter().map(|c| serde_json::json!({
-            "robot": c.robot, "mu": c.mu, "signal": c.signal, "outcome": c.label,
-            "max_abs": finite_or_null(c.max_abs), "rms": finite_or_null(c.rms),
-            "range": finite_or_null(c.range),
-        })).collect::<Vec<_>>(),
-        "grip_map": grip.iter().map(|g| serde_json::json!({
-            "cg_offset": g.cg_offset, "radius": g.radius,
-            "closed_form": finite_or_null(g.closed_form),
-            "measured": g.measured.map(finite_or_null),
-        })).collect::<Vec<_>>(),
-        "departure": dep.iter().map(|d| serde_json::json!({
-            "robot": d.robot, "a": "lpv-frozen", "b": "physics", "omega_step": d.amplitude,
-            "max_abs_omega": finite_or_null(d.max_abs_omega), "max_abs_v": finite_or_null(d.max_abs_v),
-            "max_position": finite_or_null(d.max_position),
-        })).collect::<Vec<_>>(),
-    });
+    let summary = ValidateSummary::new(&runs, &cmp, coulomb, grip, &dep);
+    let obj = summary.to_json();
     write_json_value(&out.join("validate.json"), &obj)?;
     if a.json {
         println!("{obj}");
         return Ok(());
     }
-    print_text(&scene, &runs, &cmp, &dep, &coulomb, &grip);
+    print_text(
+        &scene,
+        &runs,
+        &cmp,
+        &dep,
+        &summary.coulomb,
+        &summary.grip_map,
+    );
     println!("wrote {}", out.display());
     Ok(())
 }
@@ -168,7 +153,7 @@ fn print_text(
     runs: &[crate::study::RunResult],
     cmp: &[crate::study::validate::Comparison],
     dep: &[crate::study::validate::Departure],
-    coulomb: &[CoulombComparison],
+    coulomb: &[CoulombRow],
     grip: &[GripPoint],
 ) {
     println!(
@@ -205,7 +190,7 @@ fn print_text(
             c.max_abs,
             100.0 * c.max_abs / c.range,
             c.rms,
-            c.label,
+            c.outcome,
             unit = signal_unit(c.signal)
         );
     }
@@ -304,23 +289,13 @@ fn grip_map_figure(
 /// rubber-on-floor value and a slippery floor.
 pub const COULOMB_MU: [f64; 2] = [0.8, 0.3];
 
-/// One signal of a Coulomb physics run against the nonlinear run.
-struct CoulombComparison {
-    robot: String,
-    mu: f64,
-    signal: &'static str,
-    label: String,
-    max_abs: f64,
-    rms: f64,
-    range: f64,
-}
 
 /// Every robot of the scene on the physics plant with Coulomb wheels at each of
 /// [`COULOMB_MU`], compared per signal with its nonlinear run in `runs`.
 fn coulomb_against_nonlinear(
     scene: &crate::scene::Scene,
     runs: &[crate::study::RunResult],
-) -> Vec<CoulombComparison> {
+) -> Vec<CoulombRow> {
     use crate::study::validate::{difference, SIGNALS};
     let mut out = Vec::new();
     for (i, (case, _)) in scene.robots.iter().enumerate() {
@@ -340,11 +315,11 @@ fn coulomb_against_nonlinear(
                 let b = signal(&nl.record, sig);
                 let lo = b.iter().copied().fold(f64::INFINITY, f64::min);
                 let hi = b.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-                out.push(CoulombComparison {
+                out.push(CoulombRow {
                     robot: case.name.clone(),
                     mu,
                     signal: sig,
-                    label: r.label(),
+                    outcome: r.label(),
                     max_abs,
                     rms,
                     range: hi - lo,

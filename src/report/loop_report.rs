@@ -1,53 +1,14 @@
 //! The inner-loop analysis (`inner`, `tune`) as JSON and as the text comparison with the
 //! paper's Table II.
 
-use crate::control::{LoopAnalysis, PaperTable2, PiGains};
-use crate::report::json::finite_or_null;
-use serde_json::{json, Value};
+use crate::control::{LoopAnalysis, PaperTable2};
+use super::loop_summary::{to_json, AnalysisJson};
+use serde_json::Value;
 
-/// The gains as the `gains` object of `inner --json`.
-fn gains_json(g: &PiGains) -> Value {
-    json!({"g1": g.g1, "z1": g.z1, "g2": g.g2, "z2": g.z2, "rolloff": g.rolloff})
-}
-
-/// The analysis as the JSON object of `inner --json` (non-finite numbers as null).
+/// The analysis with its gains as the JSON object of `inner.json` (non-finite numbers as
+/// null).
 pub fn analysis_json(a: &LoopAnalysis) -> Value {
-    let poles: Vec<Value> = a
-        .poles
-        .iter()
-        .map(|p| json!({"re": finite_or_null(p.re), "im": finite_or_null(p.im)}))
-        .collect();
-    let channel = |k: usize| match &a.channels {
-        Some(ch) => {
-            let c = &ch[k];
-            json!({
-                "rise_time": finite_or_null(c.step.rise_time),
-                "settling_time": finite_or_null(c.step.settling_time),
-                "overshoot": finite_or_null(c.step.overshoot),
-                "peak": finite_or_null(c.step.peak),
-                "peak_time": finite_or_null(c.step.peak_time),
-                "bandwidth": c.bandwidth.map_or(Value::Null, finite_or_null),
-            })
-        }
-        None => Value::Null,
-    };
-    let mut peaks = serde_json::Map::new();
-    let mut peaks_db = serde_json::Map::new();
-    let mut peak_freq = serde_json::Map::new();
-    for (name, p) in a.peaks.named() {
-        peaks.insert(name.into(), finite_or_null(p.gain));
-        peaks_db.insert(name.into(), finite_or_null(p.db));
-        peak_freq.insert(name.into(), finite_or_null(p.omega));
-    }
-    json!({
-        "stable": a.stable,
-        "gains": gains_json(&a.gains),
-        "closed_loop_poles": poles,
-        "channels": {"v": channel(0), "omega": channel(1)},
-        "peaks": peaks,
-        "peaks_db": peaks_db,
-        "peak_frequencies": peak_freq,
-    })
+    to_json(&AnalysisJson::new(a))
 }
 
 fn fmt(x: f64, digits: usize) -> String {

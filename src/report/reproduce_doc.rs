@@ -1,5 +1,5 @@
 //! The pieces of the `reproduce` report: figure captions, the claims table, the Table II
-//! comparison, the racing table and the timings kept out of the report.
+//! comparison and the racing table.
 
 use super::claim_text::{number_text, value_text};
 use super::doc::Block;
@@ -175,25 +175,6 @@ pub fn racing_table(racing: &[(PlantKind, Vec<RacingRow>)]) -> Block {
         .to_vec(),
         rows,
     }
-}
-
-/// The MPC step times (ms: median, p99, max) of every racing run, keyed by variant, plant,
-/// robot and horizon, for `timings.json`.
-pub fn racing_timings(racing: &[(PlantKind, Vec<RacingRow>)]) -> Value {
-    let mut out = Vec::new();
-    for (p, runs) in racing {
-        for r in runs {
-            if let Some(m) = r.result.metrics.racing() {
-                out.push(json!({
-                    "plant": p.name(), "robot": r.robot, "horizon": r.horizon,
-                    "mpc_step_ms_median": super::finite_or_null(m.mpc_step_ms_median),
-                    "mpc_step_ms_p99": super::finite_or_null(m.mpc_step_ms_p99),
-                    "mpc_step_ms_max": super::finite_or_null(m.mpc_step_ms_max),
-                }));
-            }
-        }
-    }
-    Value::Array(out)
 }
 
 #[cfg(test)]

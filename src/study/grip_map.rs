@@ -13,7 +13,7 @@ use rayon::prelude::*;
 pub const ONSET_RAMP: f64 = 0.2;
 
 /// One point of the grip map.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
 pub struct GripPoint {
     /// c.g. offset d of the base, m.
     pub cg_offset: f64,

@@ -10,8 +10,10 @@ pub mod observers;
 pub mod plant_analysis;
 pub mod racing;
 pub mod run;
+pub mod study_summary;
 pub mod tracking;
 pub mod validate;
+pub mod validate_summary;
 pub mod verdict;
 
 pub use flags::Flags;
