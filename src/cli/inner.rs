@@ -12,10 +12,10 @@ use crate::control::{LoopAnalysis, PaperTable2, PiGains};
 use crate::linear::{logspace, sigma, step_response, StateSpace};
 use crate::model::LpvPlant;
 pub use crate::report::loop_report::{analysis_json, comparison_text};
+use crate::report::loop_summary::{to_json, AnalysisJson, InnerJson, LoopContext, OperatingPoint};
 use crate::report::{write_json_value, Figure, Panel};
 use crate::robot::Robot;
 use crate::scene::load_robot;
-use crate::report::loop_summary::{to_json, AnalysisJson, InnerJson, LoopContext, OperatingPoint};
 use std::path::{Path, PathBuf};
 
 /// The robot and operating point shared by `inner` and `tune`.

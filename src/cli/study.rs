@@ -119,12 +119,9 @@ fn tracking(a: StudyArgs) -> Result<(), CliError> {
             for reason in &v.reasons {
                 text.push_str(&format!("    {reason}\n"));
             }
-            summary.verdicts.push(VerdictRow::new(
-                v.claim,
-                *plant,
-                v.verdict,
-                &v.reasons,
-            ));
+            summary
+                .verdicts
+                .push(VerdictRow::new(v.claim, *plant, v.verdict, &v.reasons));
         }
         tracking_figure(*plant, rows, &out)?;
         for r in rows {

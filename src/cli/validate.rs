@@ -92,17 +92,10 @@ fn overlay_figures(
                     signal(&r.record, s).to_vec(),
                 );
             }
-            panels.push(p);
+            let tol = coincidence_tolerance(mine.iter().map(|r| signal(&r.record, s)));
+            panels.push(p.mark_coincident(tol, unit));
         }
-        let mut path = Panel::new("path", "x (m)", "y (m)").equal_aspect();
-        for r in &mine {
-            path = path.line(
-                format!("{}: {}", r.plant.name(), r.label()),
-                r.record.x.clone(),
-                r.record.y.clone(),
-            );
-        }
-        panels.push(path);
+        panels.push(path_panel(&mine));
         Figure::grid(
             format!(
                 "{}: {} on the three plants (outcomes in the path legend)",
@@ -135,7 +128,62 @@ fn overlay_figures(
     Ok(())
 }
 
-/// The text report of `validate`.
+/// The tolerance under which two plants' curves of one signal count as lying on each other in
+/// the overlays: 1 % of the signal's range over all of `curves`, rounded up to one
+/// significant digit (so the legend can print it); 0 for a flat or empty signal.
+fn coincidence_tolerance<'a>(curves: impl Iterator<Item = &'a [f64]>) -> f64 {
+    let (lo, hi) = curves
+        .flatten()
+        .filter(|y| y.is_finite())
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &y| {
+            (lo.min(y), hi.max(y))
+        });
+    let x = 0.01 * (hi - lo);
+    if !(x > 0.0) || !x.is_finite() {
+        return 0.0;
+    }
+    let e = x.log10().floor() as i32;
+    // The small allowance keeps a quotient like 2.0000000000000004 at 2.
+    let digit = (x / 10f64.powi(e) - 1e-9).ceil();
+    let decimals = usize::try_from(-e).unwrap_or(0);
+    format!("{:.decimals$}", digit * 10f64.powi(e))
+        .parse()
+        .unwrap_or(x)
+}
+
+/// The path panel of one robot's runs: the first plant as a solid line, the second dashed and
+/// the third as dots at about 60 of its samples, so curves that lie on each other stay
+/// distinguishable; each legend entry names the plant, its outcome and its style.
+fn path_panel(runs: &[&crate::study::RunResult]) -> Panel {
+    use crate::report::{Series, SeriesStyle};
+    let mut path = Panel::new("path", "x (m)", "y (m)").equal_aspect();
+    for (k, r) in runs.iter().enumerate() {
+        let label = format!("{}: {}", r.plant.name(), r.label());
+        let (x, y) = (&r.record.x, &r.record.y);
+        let series = match k {
+            0 => Series::new(label, x.clone(), y.clone(), SeriesStyle::Line),
+            1 => Series::new(
+                format!("{label} (dashed)"),
+                x.clone(),
+                y.clone(),
+                SeriesStyle::Dashed,
+            ),
+            _ => {
+                let step = (x.len() / 60).max(1);
+                let pick = |v: &[f64]| v.iter().step_by(step).copied().collect::<Vec<_>>();
+                Series::new(
+                    format!("{label} (dots)"),
+                    pick(x),
+                    pick(y),
+                    SeriesStyle::Points,
+                )
+            }
+        };
+        path = path.series(series);
+    }
+    path
+}
+
 /// The unit of a compared signal.
 fn signal_unit(signal: &str) -> &'static str {
     match signal {
@@ -289,7 +337,6 @@ fn grip_map_figure(
 /// rubber-on-floor value and a slippery floor.
 pub const COULOMB_MU: [f64; 2] = [0.8, 0.3];
 
-
 /// Every robot of the scene on the physics plant with Coulomb wheels at each of
 /// [`COULOMB_MU`], compared per signal with its nonlinear run in `runs`.
 fn coulomb_against_nonlinear(
@@ -328,4 +375,20 @@ fn coulomb_against_nonlinear(
         }
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::coincidence_tolerance;
+
+    #[test]
+    fn the_overlay_tolerance_is_one_percent_of_the_range_rounded_up() {
+        // Ranges by hand: 0..3.7 -> 1 % = 0.037 -> 0.04; -1..1 -> 0.02 exactly; 0..0.5 ->
+        // 0.005; a flat signal -> 0.
+        let t = |c: &[&[f64]]| coincidence_tolerance(c.iter().copied());
+        assert_eq!(t(&[&[0.0, 1.0], &[3.7, 2.0]]), 0.04);
+        assert_eq!(t(&[&[-1.0, 1.0]]), 0.02);
+        assert_eq!(t(&[&[0.0, f64::NAN, 0.5]]), 0.005);
+        assert_eq!(t(&[&[2.0, 2.0]]), 0.0);
+    }
 }

@@ -135,8 +135,11 @@ impl Panel {
     /// Make series that repeat an earlier series distinguishable: a later series with the same
     /// abscissae whose every ordinate lies within `tol` (in `unit`) of the earlier one's is
     /// drawn as markers at about 30 of its points, on top of the earlier curve, and its legend
-    /// entry says which curve it lies on.
+    /// entry says which curve it lies on. A second (third) series on the same curve gets its
+    /// markers a third (two thirds) of the marker spacing later, so the markers do not hide
+    /// each other.
     pub fn mark_coincident(mut self, tol: f64, unit: &str) -> Self {
+        let mut marked_on = vec![0usize; self.series.len()];
         for j in 1..self.series.len() {
             let Some(i) = (0..j).find(|&i| coincide(&self.series[i], &self.series[j], tol)) else {
                 continue;
@@ -144,8 +147,10 @@ impl Panel {
             let earlier = self.series[i].label.clone();
             let s = &mut self.series[j];
             let step = (s.x.len() / 30).max(1);
-            s.x = s.x.iter().step_by(step).copied().collect();
-            s.y = s.y.iter().step_by(step).copied().collect();
+            let phase = (marked_on[i] % 3) * step / 3;
+            marked_on[i] += 1;
+            s.x = s.x.iter().skip(phase).step_by(step).copied().collect();
+            s.y = s.y.iter().skip(phase).step_by(step).copied().collect();
             s.style = SeriesStyle::Points;
             s.label = format!("{} (dots: on {earlier}, within {tol} {unit})", s.label);
         }
@@ -294,6 +299,22 @@ mod tests {
         assert_eq!(p.series[2].style, SeriesStyle::Line);
         assert_eq!(p.series[2].label, "c");
         assert_eq!(p.series[2].x.len(), 300);
+    }
+
+    #[test]
+    fn two_series_on_one_curve_get_markers_at_different_points() {
+        // 300 points: marker spacing 10; the second series on `a` starts a third of it (3
+        // points) later, so its markers fall at x = 3, 13, ... and not on the first one's.
+        let x: Vec<f64> = (0..300).map(f64::from).collect();
+        let y: Vec<f64> = x.iter().map(|v| v.sin()).collect();
+        let p = Panel::new("", "", "")
+            .line("a", x.clone(), y.clone())
+            .line("b", x.clone(), y.clone())
+            .line("c", x, y)
+            .mark_coincident(0.1, "A");
+        assert_eq!(p.series[1].x[..2], [0.0, 10.0]);
+        assert_eq!(p.series[2].x[..2], [3.0, 13.0]);
+        assert_eq!(p.series[2].label, "c (dots: on a, within 0.1 A)");
     }
 
     #[test]

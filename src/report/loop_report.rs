@@ -1,8 +1,8 @@
 //! The inner-loop analysis (`inner`, `tune`) as JSON and as the text comparison with the
 //! paper's Table II.
 
-use crate::control::{LoopAnalysis, PaperTable2};
 use super::loop_summary::{to_json, AnalysisJson};
+use crate::control::{LoopAnalysis, PaperTable2};
 use serde_json::Value;
 
 /// The analysis with its gains as the JSON object of `inner.json` (non-finite numbers as

@@ -26,7 +26,12 @@ pub struct VerdictRow {
 
 impl VerdictRow {
     /// The verdict `verdict` on `claim` on `plant` with its `reasons`.
-    pub fn new(claim: &'static str, plant: PlantKind, verdict: Verdict, reasons: &[String]) -> Self {
+    pub fn new(
+        claim: &'static str,
+        plant: PlantKind,
+        verdict: Verdict,
+        reasons: &[String],
+    ) -> Self {
         VerdictRow {
             claim,
             plant: plant.name(),
