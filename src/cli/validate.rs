@@ -383,10 +383,12 @@ mod tests {
 
     #[test]
     fn the_overlay_tolerance_is_one_percent_of_the_range_rounded_up() {
-        // Ranges by hand: 0..3.7 -> 1 % = 0.037 -> 0.04; -1..1 -> 0.02 exactly; 0..0.5 ->
-        // 0.005; a flat signal -> 0.
+        // Ranges by hand: 0..3.7 -> 1 % = 0.037 -> 0.04; -1..1 -> 0.02 exactly; 0..7 -> 0.07
+        // (0.01 * 7 / 0.01 is 7.000000000000001 in f64, which must not round up to 0.08);
+        // 0..0.5 -> 0.005; a flat signal -> 0.
         let t = |c: &[&[f64]]| coincidence_tolerance(c.iter().copied());
         assert_eq!(t(&[&[0.0, 1.0], &[3.7, 2.0]]), 0.04);
+        assert_eq!(t(&[&[0.0, 7.0]]), 0.07);
         assert_eq!(t(&[&[-1.0, 1.0]]), 0.02);
         assert_eq!(t(&[&[0.0, f64::NAN, 0.5]]), 0.005);
         assert_eq!(t(&[&[2.0, 2.0]]), 0.0);
