@@ -139,7 +139,7 @@ fn coincidence_tolerance<'a>(curves: impl Iterator<Item = &'a [f64]>) -> f64 {
             (lo.min(y), hi.max(y))
         });
     let x = 0.01 * (hi - lo);
-    if !(x > 0.0) || !x.is_finite() {
+    if !x.is_finite() || x <= 0.0 {
         return 0.0;
     }
     let e = x.log10().floor() as i32;
