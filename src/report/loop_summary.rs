@@ -7,12 +7,12 @@ use crate::control::{LoopAnalysis, PiGains, TuneResult};
 use serde::Serialize;
 use std::collections::BTreeMap;
 
-/// A closed-loop pole, rad/s.
+/// A closed-loop pole, 1/s.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct PoleJson {
-    /// Imaginary part, rad/s.
+    /// Imaginary part, 1/s.
     pub im: f64,
-    /// Real part, rad/s.
+    /// Real part, 1/s.
     pub re: f64,
 }
 
@@ -52,7 +52,8 @@ pub struct LoopJson {
     pub closed_loop_poles: Vec<PoleJson>,
     /// Frequency of each peak, rad/s.
     pub peak_frequencies: BTreeMap<&'static str, f64>,
-    /// Each peak gain (absolute).
+    /// Each peak gain: the largest singular value over frequency (units per transfer in
+    /// `docs/json-units.md`).
     pub peaks: BTreeMap<&'static str, f64>,
     /// Each peak gain, dB.
     pub peaks_db: BTreeMap<&'static str, f64>,
