@@ -2,10 +2,11 @@
 
 use super::CliError;
 use crate::plant::PlantKind;
-use crate::report::{finite_or_null, write_json_value, Figure, Panel};
+use crate::report::{write_json_value, Figure, Panel};
 use crate::scene::{load_scene, SceneTask};
 use crate::study::grip_map::{grip_map, GripPoint, ONSET_RAMP};
 use crate::study::validate::{departure_study, signal, validate};
+use crate::study::validate_summary::{CoulombRow, ValidateSummary};
 use std::path::PathBuf;
 
 /// Arguments of `validate`.
@@ -47,37 +48,21 @@ pub fn run(a: ValidateArgs) -> Result<(), CliError> {
     overlay_figures(&scene, &runs, &dep, &out)?;
     let grip = grip_map_figure(&scene, &out)?;
     let coulomb = coulomb_against_nonlinear(&scene, &runs);
-    let obj = serde_json::json!({
-        "comparisons": cmp.iter().map(|c| serde_json::json!({
-            "a": c.a.name(), "b": c.b.name(), "robot": c.robot, "signal": c.signal,
-            "max_abs": finite_or_null(c.max_abs), "rms": finite_or_null(c.rms),
-            "range": finite_or_null(c.range),
-        })).collect::<Vec<_>>(),
-        "outcomes": runs.iter().map(|r| serde_json::json!({
-            "robot": r.robot, "plant": r.plant.name(), "outcome": r.label(),
-        })).collect::<Vec<_>>(),
-        "coulomb": coulomb.iter().map(|c| serde_json::json!({
-            "robot": c.robot, "mu": c.mu, "signal": c.signal, "outcome": c.label,
-            "max_abs": finite_or_null(c.max_abs), "rms": finite_or_null(c.rms),
-            "range": finite_or_null(c.range),
-        })).collect::<Vec<_>>(),
-        "grip_map": grip.iter().map(|g| serde_json::json!({
-            "cg_offset": g.cg_offset, "radius": g.radius,
-            "closed_form": finite_or_null(g.closed_form),
-            "measured": g.measured.map(finite_or_null),
-        })).collect::<Vec<_>>(),
-        "departure": dep.iter().map(|d| serde_json::json!({
-            "robot": d.robot, "a": "lpv-frozen", "b": "physics", "omega_step": d.amplitude,
-            "max_abs_omega": finite_or_null(d.max_abs_omega), "max_abs_v": finite_or_null(d.max_abs_v),
-            "max_position": finite_or_null(d.max_position),
-        })).collect::<Vec<_>>(),
-    });
+    let summary = ValidateSummary::new(&runs, &cmp, coulomb, grip, &dep);
+    let obj = summary.to_json();
     write_json_value(&out.join("validate.json"), &obj)?;
     if a.json {
         println!("{obj}");
         return Ok(());
     }
-    print_text(&scene, &runs, &cmp, &dep, &coulomb, &grip);
+    print_text(
+        &scene,
+        &runs,
+        &cmp,
+        &dep,
+        &summary.coulomb,
+        &summary.grip_map,
+    );
     println!("wrote {}", out.display());
     Ok(())
 }
@@ -107,17 +92,10 @@ fn overlay_figures(
                     signal(&r.record, s).to_vec(),
                 );
             }
-            panels.push(p);
+            let tol = coincidence_tolerance(mine.iter().map(|r| signal(&r.record, s)));
+            panels.push(p.mark_coincident(tol, unit));
         }
-        let mut path = Panel::new("path", "x (m)", "y (m)").equal_aspect();
-        for r in &mine {
-            path = path.line(
-                format!("{}: {}", r.plant.name(), r.label()),
-                r.record.x.clone(),
-                r.record.y.clone(),
-            );
-        }
-        panels.push(path);
+        panels.push(path_panel(&mine));
         Figure::grid(
             format!(
                 "{}: {} on the three plants (outcomes in the path legend)",
@@ -150,7 +128,62 @@ fn overlay_figures(
     Ok(())
 }
 
-/// The text report of `validate`.
+/// The tolerance under which two plants' curves of one signal count as lying on each other in
+/// the overlays: 1 % of the signal's range over all of `curves`, rounded up to one
+/// significant digit (so the legend can print it); 0 for a flat or empty signal.
+fn coincidence_tolerance<'a>(curves: impl Iterator<Item = &'a [f64]>) -> f64 {
+    let (lo, hi) = curves
+        .flatten()
+        .filter(|y| y.is_finite())
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &y| {
+            (lo.min(y), hi.max(y))
+        });
+    let x = 0.01 * (hi - lo);
+    if !x.is_finite() || x <= 0.0 {
+        return 0.0;
+    }
+    let e = x.log10().floor() as i32;
+    // The small allowance keeps a quotient like 2.0000000000000004 at 2.
+    let digit = (x / 10f64.powi(e) - 1e-9).ceil();
+    let decimals = usize::try_from(-e).unwrap_or(0);
+    format!("{:.decimals$}", digit * 10f64.powi(e))
+        .parse()
+        .unwrap_or(x)
+}
+
+/// The path panel of one robot's runs: the first plant as a solid line, the second dashed and
+/// the third as dots at about 60 of its samples, so curves that lie on each other stay
+/// distinguishable; each legend entry names the plant, its outcome and its style.
+fn path_panel(runs: &[&crate::study::RunResult]) -> Panel {
+    use crate::report::{Series, SeriesStyle};
+    let mut path = Panel::new("path", "x (m)", "y (m)").equal_aspect();
+    for (k, r) in runs.iter().enumerate() {
+        let label = format!("{}: {}", r.plant.name(), r.label());
+        let (x, y) = (&r.record.x, &r.record.y);
+        let series = match k {
+            0 => Series::new(label, x.clone(), y.clone(), SeriesStyle::Line),
+            1 => Series::new(
+                format!("{label} (dashed)"),
+                x.clone(),
+                y.clone(),
+                SeriesStyle::Dashed,
+            ),
+            _ => {
+                let step = (x.len() / 60).max(1);
+                let pick = |v: &[f64]| v.iter().step_by(step).copied().collect::<Vec<_>>();
+                Series::new(
+                    format!("{label} (dots)"),
+                    pick(x),
+                    pick(y),
+                    SeriesStyle::Points,
+                )
+            }
+        };
+        path = path.series(series);
+    }
+    path
+}
+
 /// The unit of a compared signal.
 fn signal_unit(signal: &str) -> &'static str {
     match signal {
@@ -168,7 +201,7 @@ fn print_text(
     runs: &[crate::study::RunResult],
     cmp: &[crate::study::validate::Comparison],
     dep: &[crate::study::validate::Departure],
-    coulomb: &[CoulombComparison],
+    coulomb: &[CoulombRow],
     grip: &[GripPoint],
 ) {
     println!(
@@ -205,7 +238,7 @@ fn print_text(
             c.max_abs,
             100.0 * c.max_abs / c.range,
             c.rms,
-            c.label,
+            c.outcome,
             unit = signal_unit(c.signal)
         );
     }
@@ -304,23 +337,12 @@ fn grip_map_figure(
 /// rubber-on-floor value and a slippery floor.
 pub const COULOMB_MU: [f64; 2] = [0.8, 0.3];
 
-/// One signal of a Coulomb physics run against the nonlinear run.
-struct CoulombComparison {
-    robot: String,
-    mu: f64,
-    signal: &'static str,
-    label: String,
-    max_abs: f64,
-    rms: f64,
-    range: f64,
-}
-
 /// Every robot of the scene on the physics plant with Coulomb wheels at each of
 /// [`COULOMB_MU`], compared per signal with its nonlinear run in `runs`.
 fn coulomb_against_nonlinear(
     scene: &crate::scene::Scene,
     runs: &[crate::study::RunResult],
-) -> Vec<CoulombComparison> {
+) -> Vec<CoulombRow> {
     use crate::study::validate::{difference, SIGNALS};
     let mut out = Vec::new();
     for (i, (case, _)) in scene.robots.iter().enumerate() {
@@ -340,11 +362,11 @@ fn coulomb_against_nonlinear(
                 let b = signal(&nl.record, sig);
                 let lo = b.iter().copied().fold(f64::INFINITY, f64::min);
                 let hi = b.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-                out.push(CoulombComparison {
+                out.push(CoulombRow {
                     robot: case.name.clone(),
                     mu,
                     signal: sig,
-                    label: r.label(),
+                    outcome: r.label(),
                     max_abs,
                     rms,
                     range: hi - lo,
@@ -353,4 +375,22 @@ fn coulomb_against_nonlinear(
         }
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::coincidence_tolerance;
+
+    #[test]
+    fn the_overlay_tolerance_is_one_percent_of_the_range_rounded_up() {
+        // Ranges by hand: 0..3.7 -> 1 % = 0.037 -> 0.04; -1..1 -> 0.02 exactly; 0..7 -> 0.07
+        // (0.01 * 7 / 0.01 is 7.000000000000001 in f64, which must not round up to 0.08);
+        // 0..0.5 -> 0.005; a flat signal -> 0.
+        let t = |c: &[&[f64]]| coincidence_tolerance(c.iter().copied());
+        assert_eq!(t(&[&[0.0, 1.0], &[3.7, 2.0]]), 0.04);
+        assert_eq!(t(&[&[0.0, 7.0]]), 0.07);
+        assert_eq!(t(&[&[-1.0, 1.0]]), 0.02);
+        assert_eq!(t(&[&[0.0, f64::NAN, 0.5]]), 0.005);
+        assert_eq!(t(&[&[2.0, 2.0]]), 0.0);
+    }
 }
