@@ -171,9 +171,7 @@ where
     let dt_plant = dt_inner / substeps as f64;
     let n_steps = (cfg.t_final * cfg.inner_rate_hz).round() as usize;
     let mut clock = OuterClock::new(cfg.outer_rate_hz, cfg.inner_rate_hz);
-    // One sample per inner step, the last one included. A scene's n_steps is bounded by the
-    // run-size check at load (src/scene/run_size.rs), and with it this reservation.
-    let mut rec = Record::with_capacity(n_steps + 1);
+    let mut rec = Record::default();
     let mut cmd = Command::default();
     let mut telemetry: Vec<(&'static str, f64)> = Vec::new();
     let mut outcome = None;
