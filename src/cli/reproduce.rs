@@ -6,10 +6,11 @@ use super::study::bundled;
 use super::CliError;
 use crate::plant::PlantKind;
 use crate::report::doc::{Block, Doc};
+use crate::report::json::to_json;
 use crate::report::reproduce_doc::{caption, claims_table, racing_table, table2_table};
 use crate::report::reproduce_files::{write_run_csv, write_text};
 use crate::report::reproduce_json::{
-    racing_timings, to_json, ClaimsFile, TimingsFile, VariantClaims, VariantTimings,
+    racing_timings, ClaimsFile, TimingsFile, VariantClaims, VariantTimings,
 };
 use crate::report::write_json_value;
 use crate::robot::Robot;

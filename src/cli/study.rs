@@ -2,10 +2,11 @@
 
 use super::{CliError, PlantChoice};
 use crate::plant::PlantKind;
+use crate::report::json::to_json;
 use crate::report::{write_json_value, Figure, Panel};
 use crate::study::metrics::unit as metric_unit;
 use crate::study::study_summary::{
-    to_json, RacingRunRow, RacingSummary, TrackingRunRow, TrackingSummary, VerdictRow,
+    RacingRunRow, RacingSummary, TrackingRunRow, TrackingSummary, VerdictRow,
 };
 use crate::study::tracking::{
     curvatures, metric as tracking_metric, run_tracking_study, verdicts, Getter, DESIGNS, TABLE,

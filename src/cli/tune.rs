@@ -6,7 +6,8 @@
 use super::inner::{check_gains, comparison_text, paper_design_for, PlantArgs};
 use super::CliError;
 use crate::control::{tune, LoopAnalysis, PaperTable2, TuneOptions, TuningProblem, Weights};
-use crate::report::loop_summary::{to_json, LoopContext, OperatingPoint, TuneJson};
+use crate::report::json::to_json;
+use crate::report::loop_summary::{LoopContext, OperatingPoint, TuneJson};
 use crate::scene::load_weights;
 use std::path::PathBuf;
 

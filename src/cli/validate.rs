@@ -49,7 +49,7 @@ pub fn run(a: ValidateArgs) -> Result<(), CliError> {
     let grip = grip_map_figure(&scene, &out)?;
     let coulomb = coulomb_against_nonlinear(&scene, &runs);
     let summary = ValidateSummary::new(&runs, &cmp, coulomb, grip, &dep);
-    let obj = summary.to_json();
+    let obj = crate::report::json::to_json(&summary);
     write_json_value(&out.join("validate.json"), &obj)?;
     if a.json {
         println!("{obj}");

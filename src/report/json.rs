@@ -7,6 +7,12 @@ use serde_json::Value;
 
 use super::error::ReportError;
 
+/// `value` as a JSON value (keys sorted, non-finite numbers as `null`): the form every command's
+/// `--json` output and JSON file is printed from.
+pub fn to_json<T: Serialize>(value: &T) -> Value {
+    serde_json::to_value(value).unwrap_or(Value::Null)
+}
+
 /// A JSON number for finite `x`, `null` otherwise (JSON has no NaN or infinity).
 pub fn finite_or_null(x: f64) -> Value {
     serde_json::Number::from_f64(x).map_or(Value::Null, Value::Number)

@@ -1,7 +1,8 @@
 //! The inner-loop analysis (`inner`, `tune`) as JSON and as the text comparison with the
 //! paper's Table II.
 
-use super::loop_summary::{to_json, AnalysisJson};
+use super::json::to_json;
+use super::loop_summary::AnalysisJson;
 use crate::control::{LoopAnalysis, PaperTable2};
 use serde_json::Value;
 

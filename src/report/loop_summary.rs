@@ -248,8 +248,3 @@ impl TuneJson {
         }
     }
 }
-
-/// `value` as a JSON value (keys sorted, non-finite numbers as `null`).
-pub fn to_json<T: Serialize>(value: &T) -> serde_json::Value {
-    serde_json::to_value(value).unwrap_or(serde_json::Value::Null)
-}

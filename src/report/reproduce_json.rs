@@ -105,8 +105,3 @@ pub struct TimingsFile {
     /// Wall-clock time of the whole `reproduce` run, s.
     pub wall_time_s: f64,
 }
-
-/// `value` as a JSON value (keys sorted, non-finite numbers as `null`).
-pub fn to_json<T: Serialize>(value: &T) -> Value {
-    serde_json::to_value(value).unwrap_or(Value::Null)
-}

@@ -126,8 +126,3 @@ pub struct RacingSummary {
     /// The verdicts on C14 and C15, plant by plant.
     pub verdicts: Vec<VerdictRow>,
 }
-
-/// `value` as a JSON value (keys sorted, non-finite numbers as `null`).
-pub fn to_json<T: Serialize>(value: &T) -> serde_json::Value {
-    serde_json::to_value(value).unwrap_or(serde_json::Value::Null)
-}

@@ -147,9 +147,4 @@ impl ValidateSummary {
                 .collect(),
         }
     }
-
-    /// The summary as a JSON value (keys sorted, non-finite numbers as `null`).
-    pub fn to_json(&self) -> serde_json::Value {
-        serde_json::to_value(self).unwrap_or(serde_json::Value::Null)
-    }
 }
