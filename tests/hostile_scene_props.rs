@@ -98,11 +98,7 @@ fn run_survives_hostile_scenes() {
             let src = source(&format!("scenes/{}", SCENES[s])).replace("../robots", &robots);
             let (text, bad) = apply(&src, &m);
             let scene = case.write("scene.ron", &text);
-            let mut args = vec!["run".to_string(), scene, "--plant".into(), "lpv".into()];
-            args.push("--json".into());
-            if with_out {
-                args.extend(["--out".to_string(), case.out()]);
-            }
+            let args = case.run_lpv_args(scene, with_out);
             let (code, err) = case.run(&args)?;
             let blame = if bad {
                 vec!["scene.ron".to_string()]

@@ -202,11 +202,7 @@ fn run_case(
     };
     case.write("track.ron", &track_text);
     let scene = case.write("scene.ron", &scene_text);
-    let mut args = vec!["run".to_string(), scene, "--plant".into(), "lpv".into()];
-    args.push("--json".into());
-    if with_out {
-        args.extend(["--out".to_string(), case.out()]);
-    }
+    let args = case.run_lpv_args(scene, with_out);
     let (code, err) = case.run(&args)?;
     // A bad track is reported in the track file, or (when it is unreadable as a whole) in the
     // scene at its `track` field: either names the file.
@@ -263,15 +259,7 @@ fn every_number_of_a_racing_scene_set_to_nan_or_inf_is_refused() {
             case.write("track.ron", &poly);
             let text = mutate_nth_value(&scene, k, v).unwrap();
             let path = case.write("scene.ron", &text);
-            let args = vec![
-                "run".to_string(),
-                path,
-                "--plant".into(),
-                "lpv".into(),
-                "--json".into(),
-                "--out".into(),
-                case.out(),
-            ];
+            let args = case.run_lpv_args(path, true);
             let (code, err) = case.run(&args).unwrap();
             check(&args, code, &err, &["scene.ron".to_string()]).unwrap();
         }

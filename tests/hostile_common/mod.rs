@@ -64,6 +64,17 @@ impl Case {
         self.dir.join("out").to_str().unwrap().to_string()
     }
 
+    /// The arguments of `run SCENE --plant lpv --json`, with `--out` into the case folder when
+    /// `with_out` (without it the run writes under the case folder's `out/<scene name>`).
+    pub fn run_lpv_args(&self, scene: String, with_out: bool) -> Vec<String> {
+        let mut args = vec!["run".to_string(), scene, "--plant".into(), "lpv".into()];
+        args.push("--json".into());
+        if with_out {
+            args.extend(["--out".to_string(), self.out()]);
+        }
+        args
+    }
+
     /// Runs the binary in the case folder; returns (status code, stderr).
     pub fn run(&self, args: &[String]) -> Result<(Option<i32>, String), TestCaseError> {
         let mut child = Command::new(env!("CARGO_BIN_EXE_diffdrive"))
