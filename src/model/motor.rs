@@ -49,8 +49,19 @@ impl Motor {
     /// Advances the armature current over `dt` exactly, holding the voltage and wheel speed: the
     /// armature equation is then linear with time constant l_a / r_a.
     pub fn advance_current(&self, e: f64, i: f64, omega_w: f64, dt: f64) -> f64 {
+        self.advance_current_by(e, i, omega_w, self.current_decay(dt))
+    }
+
+    /// The factor exp(-r_a dt / l_a) by which the armature current's gap to its end value
+    /// shrinks over `dt` with the voltage and wheel speed held.
+    pub fn current_decay(&self, dt: f64) -> f64 {
+        (-self.resistance / self.inductance * dt).exp()
+    }
+
+    /// [`Motor::advance_current`] with its decay factor `decay` = [`Motor::current_decay`]`(dt)`
+    /// given (a plant stepping at one `dt` computes it once).
+    pub fn advance_current_by(&self, e: f64, i: f64, omega_w: f64, decay: f64) -> f64 {
         let i_inf = (e - self.back_emf_constant * self.gear_ratio * omega_w) / self.resistance;
-        let decay = (-self.resistance / self.inductance * dt).exp();
         i_inf + (i - i_inf) * decay
     }
 

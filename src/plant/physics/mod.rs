@@ -123,7 +123,7 @@ use rapier2d_f64::prelude::{
     ColliderBuilder, ColliderHandle, MassProperties, PhysicsWorld, RigidBodyBuilder,
     RigidBodyHandle,
 };
-use steps::turn_frame;
+use steps::{turn_frame, FrameTurn};
 use wheels::Vector5;
 
 /// The Rapier rigid-body plant (see the module docs).
@@ -139,6 +139,11 @@ pub struct PhysicsPlant {
     wheels_motor: Option<(f64, WheelConstraints)>,
     /// Heading change of the last Rapier step, rad (spread over the next motor steps).
     last_dtheta: f64,
+    /// The body's rotation angle after the last Rapier step, rad (None before the first).
+    last_angle: Option<f64>,
+    /// The motor step h_m the constants beside it were computed for: the armature decay
+    /// exp(-h_m r_a / l_a) and the mean gap fraction over a step (see [`Plant::step`]).
+    motor_step: Option<(f64, f64, f64)>,
     /// How the wheels hold the floor (default [`WheelContact::Coulomb`]).
     pub wheel_contact: WheelContact,
     wheel_spin: [f64; 2],
@@ -226,6 +231,8 @@ impl PhysicsPlant {
             wheels_free: WheelConstraints::new(&robot, robot.wheel_inertia),
             wheels_motor: None,
             last_dtheta: 0.0,
+            last_angle: None,
+            motor_step: None,
             robot,
             world,
             body,
@@ -392,12 +399,21 @@ impl Plant for PhysicsPlant {
         self.begin_step();
         let mot = &self.robot.motor;
         let e = [mot.clamp_voltage(e_r), mot.clamp_voltage(e_l)];
-        // Mean of the exponential approach over a motor step, as a fraction of the initial gap.
-        let x = hm / mot.electrical_time_constant();
-        let mean_gap = if x > 1e-8 {
-            -(-x).exp_m1() / x
-        } else {
-            1.0 - 0.5 * x
+        let (decay, mean_gap) = match self.motor_step {
+            Some((h_m, decay, gap)) if h_m == hm => (decay, gap),
+            _ => {
+                // Mean of the exponential approach over a motor step, as a fraction of the
+                // initial gap.
+                let x = hm / mot.electrical_time_constant();
+                let gap = if x > 1e-8 {
+                    -(-x).exp_m1() / x
+                } else {
+                    1.0 - 0.5 * x
+                };
+                let decay = mot.current_decay(hm);
+                self.motor_step = Some((hm, decay, gap));
+                (decay, gap)
+            }
         };
         for _ in 0..n {
             // Back into the frame of the last contact solve, then turned by 1/nm of the last
@@ -405,9 +421,10 @@ impl Plant for PhysicsPlant {
             let mut q = self.load_q();
             let turn = self.last_dtheta;
             turn_frame(&mut q, -turn);
+            let part = FrameTurn::new(turn / nm as f64);
             for _ in 0..nm {
-                turn_frame(&mut q, turn / nm as f64);
-                self.motor_contact_step(e, &mut q, hm, mean_gap);
+                part.apply(&mut q);
+                self.motor_contact_step(e, &mut q, hm, (mean_gap, decay));
             }
             self.store_q(&q);
             self.rapier_step(h);

@@ -129,7 +129,8 @@ impl PhysicsPlant {
         d
     }
 
-    /// Step 1 of the module docs over one motor step of `hm` seconds, then the contact step:
+    /// Step 1 of the module docs over one motor step of `hm` seconds (`decay` =
+    /// [`crate::robot::Motor::current_decay`]`(hm)`), then the contact step:
     /// with the wheel speed held at its END value w' over the step, the mean wheel torque is
     /// affine in it, tau = A - D w' with A = k_t k_g ((e/r_a)(1 - g) + i g) and
     /// D = k_t k_g k_b k_g (1 - g)/r_a + beta k_g^2 (g the mean fraction of the current's initial
@@ -141,7 +142,7 @@ impl PhysicsPlant {
         e: [f64; 2],
         q: &mut Vector5,
         hm: f64,
-        mean_gap: f64,
+        (mean_gap, decay): (f64, f64),
     ) {
         let d = self.prepare_motor_wheels(hm, mean_gap);
         let mot = &self.robot.motor;
@@ -157,7 +158,7 @@ impl PhysicsPlant {
         let mot = &self.robot.motor;
         for k in 0..2 {
             let w = q[3 + k];
-            self.current[k] = mot.advance_current(e[k], self.current[k], w, hm);
+            self.current[k] = mot.advance_current_by(e[k], self.current[k], w, decay);
             self.last_torque[k] = a[k] - d * w;
         }
     }
@@ -166,11 +167,26 @@ impl PhysicsPlant {
 /// Re-expresses the body-frame velocity (u_f, u_l) of q in the body frame turned by `angle`
 /// (rad, counter-clockwise): u' = R(-angle) u.
 pub(super) fn turn_frame(q: &mut Vector5, angle: f64) {
-    if angle == 0.0 {
-        return;
+    FrameTurn::new(angle).apply(q);
+}
+
+/// A turn of the body frame by a fixed angle, its sine and cosine computed once (the motor
+/// steps of one Rapier step all turn by the same part of its heading change).
+#[derive(Clone, Copy, Debug)]
+pub(super) struct FrameTurn(Option<(f64, f64)>);
+
+impl FrameTurn {
+    /// The turn by `angle` (rad, counter-clockwise); a zero angle leaves q untouched.
+    pub(super) fn new(angle: f64) -> FrameTurn {
+        FrameTurn((angle != 0.0).then(|| angle.sin_cos()))
     }
-    let (s, c) = angle.sin_cos();
-    let (uf, ul) = (q[0], q[1]);
-    q[0] = c * uf + s * ul;
-    q[1] = -s * uf + c * ul;
+
+    /// Re-expresses q's body-frame velocity in the turned frame, as [`turn_frame`].
+    pub(super) fn apply(&self, q: &mut Vector5) {
+        if let Some((s, c)) = self.0 {
+            let (uf, ul) = (q[0], q[1]);
+            q[0] = c * uf + s * ul;
+            q[1] = -s * uf + c * ul;
+        }
+    }
 }

@@ -50,7 +50,12 @@ impl PhysicsPlant {
         if self.diverged {
             return;
         }
-        let before = self.world.bodies[self.body].rotation().angle();
+        // The heading at the end of the last Rapier step (nothing else turns the body between
+        // steps: store_q and set_state set velocities only), else read from the body.
+        let before = self
+            .last_angle
+            .take()
+            .unwrap_or_else(|| self.world.bodies[self.body].rotation().angle());
         self.world.integration_parameters.dt = h;
         self.world.integration_parameters.num_solver_iterations = if self.near_wall {
             WALL_SOLVER_ITERATIONS
@@ -71,6 +76,7 @@ impl PhysicsPlant {
         }
         self.theta += dtheta;
         self.last_dtheta = dtheta;
+        self.last_angle = Some(after);
 
         let touching = self
             .world
