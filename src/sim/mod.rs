@@ -93,6 +93,9 @@ impl OuterClock {
     }
 }
 
+/// Samples [`simulate`] reserves in its record before the run starts.
+pub const RESERVED_SAMPLES: usize = 1 << 14;
+
 /// Limits past which a state is called a runaway: |v| (m/s), |omega| (rad/s), |i| (A).
 pub const RUNAWAY: (f64, f64, f64) = (50.0, 200.0, 1000.0);
 
@@ -171,7 +174,10 @@ where
     let dt_plant = dt_inner / substeps as f64;
     let n_steps = (cfg.t_final * cfg.inner_rate_hz).round() as usize;
     let mut clock = OuterClock::new(cfg.outer_rate_hz, cfg.inner_rate_hz);
-    let mut rec = Record::default();
+    // Room for the first RESERVED_SAMPLES samples at once (a whole run of up to ~16 s at
+    // 1 kHz); longer runs grow their columns as they go. Reserving a race's whole max_time
+    // (often three times the lap it ends at) measured slower than growing.
+    let mut rec = Record::with_capacity((n_steps + 1).min(RESERVED_SAMPLES));
     let mut cmd = Command::default();
     let mut telemetry: Vec<(&'static str, f64)> = Vec::new();
     let mut outcome = None;

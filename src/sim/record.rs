@@ -69,6 +69,42 @@ pub struct Record {
 }
 
 impl Record {
+    /// An empty record with room for `n` samples in every per-sample column.
+    pub fn with_capacity(n: usize) -> Record {
+        let f = || Vec::with_capacity(n);
+        let b = || Vec::with_capacity(n);
+        Record {
+            t: f(),
+            x: f(),
+            y: f(),
+            theta: f(),
+            v: f(),
+            omega: f(),
+            v_c: f(),
+            omega_c: f(),
+            e_r: f(),
+            e_l: f(),
+            i_r: f(),
+            i_l: f(),
+            friction_use: f(),
+            v_meas: f(),
+            omega_meas: f(),
+            lateral_slip: f(),
+            wheel_slip_r: f(),
+            wheel_slip_l: f(),
+            normal_load_r: f(),
+            normal_load_l: f(),
+            normal_load_caster: f(),
+            sliding: b(),
+            wheel_lift: b(),
+            saturated: b(),
+            extra: Vec::new(),
+            outer_tick: b(),
+            events: Vec::new(),
+            outcome: None,
+        }
+    }
+
     /// The telemetry column `name`, if recorded.
     pub fn extra(&self, name: &str) -> Option<&[f64]> {
         self.extra
