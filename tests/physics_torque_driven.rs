@@ -5,7 +5,9 @@
 //! RK4 integration (written here) of `model::accelerations` (eq. 2, with m_hat and I_hat of
 //! Table I) plus the unicycle pose, at the same step h = 1e-4 s and with the same sampled wheel
 //! torques. The same comparison against a d = 0 reference must fail (differ by more than the
-//! tolerance), so the test can detect missing c.g. terms.
+//! tolerance), so the test can detect missing c.g. terms. And the remaining difference must be
+//! the integrator's alone: halving the step halves it (first order), which a modelling error
+//! does not (a 0.1 % wheel-inertia error passes the 1e-3 tolerance but fails this).
 
 use diffdrive::model::{accelerations, aggregate_force_torque, Pose};
 use diffdrive::plant::{PhysicsPlant, Plant};
@@ -64,21 +66,22 @@ fn rk4(robot: &Robot, s: &State, tau: (f64, f64), h: f64) -> State {
     std::array::from_fn(|i| s[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]))
 }
 
-/// Runs the manoeuvre on eq. (2) of `robot`, the torques computed from its own state.
-fn reference_run(robot: &Robot, amp: f64) -> Vec<State> {
-    let n = (T_END / H).round() as usize;
+/// Runs the manoeuvre on eq. (2) of `robot`, the torques computed from its own state and held
+/// over each step of `h` seconds.
+fn reference_run(robot: &Robot, amp: f64, h: f64) -> Vec<State> {
+    let n = (T_END / h).round() as usize;
     let mut s = [0.0; 5];
     let mut out = vec![s];
     for k in 0..n {
-        let tau = torques(robot, amp, k as f64 * H, s[0], s[1]);
-        s = rk4(robot, &s, tau, H);
+        let tau = torques(robot, amp, k as f64 * h, s[0], s[1]);
+        s = rk4(robot, &s, tau, h);
         out.push(s);
     }
     out
 }
 
-fn physics_run(robot: &Robot, amp: f64) -> Vec<State> {
-    let n = (T_END / H).round() as usize;
+fn physics_run(robot: &Robot, amp: f64, h: f64) -> Vec<State> {
+    let n = (T_END / h).round() as usize;
     let mut plant = PhysicsPlant::new(robot.clone(), Pose::default());
     let sample = |p: &PhysicsPlant| {
         let m = p.measurement();
@@ -87,8 +90,8 @@ fn physics_run(robot: &Robot, amp: f64) -> Vec<State> {
     let mut out = vec![sample(&plant)];
     for k in 0..n {
         let m = plant.measurement();
-        let (tr, tl) = torques(robot, amp, k as f64 * H, m.v, m.omega);
-        plant.step_torques(tr, tl, H);
+        let (tr, tl) = torques(robot, amp, k as f64 * h, m.v, m.omega);
+        plant.step_torques(tr, tl, h);
         out.push(sample(&plant));
     }
     out
@@ -112,8 +115,8 @@ fn relative_errors(a: &[State], b: &[State]) -> [f64; 5] {
 fn check(d: f64) {
     let robot = Robot::table1().with_cg_offset(d);
     let amp = amplitude_for(d);
-    let reference = reference_run(&robot, amp);
-    let physics = physics_run(&robot, amp);
+    let reference = reference_run(&robot, amp, H);
+    let physics = physics_run(&robot, amp, H);
     let err = relative_errors(&physics, &reference);
     let names = ["v", "omega", "x", "y", "theta"];
     for (name, e) in names.iter().zip(err) {
@@ -132,7 +135,7 @@ fn check(d: f64) {
     }
 
     // The same physics run against eq. (2) without the c.g. terms (d = 0) is far off.
-    let no_cg = reference_run(&Robot::table1().with_cg_offset(0.0), amp);
+    let no_cg = reference_run(&Robot::table1().with_cg_offset(0.0), amp, H);
     let err0 = relative_errors(&physics, &no_cg);
     println!(
         "d = {d:+}: against a d = 0 reference: v {:.3e}, omega {:.3e}",
@@ -156,6 +159,46 @@ fn body_mass_properties_are_the_robots() {
         let i_axle = i_cm + m * xg * xg;
         assert!((i_axle - robot.yaw_inertia).abs() < 1e-12, "{i_axle}");
     }
+}
+
+/// The plant's difference from eq. (2) is its integrator's: a first-order step (the velocity
+/// update, then the pose with the new velocity) against RK4, whose own error is O(h^4) and
+/// negligible here. Each run is compared with the reference at its own step (the torques are
+/// held over a step, so the sampled-data system depends on h); halving h must then halve the
+/// error of every signal (ratio 2 for a first-order method; [1.6, 2.4] allows the O(h^2)
+/// remainder). A modelling error (a wrong mass, a dropped c.g. term) adds a part that does not
+/// shrink with h and pulls the ratio towards 1.
+fn check_first_order(d: f64) {
+    let robot = Robot::table1().with_cg_offset(d);
+    let amp = amplitude_for(d);
+    let err =
+        |h: f64| relative_errors(&physics_run(&robot, amp, h), &reference_run(&robot, amp, h));
+    let (coarse, fine) = (err(4.0 * H), err(2.0 * H));
+    let names = ["v", "omega", "x", "y", "theta"];
+    for (i, name) in names.iter().enumerate() {
+        let ratio = coarse[i] / fine[i];
+        println!(
+            "d = {d:+}: {name}: error at h = 4e-4 {:.3e}, at 2e-4 {:.3e}, ratio {ratio:.3}",
+            coarse[i], fine[i]
+        );
+        assert!(
+            (1.6..=2.4).contains(&ratio),
+            "d = {d}: {name}: halving h took the error from {:.3e} to {:.3e} (ratio {ratio:.3}), \
+             not first order",
+            coarse[i],
+            fine[i]
+        );
+    }
+}
+
+#[test]
+fn cg_ahead_error_is_first_order_in_h() {
+    check_first_order(0.04);
+}
+
+#[test]
+fn cg_behind_error_is_first_order_in_h() {
+    check_first_order(-0.04);
 }
 
 #[test]
