@@ -98,3 +98,27 @@ fn sensitivity_recursion_matches_the_condensed_matrices() {
         }
     }
 }
+
+/// Rebuilding a sensitivity made for another horizon gives the one built for the new steps
+/// (the in-place rebuild must resize, not index past its blocks or keep stale ones).
+#[test]
+fn sensitivity_rebuild_resizes_to_the_new_horizon() {
+    let dt = 1.0 / 15.0;
+    let lpv = inner(0.04, PiGains::D1);
+    let steps: Vec<StepModel> = (0..5)
+        .map(|k| StepModel::linearize(&lpv, 0.1 * k as f64, 1.0, 0.5, dt))
+        .collect();
+    let x0 = State::from_element(0.2);
+    let fresh = PositionSensitivity::build(&steps, &x0);
+    for start in [3usize, 8] {
+        let mut s = PositionSensitivity::zeros(start);
+        s.rebuild(&steps, &x0);
+        assert_eq!(s.horizon(), 5);
+        for k in 0..5 {
+            assert_eq!(s.constant(k), fresh.constant(k));
+            for j in 0..=k {
+                assert_eq!(s.block(k, j), fresh.block(k, j), "from H {start}: G_{k}{j}");
+            }
+        }
+    }
+}

@@ -1,0 +1,47 @@
+//! The racing MPC's counters add up: every QP is built on H step models, each of which either
+//! re-uses last tick's inner discretisation or computes a new one, so over a run
+//! discretisations + re-uses = H x solves (when no tick stops before its solve, as on a lap of
+//! the LPV plant), and both kinds occur (re-linearising along a plan close to the last one
+//! re-uses; a new operating point computes).
+
+use diffdrive::control::mpc::{MpcConfig, RacingMpc};
+use diffdrive::control::{Discretization, PiController, PiGains};
+use diffdrive::plant::{LpvModelPlant, Plant};
+use diffdrive::robot::Robot;
+use diffdrive::scene::load_track;
+use std::path::Path;
+
+#[test]
+fn discretisations_and_reuses_add_up_to_horizon_times_solves() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let robot = Robot::table1().with_cg_offset(-0.04);
+    let track = load_track(&root.join("scenes/tracks/orca.ron"), 5.0).unwrap();
+    let pose = track.start_pose();
+    let h = 10;
+    let cfg = MpcConfig {
+        horizon: h,
+        ..MpcConfig::default()
+    };
+    let mut mpc = RacingMpc::new(track, robot.clone(), PiGains::D2, cfg);
+    let mut plant = LpvModelPlant::new(robot.clone(), pose, 1.0 / 15.0);
+    let mut inner = PiController::new(&robot, PiGains::D2, 1e-3, Discretization::Tustin);
+    for _ in 0..60 {
+        let c = mpc.step(&plant.measurement());
+        for _ in 0..67 {
+            let m = plant.measurement();
+            let (er, el) = inner.voltages(m.v, m.omega, c.v_c, c.omega_c);
+            plant.step(er, el, 1e-3);
+        }
+    }
+    let s = mpc.stats();
+    assert_eq!(s.ticks, 60, "{s:?}");
+    assert_eq!(
+        s.discretizations + s.discretization_reuses,
+        h * s.solves,
+        "{s:?}"
+    );
+    assert!(
+        s.discretization_reuses > 0 && s.discretizations > 0,
+        "{s:?}"
+    );
+}
