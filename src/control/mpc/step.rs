@@ -15,6 +15,8 @@ use std::time::Instant;
 /// A predicted axle centre this far (m) beyond its inset line counts as an inset crossing.
 const INSET_TOLERANCE: f64 = 1e-3;
 
+/// `a` wrapped into [-pi, pi). (cargo-mutants: `a + pi` -> `a - pi` is an equivalent mutant:
+/// the two differ by 2 pi, which `rem_euclid(2 pi)` removes.)
 fn wrap_angle(a: f64) -> f64 {
     let t = std::f64::consts::TAU;
     (a + 0.5 * t).rem_euclid(t) - 0.5 * t
@@ -159,6 +161,8 @@ impl RacingMpc {
             if !x.iter().all(|v| v.is_finite()) {
                 return Some(format!("predicted state {} is not finite", k + 1));
             }
+            // `>` or `>=`: the same but for a speed of exactly RUNAWAY_FACTOR x v_max (an
+            // equivalent cargo-mutants mutant on any real prediction).
             if x[3].abs() > v_lim {
                 return Some(format!(
                     "predicted speed {:.3e} m/s at step {} exceeds {v_lim} m/s",
