@@ -218,3 +218,41 @@ fn qp_export_is_documented_json() {
     assert_eq!((se.n, se.m, se.cones.len()), (131, 211, 2));
     assert_eq!(se.cones[0].kind, "zero");
 }
+
+/// The objective a solve reports is (26a) of its plan: for the lifted form it equals the QP's
+/// own 1/2 z'Pz + q'z at the returned z (computed here from the exported data) plus the constant
+/// sum_c r_c u0_c^2 the QP drops (the first input's rate term (u_1 - u0)' R (u_1 - u0) expands to
+/// u_1' R u_1 - 2 u0' R u_1 + u0' R u0). The plan's end position comes from simulating its
+/// inputs, the QP's from the position variables; they agree to the equality rows' tolerance.
+/// Unequal input weights, so that a mix-up of the two inputs' terms shows.
+#[test]
+fn reported_objective_is_the_qp_objective_plus_its_constant() {
+    let (probs, _) = problems_with(MpcConfig {
+        horizon: 10,
+        r: (1.5, 0.4),
+        ..MpcConfig::default()
+    });
+    for (i, prob) in probs.iter().enumerate() {
+        let mut solver = QpSolver::new(Formulation::Lifted, 10);
+        let out = solver.solve(prob);
+        assert_eq!(out.status, SolverStatus::Solved, "problem {i}");
+        let qp = solver.export().expect("solved");
+        let x = &qp.x;
+        let mut j = qp.q.iter().zip(x).map(|(q, x)| q * x).sum::<f64>();
+        for c in 0..qp.p.n {
+            for k in qp.p.colptr[c]..qp.p.colptr[c + 1] {
+                let (r, v) = (qp.p.rowval[k], qp.p.nzval[k]);
+                let w = if r == c { 0.5 } else { 1.0 };
+                j += w * v * x[r] * x[c];
+            }
+        }
+        let r = prob.weights.r;
+        j += r.x * prob.u0.x * prob.u0.x + r.y * prob.u0.y * prob.u0.y;
+        let err = (out.objective - j).abs() / (1.0 + j.abs());
+        assert!(
+            err < 1e-6,
+            "problem {i}: reported {} against {j}",
+            out.objective
+        );
+    }
+}
