@@ -100,6 +100,11 @@ pub fn solve_cones(
     cones: [f64; 2],
     start: Vector4<f64>,
 ) -> ConeSolution {
+    // The warm start projected onto the discs. (cargo-mutants: scaling the wrong components here
+    // survives the tests. The start is only where the sweeps begin: every minimiser moves the
+    // robot the same (two minimisers of a convex quadratic differ by a null vector of
+    // W = J M^-1 J^T, hence of J^T), but which one the sweeps reach, i.e. how the lateral
+    // impulse is split between the wheels (W's singularity leaves it free), can depend on it.)
     let mut p = start;
     for (i, &c) in cones.iter().enumerate() {
         let n = p[2 * i].hypot(p[2 * i + 1]);
@@ -134,4 +139,26 @@ pub fn solve_cones(
         }
     }
     ConeSolution { p, on_cone, sweeps }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A wheel with no normal load (lifted: disc radius 0) carries no impulse; it counts as
+    /// sliding exactly when something asks it for one (b != 0), as a wheel on a friction cone
+    /// of zero width does.
+    #[test]
+    fn unloaded_wheel_slides_when_asked_for_an_impulse() {
+        let w = Matrix4::from_diagonal(&Vector4::new(2.0, 3.0, 2.0, 3.0));
+        let block = DiscBlock::new(&w, 0);
+        assert_eq!(
+            block.solve(&Vector2::new(0.5, -0.2), 0.0),
+            (Vector2::zeros(), true)
+        );
+        assert_eq!(
+            block.solve(&Vector2::zeros(), 0.0),
+            (Vector2::zeros(), false)
+        );
+    }
 }
