@@ -147,3 +147,40 @@ fn turning_along_a_wall_keeps_the_chassis_inside() {
     println!("deepest corner penetration {worst:.5} m");
     assert!(worst < 0.01);
 }
+
+/// With several Rapier steps per plant step, a collision is stamped with the time of the
+/// Rapier step that found it: inside the plant step that reported it, (t, t + dt]. Three
+/// starts a fraction of a step apart put the first contact in different sub-steps.
+#[test]
+fn collision_time_lies_in_the_step_that_reports_it() {
+    let robot = with_supply(Robot::table1().with_cg_offset(0.04));
+    let walls = vec![vec![(WALL_X, -3.0), (WALL_X, 3.0)]];
+    let dt = 1e-3;
+    for x0 in [0.0, 0.0004, 0.0009] {
+        let mut plant = PhysicsPlant::new(
+            robot.clone(),
+            Pose {
+                x: x0,
+                y: 0.0,
+                theta: 0.0,
+            },
+        )
+        .with_walls(&walls);
+        plant.substeps = 8;
+        let mut found = None;
+        for k in 0..4000 {
+            plant.step(6.0, 6.0, dt);
+            let events = plant.drain_events();
+            if let Some(PlantEvent::Collision { t, .. }) = events.first() {
+                found = Some((k as f64 * dt, *t));
+                break;
+            }
+        }
+        let (t0, t) = found.expect("the robot reaches the wall");
+        assert!(
+            t > t0 && t <= t0 + dt + 1e-12,
+            "x0 {x0}: collision stamped {t} s, reported by the step [{t0}, {}] s",
+            t0 + dt
+        );
+    }
+}
