@@ -8,6 +8,7 @@
 //!   is the fourth point evaluated.
 //! - f = (x - 5)^2 from 0, step 1: f(1) = 16 beats f(0) = 25, so c = 1, w = 0; the reflection 2
 //!   (f = 9) beats the best, so the expansion c + 3 (c - w) = 4 is the fourth point.
+//!
 //! A wrong coefficient (e.g. the contraction 3/4 + 1/(2n)) still converges on these bowls, so
 //! only the path shows it.
 
