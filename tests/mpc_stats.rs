@@ -2,7 +2,7 @@
 //! re-uses last tick's inner discretisation or computes a new one, so over a run
 //! discretisations + re-uses = H x solves (when no tick stops before its solve, as on a lap of
 //! the LPV plant), and both kinds occur (re-linearising along a plan close to the last one
-//! re-uses; a new operating point computes).
+//! re-uses; a new operating point computes). And the lap counter reads no lap after 4 s.
 
 use diffdrive::control::mpc::{MpcConfig, RacingMpc};
 use diffdrive::control::{Discretization, PiController, PiGains};
@@ -44,4 +44,6 @@ fn discretisations_and_reuses_add_up_to_horizon_times_solves() {
         s.discretization_reuses > 0 && s.discretizations > 0,
         "{s:?}"
     );
+    // 60 ticks at 15 Hz are 4 s: at v_max = 2 m/s no lap of the ~89 m centre line is done.
+    assert_eq!((mpc.laps(), mpc.lap_times().len()), (0, 0));
 }

@@ -38,3 +38,23 @@ fn inside_contraction_is_a_quarter_in_one_dimension() {
 fn expansion_is_three_in_one_dimension() {
     assert_eq!(first_points(|x| (x - 5.0).powi(2), 4), [0.0, 1.0, 2.0, 4.0]);
 }
+
+/// The stopping rule asks for both a small spread of values and a small simplex: on
+/// (x - 0.3)^2 + 1 the values' relative spread falls below ftol = 1e-7 once the simplex is
+/// ~3e-4 wide, long before its diameter reaches xtol = 1e-6, so a rule that stopped on the
+/// spread alone would return a point ~1e-4 off. Stopped by the rule, the best vertex is within
+/// a few diameters of the minimiser (a bound of 10 xtol).
+#[test]
+fn stops_only_when_the_simplex_is_small() {
+    let mut f = |x: &[f64]| (x[0] - 0.3).powi(2) + 1.0;
+    let (x, fx, evals) = nelder_mead(&mut f, &[0.0], 1.0, 10_000, 1e-7, 1e-6);
+    assert!(
+        evals < 10_000,
+        "stopped by its rule, not the budget: {evals}"
+    );
+    assert!(
+        (x[0] - 0.3).abs() < 1e-5,
+        "x {} (f {fx}) after {evals}",
+        x[0]
+    );
+}

@@ -306,6 +306,10 @@ fn minimise(f: &mut dyn FnMut(&[f64]) -> f64, x0: &[f64], budget: usize) -> (Vec
     while used < budget {
         let (x2, f2, e2) = nelder_mead(f, &x, 0.1, budget - used, 1e-7, 1e-5);
         used += e2;
+        // (cargo-mutants: `1e-6 * |fx|` -> `1e-6 / |fx|` survives: it changes only when the
+        // restarts stop, by a factor |fx|^2 in the threshold, and gamma is of order 1 here; the
+        // tuned result is checked against an independent sweep (tests/tune_hinf.rs), which
+        // both thresholds meet.)
         let improved = f2 < fx && (fx - f2) > 1e-6 * fx.abs();
         if f2 < fx {
             x = x2;
