@@ -2,7 +2,8 @@
 //! - The caster's rolling resistance: coasting straight (no wheel torque, wheels rolling), the
 //!   only horizontal force along the motion is c_rr N_c at the caster, so by the power balance
 //!   (m + 2 I_w / r^2) v dv/dt = -c_rr N_c v the speed falls linearly at
-//!   c_rr N_c / (m + 2 I_w / r^2), and by symmetry the robot keeps its line (no turn, no drift).
+//!   c_rr N_c / (m + 2 I_w / r^2), and by symmetry the robot keeps its line (no turn, no drift)
+//!   and loads its two wheels equally.
 //! - The slip telemetry: on the no-slip manifold each wheel's r omega_w equals its contact
 //!   point's forward speed v +- omega d_w / 2 and the axle centre has no lateral velocity, so
 //!   every slip reads zero; a wheel spun up on a slippery floor spins faster than it rolls.
@@ -43,6 +44,30 @@ fn caster_rolling_resistance_decelerates_a_straight_coast_at_the_closed_form_rat
         assert!(
             m.omega.abs() < 1e-12 && m.pose.theta.abs() < 1e-12 && m.pose.y.abs() < 1e-12,
             "d {d}: the straight coast turned: {m:?}"
+        );
+    }
+}
+
+/// The caster's impulse on a straight coast points straight back, so with the c.g. above the
+/// floor it shifts load between axle and caster but none between the wheels: by the mirror
+/// symmetry of the robot and its motion, the right and left wheels carry equal loads.
+#[test]
+fn straight_coast_loads_both_wheels_equally() {
+    for d in [0.04, -0.04] {
+        let mut robot = Robot::table1().with_cg_offset(d);
+        robot.contact.caster_rolling_resistance = 0.05;
+        robot.contact.cg_height = 0.05;
+        let mut plant = PhysicsPlant::new(robot, Pose::default());
+        plant.set_state(1.5, 0.0, 0.0, 0.0);
+        for _ in 0..20 {
+            plant.step_torques(0.0, 0.0, 1e-3);
+        }
+        let n = plant.contact_forces().expect("contact forces").normal;
+        assert!(
+            (n[0] - n[1]).abs() <= 1e-12 * n[0],
+            "d {d}: right {} N, left {} N",
+            n[0],
+            n[1]
         );
     }
 }
