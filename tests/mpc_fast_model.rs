@@ -6,8 +6,8 @@
 //!   G_kj = Z_kj - Z_k,j+1 and g_k = C_xy (T_k x0 + W_k).
 
 use diffdrive::control::mpc::{
-    zoh_by_expm, zoh_structured, Condensed, InnerMethod, LpvInner, PositionSensitivity, State,
-    StepModel,
+    discretize_inner, zoh_by_expm, zoh_structured, Condensed, InnerMethod, LpvInner,
+    PositionSensitivity, State, StepModel,
 };
 use diffdrive::control::PiGains;
 use diffdrive::robot::Robot;
@@ -119,6 +119,37 @@ fn sensitivity_rebuild_resizes_to_the_new_horizon() {
             for j in 0..=k {
                 assert_eq!(s.block(k, j), fresh.block(k, j), "from H {start}: G_{k}{j}");
             }
+        }
+    }
+}
+
+/// The Tustin discretisation of the inner loop agrees with the exact ZOH to second order: with
+/// h ||A|| small, (I - A h/2)^-1 (I + A h/2) = e^{A h} + O((h ||A||)^3) and
+/// (I - A h/2)^-1 B h = int_0^h e^{A s} ds B + O(h (h ||A||)^2), so at small h both differ
+/// from the ZOH by less than (h ||A||_inf)^2 relative (the series' coefficient is 1/12). The
+/// inner loop's ||A||_inf, ~1.8e4 1/s, asks for h = 1e-6 s.
+#[test]
+fn tustin_inner_model_agrees_with_zoh_to_second_order() {
+    let h = 1e-6;
+    for (d, gains) in [(0.04, PiGains::D1), (-0.04, PiGains::D2)] {
+        let lpv = inner(d, gains);
+        for (v, w) in [(0.5, 0.0), (1.7, 1.3), (2.0, -2.4)] {
+            let cl = lpv.continuous(v, w);
+            let norm = (0..8)
+                .map(|i| cl.a.row(i).iter().map(|x| x.abs()).sum::<f64>())
+                .fold(0.0, f64::max);
+            let tol = (h * norm).powi(2);
+            assert!(tol < 1e-2, "h ||A|| = {} is not small", h * norm);
+            let t = discretize_inner(&cl, h, InnerMethod::Tustin);
+            let z = zoh_by_expm(&cl, h);
+            let rel = |a: f64, b: f64| a / b.max(f64::MIN_POSITIVE);
+            let ea = rel((t.a - z.a).amax(), z.a.amax());
+            let eb = rel((t.b - z.b).amax(), z.b.amax());
+            let ee = rel((t.e - z.e).amax(), z.e.amax().max(h));
+            assert!(
+                ea < tol && eb < tol && ee < tol,
+                "d {d}, (v, w) ({v}, {w}): A {ea:e}, B {eb:e}, E {ee:e} against {tol:e}"
+            );
         }
     }
 }
