@@ -80,16 +80,18 @@ impl OuterClock {
 
     /// True when an outer tick fires at inner sample `n` (call with n = 0, 1, 2, ... in order).
     pub fn fires_at(&mut self, n: usize) -> bool {
-        if n as u64 >= self.sample_of_tick(self.next) {
-            self.next += 1;
-            // A rate above the inner rate would owe several ticks per sample: fire once.
-            while self.sample_of_tick(self.next) <= n as u64 {
-                self.next += 1;
-            }
-            true
-        } else {
-            false
+        let n = n as u64;
+        if n < self.sample_of_tick(self.next) {
+            return false;
         }
+        // Every tick due by this sample is taken now and the clock fires once (more than one tick
+        // only when the outer rate is above the inner rate). The loop alone advances `next`: an
+        // extra `next += 1` before it was redundant, so cargo-mutants could not tell it from
+        // `next *= 1`.
+        while self.sample_of_tick(self.next) <= n {
+            self.next += 1;
+        }
+        true
     }
 }
 
