@@ -399,22 +399,7 @@ impl Plant for PhysicsPlant {
         self.begin_step();
         let mot = &self.robot.motor;
         let e = [mot.clamp_voltage(e_r), mot.clamp_voltage(e_l)];
-        let (decay, mean_gap) = match self.motor_step {
-            Some((h_m, decay, gap)) if h_m == hm => (decay, gap),
-            _ => {
-                // Mean of the exponential approach over a motor step, as a fraction of the
-                // initial gap.
-                let x = hm / mot.electrical_time_constant();
-                let gap = if x > 1e-8 {
-                    -(-x).exp_m1() / x
-                } else {
-                    1.0 - 0.5 * x
-                };
-                let decay = mot.current_decay(hm);
-                self.motor_step = Some((hm, decay, gap));
-                (decay, gap)
-            }
-        };
+        let (decay, mean_gap) = self.motor_step_constants(hm);
         for _ in 0..n {
             // Back into the frame of the last contact solve, then turned by 1/nm of the last
             // Rapier step's heading change before each motor step (module docs, step 2).

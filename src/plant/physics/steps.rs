@@ -114,6 +114,27 @@ impl PhysicsPlant {
         self.telemetry.loads = self.loads;
     }
 
+    /// The armature decay exp(-h_m r_a / l_a) and the mean fraction of the current's initial gap
+    /// over a motor step of `hm` seconds, computed once per motor step length.
+    pub(super) fn motor_step_constants(&mut self, hm: f64) -> (f64, f64) {
+        if let Some((h_m, decay, gap)) = self.motor_step {
+            if h_m == hm {
+                return (decay, gap);
+            }
+        }
+        let mot = &self.robot.motor;
+        // Mean of the exponential approach over a motor step, as a fraction of the initial gap.
+        let x = hm / mot.electrical_time_constant();
+        let gap = if x > 1e-8 {
+            -(-x).exp_m1() / x
+        } else {
+            1.0 - 0.5 * x
+        };
+        let decay = mot.current_decay(hm);
+        self.motor_step = Some((hm, decay, gap));
+        (decay, gap)
+    }
+
     /// The contact pieces with the motors' implicit damping for motor steps of `hm` seconds
     /// (rebuilt when `hm` changes), and D, N m s.
     pub(super) fn prepare_motor_wheels(&mut self, hm: f64, mean_gap: f64) -> f64 {
