@@ -126,6 +126,19 @@ use rapier2d_f64::prelude::{
 use steps::{turn_frame, FrameTurn};
 use wheels::Vector5;
 
+/// What depends only on the motor step length h_m, computed once per length (rebuilt when it
+/// changes): the armature decay exp(-h_m r_a / l_a), the mean fraction g of the current's
+/// initial gap over a step, the implicit motor damping D, N m s, and the contact pieces with
+/// the wheel inertia I_w + D h_m.
+#[derive(Clone, Debug)]
+struct MotorStep {
+    hm: f64,
+    decay: f64,
+    mean_gap: f64,
+    damping: f64,
+    wheels: WheelConstraints,
+}
+
 /// The Rapier rigid-body plant (see the module docs).
 pub struct PhysicsPlant {
     robot: Robot,
@@ -134,16 +147,12 @@ pub struct PhysicsPlant {
     chassis: ColliderHandle,
     /// The contact pieces with the bare wheel inertia I_w ([`PhysicsPlant::step_torques`]).
     wheels_free: WheelConstraints,
-    /// The contact pieces with the motors' implicit damping, I_w + D h_m, for the motor step
-    /// h_m they were built for.
-    wheels_motor: Option<(f64, WheelConstraints)>,
+    /// The constants of the motor step length in use (see [`MotorStep`]).
+    motor_step: Option<MotorStep>,
     /// Heading change of the last Rapier step, rad (spread over the next motor steps).
     last_dtheta: f64,
     /// The body's rotation angle after the last Rapier step, rad (None before the first).
     last_angle: Option<f64>,
-    /// The motor step h_m the constants beside it were computed for: the armature decay
-    /// exp(-h_m r_a / l_a) and the mean gap fraction over a step (see [`Plant::step`]).
-    motor_step: Option<(f64, f64, f64)>,
     /// How the wheels hold the floor (default [`WheelContact::Coulomb`]).
     pub wheel_contact: WheelContact,
     wheel_spin: [f64; 2],
@@ -229,7 +238,6 @@ impl PhysicsPlant {
         let loads = normal_loads(&robot, 0.0, 0.0);
         let mut plant = PhysicsPlant {
             wheels_free: WheelConstraints::new(&robot, robot.wheel_inertia),
-            wheels_motor: None,
             last_dtheta: 0.0,
             last_angle: None,
             motor_step: None,
@@ -399,7 +407,7 @@ impl Plant for PhysicsPlant {
         self.begin_step();
         let mot = &self.robot.motor;
         let e = [mot.clamp_voltage(e_r), mot.clamp_voltage(e_l)];
-        let (decay, mean_gap) = self.motor_step_constants(hm);
+        let consts = self.prepare_motor_step(hm);
         for _ in 0..n {
             // Back into the frame of the last contact solve, then turned by 1/nm of the last
             // Rapier step's heading change before each motor step (module docs, step 2).
@@ -409,7 +417,7 @@ impl Plant for PhysicsPlant {
             let part = FrameTurn::new(turn / nm as f64);
             for _ in 0..nm {
                 part.apply(&mut q);
-                self.motor_contact_step(e, &mut q, hm, (mean_gap, decay));
+                self.motor_contact_step(e, &mut q, hm, consts);
             }
             self.store_q(&q);
             self.rapier_step(h);

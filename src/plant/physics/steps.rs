@@ -2,7 +2,7 @@
 //! the step's contact forces and telemetry (module docs of [`super`], steps 1 and 2).
 
 use super::wheels::Vector5;
-use super::{PhysicsPlant, WheelConstraints, WheelContact};
+use super::{MotorStep, PhysicsPlant, WheelConstraints, WheelContact};
 use crate::model::{normal_loads, SlipTelemetry};
 use crate::plant::ContactForces;
 
@@ -23,8 +23,8 @@ impl PhysicsPlant {
         }
         self.loads = normal_loads(&self.robot, self.last_accel.0, self.last_accel.1);
         let caster = self.caster_resistance(q, h);
-        let wheels = match (&self.wheels_motor, motor) {
-            (Some((_, w)), true) => w,
+        let wheels = match (&self.motor_step, motor) {
+            (Some(s), true) => &s.wheels,
             _ => &self.wheels_free,
         };
         let imp = match self.wheel_contact {
@@ -114,44 +114,38 @@ impl PhysicsPlant {
         self.telemetry.loads = self.loads;
     }
 
-    /// The armature decay exp(-h_m r_a / l_a) and the mean fraction of the current's initial gap
-    /// over a motor step of `hm` seconds, computed once per motor step length.
-    pub(super) fn motor_step_constants(&mut self, hm: f64) -> (f64, f64) {
-        if let Some((h_m, decay, gap)) = self.motor_step {
-            if h_m == hm {
-                return (decay, gap);
-            }
+    /// Makes [`MotorStep`] hold the constants of motor steps of `hm` seconds; returns its
+    /// (decay, mean gap, D).
+    pub(super) fn prepare_motor_step(&mut self, hm: f64) -> (f64, f64, f64) {
+        if let Some(s) = self.motor_step.as_ref().filter(|s| s.hm == hm) {
+            return (s.decay, s.mean_gap, s.damping);
         }
         let mot = &self.robot.motor;
         // Mean of the exponential approach over a motor step, as a fraction of the initial gap.
         let x = hm / mot.electrical_time_constant();
-        let gap = if x > 1e-8 {
+        let mean_gap = if x > 1e-8 {
             -(-x).exp_m1() / x
         } else {
             1.0 - 0.5 * x
         };
-        let decay = mot.current_decay(hm);
-        self.motor_step = Some((hm, decay, gap));
-        (decay, gap)
-    }
-
-    /// The contact pieces with the motors' implicit damping for motor steps of `hm` seconds
-    /// (rebuilt when `hm` changes), and D, N m s.
-    pub(super) fn prepare_motor_wheels(&mut self, hm: f64, mean_gap: f64) -> f64 {
-        let mot = &self.robot.motor;
         let kt = mot.torque_constant * mot.gear_ratio;
         let kb = mot.back_emf_constant * mot.gear_ratio;
         let beta = mot.damping * mot.gear_ratio * mot.gear_ratio;
-        let d = kt * kb * (1.0 - mean_gap) / mot.resistance + beta;
-        if !matches!(self.wheels_motor, Some((h, _)) if h == hm) {
-            let iw = self.robot.wheel_inertia + d * hm;
-            self.wheels_motor = Some((hm, WheelConstraints::new(&self.robot, iw)));
-        }
-        d
+        let damping = kt * kb * (1.0 - mean_gap) / mot.resistance + beta;
+        let decay = mot.current_decay(hm);
+        let iw = self.robot.wheel_inertia + damping * hm;
+        self.motor_step = Some(MotorStep {
+            hm,
+            decay,
+            mean_gap,
+            damping,
+            wheels: WheelConstraints::new(&self.robot, iw),
+        });
+        (decay, mean_gap, damping)
     }
 
-    /// Step 1 of the module docs over one motor step of `hm` seconds (`decay` =
-    /// [`crate::robot::Motor::current_decay`]`(hm)`), then the contact step:
+    /// Step 1 of the module docs over one motor step of `hm` seconds (`consts` = (decay, g, D)
+    /// from [`PhysicsPlant::prepare_motor_step`]), then the contact step:
     /// with the wheel speed held at its END value w' over the step, the mean wheel torque is
     /// affine in it, tau = A - D w' with A = k_t k_g ((e/r_a)(1 - g) + i g) and
     /// D = k_t k_g k_b k_g (1 - g)/r_a + beta k_g^2 (g the mean fraction of the current's initial
@@ -163,9 +157,8 @@ impl PhysicsPlant {
         e: [f64; 2],
         q: &mut Vector5,
         hm: f64,
-        (mean_gap, decay): (f64, f64),
+        (decay, mean_gap, d): (f64, f64, f64),
     ) {
-        let d = self.prepare_motor_wheels(hm, mean_gap);
         let mot = &self.robot.motor;
         let kt = mot.torque_constant * mot.gear_ratio;
         let iw = self.robot.wheel_inertia;

@@ -41,6 +41,8 @@ impl PhysicsPlant {
         }
         self.world.integration_parameters.dt = 0.0;
         self.world.step();
+        // Only rapier_step keeps the heading cache; after any other step, read the body again.
+        self.last_angle = None;
         self
     }
 
