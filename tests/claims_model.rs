@@ -9,7 +9,7 @@ mod independent;
 use diffdrive::robot::Robot;
 use diffdrive::study::claims::{model_claims, C11_TOLERANCE};
 use diffdrive::study::verdict::Verdict;
-use independent::{claim, largest_real_root, onset, worlds};
+use independent::{bisect, claim, hurwitz_stable, largest_real_root, onset, worlds};
 
 #[test]
 fn independent_values_are_the_ones_the_issue_quotes() {
@@ -69,6 +69,55 @@ fn c4_onset_and_c8_pole_match_the_independent_model_in_both_worlds() {
             }
         }
     }
+}
+
+/// C4's second part: the marginal offset d = -rho at v = 2, 3, 4, 5 m/s against a bisection on d
+/// of the independent model's Routh-Hurwitz test, and none (JSON null) where the plant is still
+/// stable at the chassis end, d = -14 cm. A third world, Table I with three times k_b, is stable
+/// at d = -4 cm up to 20 m/s (checked here on the independent model), so its onset is none too.
+#[test]
+fn c4_marginal_offsets_and_missing_onsets_match_the_independent_model() {
+    let mut stiff = Robot::table1();
+    stiff.motor.back_emf_constant *= 3.0;
+    let [a, b] = worlds();
+    let (mut nulls, mut values) = (0, 0);
+    for (name, robot) in [a, b, ("3 k_b", stiff)] {
+        let cs = model_claims(&robot, None);
+        let (_, value, _, _) = claim(&cs, "C4");
+        let at = |d: f64| robot.clone().with_cg_offset(d);
+        let rhos = value["rho_at_v_2_3_4_5"].as_array().unwrap();
+        for (k, v) in [2.0, 3.0, 4.0, 5.0].into_iter().enumerate() {
+            let sign = |d: f64| {
+                if hurwitz_stable(&at(d), v, 1.2) {
+                    1.0
+                } else {
+                    -1.0
+                }
+            };
+            if sign(-0.14) > 0.0 {
+                assert!(rhos[k].is_null(), "{name}, v = {v}: rho {}", rhos[k]);
+                nulls += 1;
+            } else {
+                let want = -bisect(-0.14, 0.0, sign);
+                let got = rhos[k].as_f64().unwrap();
+                assert!(
+                    (got - want).abs() < 1e-6,
+                    "{name}, v = {v}: rho {got} vs {want}"
+                );
+                values += 1;
+            }
+        }
+        let stable_to_20 = (1..=2000).all(|i| hurwitz_stable(&at(-0.04), i as f64 * 0.01, 1.2));
+        let onset = &value["onset_v_for_d_minus_0_04"];
+        assert_eq!(onset.is_null(), stable_to_20, "{name}: onset {onset}");
+        assert_eq!(
+            stable_to_20,
+            name == "3 k_b",
+            "{name}: the worlds are not as described"
+        );
+    }
+    // Both branches of the rho search are exercised.
+    assert!(nulls > 0 && values > 0, "{nulls} nulls, {values} values");
 }
 
 #[test]

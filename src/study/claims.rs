@@ -147,6 +147,9 @@ fn claim_c3(robot: &Robot, out: &mut Vec<Claim>) {
     let vs = lin(0.0, 5.0, 51);
     let ds_pos = lin(0.0, 0.06, 31);
     let (mut st, mut n) = (0, 0);
+    // `< 0.0` and `<= 0.0` below differ only at a largest real part of exactly 0.0; on this grid
+    // it is at most -28.1 (Table I) and -2.74 (k_b = 0), so cargo-mutants' `<` -> `<=` is
+    // equivalent here (measured with `study::maps::max_real_pole` over the same grid).
     for &v in &vs {
         for &d in &ds_pos {
             n += 1;
@@ -178,6 +181,9 @@ fn claim_c4(robot: &Robot, out: &mut Vec<Claim>) {
             f64::NAN
         } else {
             let (mut lo, mut hi) = (0.0, 20.0);
+            // Both bisections below: with `f(m) <= 0.0` for `f(m) < 0.0` an exact zero at a
+            // midpoint moves to the other end of the bracket, which still holds it, so the result
+            // stays within the final bracket (20 / 2^60 m/s, 0.14 / 2^60 m): equivalent mutants.
             for _ in 0..60 {
                 let m = 0.5 * (lo + hi);
                 if f(m) < 0.0 {
