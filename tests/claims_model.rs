@@ -9,7 +9,7 @@ mod independent;
 use diffdrive::robot::Robot;
 use diffdrive::study::claims::{model_claims, C11_TOLERANCE};
 use diffdrive::study::verdict::Verdict;
-use independent::{bisect, claim, hurwitz_stable, largest_real_root, onset, worlds};
+use independent::{bisect, claim, counts, hurwitz_stable, largest_real_root, onset, worlds};
 
 #[test]
 fn independent_values_are_the_ones_the_issue_quotes() {
@@ -83,7 +83,8 @@ fn c4_marginal_offsets_and_missing_onsets_match_the_independent_model() {
     let (mut nulls, mut values) = (0, 0);
     for (name, robot) in [a, b, ("3 k_b", stiff)] {
         let cs = model_claims(&robot, None);
-        let (_, value, _, _) = claim(&cs, "C4");
+        let (_, value, verdict, _) = claim(&cs, "C4");
+        let mut want_rhos = Vec::new();
         let at = |d: f64| robot.clone().with_cg_offset(d);
         let rhos = value["rho_at_v_2_3_4_5"].as_array().unwrap();
         for (k, v) in [2.0, 3.0, 4.0, 5.0].into_iter().enumerate() {
@@ -96,9 +97,11 @@ fn c4_marginal_offsets_and_missing_onsets_match_the_independent_model() {
             };
             if sign(-0.14) > 0.0 {
                 assert!(rhos[k].is_null(), "{name}, v = {v}: rho {}", rhos[k]);
+                want_rhos.push(f64::NAN);
                 nulls += 1;
             } else {
                 let want = -bisect(-0.14, 0.0, sign);
+                want_rhos.push(want);
                 let got = rhos[k].as_f64().unwrap();
                 assert!(
                     (got - want).abs() < 1e-6,
@@ -108,12 +111,21 @@ fn c4_marginal_offsets_and_missing_onsets_match_the_independent_model() {
             }
         }
         let stable_to_20 = (1..=2000).all(|i| hurwitz_stable(&at(-0.04), i as f64 * 0.01, 1.2));
-        let onset = &value["onset_v_for_d_minus_0_04"];
-        assert_eq!(onset.is_null(), stable_to_20, "{name}: onset {onset}");
+        let reported = &value["onset_v_for_d_minus_0_04"];
+        assert_eq!(reported.is_null(), stable_to_20, "{name}: onset {reported}");
         assert_eq!(
             stable_to_20,
             name == "3 k_b",
             "{name}: the worlds are not as described"
+        );
+        // The verdict: onset within 10 % of the paper's 1.35 m/s, and rho strictly shrinking
+        // over 2-5 m/s (a missing rho is no marginal offset, so no shrinking).
+        let near = !stable_to_20 && (onset(&at(-0.04)) - 1.35).abs() < 0.135;
+        let shrinks = want_rhos.windows(2).all(|p| p[1] < p[0]);
+        assert_eq!(
+            *verdict,
+            counts(near as usize + shrinks as usize, 2),
+            "{name}"
         );
     }
     // Both branches of the rho search are exercised.

@@ -95,6 +95,16 @@ fn c5_omega_dc_gain_grows_as_d_falls() {
             .count();
         println!("{name}: C5 {value} {verdict:?}; independent {mono} of 6");
         assert_eq!(num(&value["speeds_monotone"]) as usize, mono, "{name}");
+        // How many (v, d) points the monotonicity was judged on: the stable ones.
+        let stable: usize = speeds
+            .iter()
+            .map(|&v| omega_gains(&robot, &ds, v).len())
+            .sum();
+        assert_eq!(num(&value["stable_points"]) as usize, stable, "{name}");
+        assert!(
+            stable > 0 && stable <= ds.len() * speeds.len(),
+            "{name}: {stable}"
+        );
         let d_range: Vec<f64> = value["d_range"]
             .as_array()
             .expect("d_range")

@@ -175,6 +175,9 @@ fn claim_c4(robot: &Robot, out: &mut Vec<Claim>) {
     let w = 1.2;
     let at = |d: f64| robot.clone().with_cg_offset(d);
     let p2 = at(-0.04);
+    // `f(20.0) < 0.0` and `f(-0.14) < 0.0` (stable at the search's end: no onset, no rho) and
+    // their `<=` mutants differ only for a largest real part of exactly 0.0 there, which no world
+    // of the tests has: equivalent mutants.
     let onset = {
         let f = |v: f64| max_real_pole(&p2, v, w);
         if f(20.0) < 0.0 {
@@ -228,7 +231,10 @@ fn claim_c5_c6(robot: &Robot, out: &mut Vec<Claim>) {
     let w = 1.2;
     let at = |d: f64| robot.clone().with_cg_offset(d);
     let ds = lin(-0.06, 0.06, 61);
-    let (mut mono, mut rows) = (0, 0);
+    let (mut mono, mut rows, mut kept) = (0, 0, 0);
+    // `p[1] < p[0]` below and its `<=` mutant differ only for two exactly equal DC gains at
+    // different offsets (equivalent); the stable filter's `< 0.0` / `<= 0.0` only at a largest
+    // real part of exactly 0.0 (equivalent), and its count is reported as `stable_points`.
     for &v in &[0.5, 1.0, 2.0, 3.0, 4.0, 5.0] {
         let g: Vec<f64> = ds
             .iter()
@@ -236,12 +242,14 @@ fn claim_c5_c6(robot: &Robot, out: &mut Vec<Claim>) {
             .map(|&d| dc_gain(&LpvPlant::new(&at(d), v, w)).map_or(f64::NAN, |g| g[(1, 1)]))
             .collect();
         rows += 1;
+        kept += g.len();
         mono += g.windows(2).all(|p| p[1] < p[0]) as usize;
     }
     out.push(Claim::model(
         "C5",
         "the DC gain of P(delta_e -> omega) grows as d decreases, up to marginal stability",
-        json!({"speeds_monotone": mono, "speeds": rows, "d_range": [ds[0], ds[ds.len() - 1]]}),
+        json!({"speeds_monotone": mono, "speeds": rows, "stable_points": kept,
+               "d_range": [ds[0], ds[ds.len() - 1]]}),
         Verdict::from_counts(mono, rows),
         "d from -6 to 6 cm over the stable part, v_eq in {0.5, 1, 2, 3, 4, 5}".into(),
     ));
@@ -249,6 +257,7 @@ fn claim_c5_c6(robot: &Robot, out: &mut Vec<Claim>) {
     let eps = 0.01;
     let (gp1, gp2) = (gw(eps, 1.0), gw(eps, 2.0));
     let (gm1, gm2) = (gw(-eps, 1.0), gw(-eps, 2.0));
+    // `gp2 < gp1`, `gm2 > gm1` and their `<=`, `>=` mutants differ only for exactly equal gains.
     out.push(Claim::model(
         "C6",
         "as v_eq grows, that DC gain falls for d = +eps and rises for d = -eps",
