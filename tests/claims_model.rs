@@ -147,6 +147,9 @@ fn c11_is_computed_from_the_gains() {
         assert!((value["k_y_at_omega_r_0"].as_f64().unwrap() - 3.61).abs() < 1e-12);
         assert!((value["k_y_at_omega_r_2"].as_f64().unwrap() - 2.61).abs() < 1e-12);
         assert_eq!(*verdict, Verdict::Partly, "{name}");
+        // Which parts agree, as the note states them: k_x and k_theta, not k_y.
+        let note = &claim(&cs, "C11").3;
+        assert!(note.contains("[true, false, true]"), "{name}: {note}");
     }
 }
 
@@ -161,4 +164,8 @@ fn c16_is_arithmetic_on_the_bandwidths() {
     assert_eq!(claim(&cs, "C16").2, Verdict::Partly);
     let cs = model_claims(&robot, Some([(1.0, 2.0), (1.0, 2.0)]));
     assert_eq!(claim(&cs, "C16").2, Verdict::Partly);
+    // Bandwidths of 20 rad/s: 5x = 100 and 10x = 200 both exceed 94.25, nothing passes.
+    let cs = model_claims(&robot, Some([(20.0, 20.0), (9.0, 18.0)]));
+    assert_eq!(claim(&cs, "C16").2, Verdict::DoesNotHold);
+    assert_eq!(claim(&cs, "C16").1["our_max_bandwidth"], 20.0);
 }

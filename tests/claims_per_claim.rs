@@ -438,5 +438,11 @@ fn c10_table2_against_an_independent_inner_loop() {
         }
         println!("{name}: C10 {ok} of {total} within 10 %, verdict {verdict:?}");
         assert_eq!(*verdict, counts(ok, total), "{name}");
+        // The note states the two counts.
+        let note = &c.plants[0].3;
+        assert!(
+            note.starts_with(&format!("{ok} of {total} entries within 10 %")),
+            "{name}: {note}"
+        );
     }
 }

@@ -1,6 +1,7 @@
 //! Claims C1-C16 of the paper (see `docs/paper-notes.md`), each
 //! computed from our models and runs, with a verdict per plant.
 
+use super::claim_rules::{c7_verdict, c8_verdict, c9_parts, within_ten_percent};
 use super::maps::{dc_gain, max_real_pole, plant_sigma};
 use super::verdict::Verdict;
 use crate::control::tracking::TrackingDesign;
@@ -271,6 +272,8 @@ fn claim_c5_c6(robot: &Robot, out: &mut Vec<Claim>) {
 fn claim_c7(robot: &Robot, out: &mut Vec<Claim>) {
     let w = 1.2;
     let at = |d: f64| robot.clone().with_cg_offset(d);
+    // The stable filter's `< 0.0` and `<= 0.0` differ only at a largest real part of exactly
+    // 0.0 (equivalent mutants).
     let gv: Vec<f64> = [-0.04, 0.0, 0.04]
         .iter()
         .flat_map(|&d| [0.5, 2.0, 5.0].map(|v| (d, v)))
@@ -287,7 +290,7 @@ fn claim_c7(robot: &Robot, out: &mut Vec<Claim>) {
         "C7",
         "the v-channel is hardly affected by d and v_eq",
         json!({"dc_gain_e_bar_to_v_min": lo, "max": hi, "relative_spread": spread}),
-        if spread < 0.1 { Verdict::Holds } else { Verdict::DoesNotHold },
+        c7_verdict(spread),
         "DC gain of P(e_bar -> v) over d in {-4, 0, 4} cm, v_eq in {0.5, 2, 5} (stable points); holds below 10 % spread".into(),
     ));
 }
@@ -301,13 +304,7 @@ fn claim_c8(robot: &Robot, out: &mut Vec<Claim>) {
         "C8",
         "P2 has a right-half-plane pole at 1.15 in its lateral dynamics",
         json!({"max_real_pole": pole}),
-        if pole > 0.0 && (pole - 1.15).abs() < 0.1 * 1.15 {
-            Verdict::Holds
-        } else if pole > 0.0 {
-            Verdict::Partly
-        } else {
-            Verdict::DoesNotHold
-        },
+        c8_verdict(pole),
         "largest real part of the poles of eq. (3) at (2, 1.2), d = -0.04 m; 'partly' when unstable but not within 10 % of 1.15".into(),
     ));
 }
@@ -320,12 +317,7 @@ fn claim_c9(robot: &Robot, out: &mut Vec<Claim>) {
     let db = |x: f64| 20.0 * x.log10();
     let s1 = plant_sigma(&LpvPlant::new(&at(0.04), 2.0, w), 1e-2);
     let s2 = plant_sigma(&LpvPlant::new(&p2, 2.0, w), 1e-2);
-    let checks = [
-        (db(s1[1]) + 20.0).abs() < 3.0,
-        (db(s2[1]) + 20.0).abs() < 3.0,
-        (db(s2[0]) - 10.0).abs() < 3.0,
-        ((db(s2[0]) - db(s1[0])) - 20.0).abs() < 3.0,
-    ];
+    let checks = c9_parts([db(s1[0]), db(s1[1])], [db(s2[0]), db(s2[1])]);
     out.push(Claim::model(
         "C9",
         "at low frequency sigma_min of P1, P2 is near -20 dB; sigma_max of P2 is near 10 dB, 20 dB above P1",
@@ -438,7 +430,7 @@ pub fn table2_claim(robot: &Robot) -> Claim {
         let mut m = serde_json::Map::new();
         for (k, ours, theirs) in pairs {
             total += 1;
-            ok += ((ours - theirs).abs() <= 0.1 * theirs.abs()) as usize;
+            ok += within_ten_percent(ours, theirs) as usize;
             m.insert(
                 k.into(),
                 // serde_json writes a non-finite f64 as null, as report::finite_or_null does.

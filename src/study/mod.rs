@@ -1,5 +1,6 @@
 //! Studies: running scenes and computing what the reports show.
 
+pub mod claim_rules;
 pub mod claims;
 pub mod evaluate;
 pub mod flags;
