@@ -52,11 +52,9 @@ fn c9_parts_each_within_3_db_of_the_papers_figure() {
         c9_parts([-6.0, -20.0], [10.0, -20.0]),
         [true, true, true, false]
     );
-    // Exactly 3 dB off is not within 3 dB (-23 + 20 and 13 - 10 are exact in f64).
-    assert_eq!(
-        c9_parts([-10.0, -23.0], [13.0, -20.0]),
-        [false, true, false, false]
-    );
+    // Exactly 3 dB off is not within 3 dB (-23 + 20, -17 + 20, 13 - 10 and 13 + 10 - 20 are
+    // exact in f64).
+    assert_eq!(c9_parts([-10.0, -23.0], [13.0, -17.0]), [false; 4]);
     // 2.9 dB off in either direction passes (the gap 12.9 - (-10) = 22.9 dB too).
     assert_eq!(c9_parts([-10.0, -17.1], [12.9, -22.9]), [true; 4]);
 }

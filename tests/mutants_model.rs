@@ -7,8 +7,8 @@
 //! Written for the survivors of cargo-mutants over src/model (issue 17, item 5).
 
 use diffdrive::model::{
-    check_plant, nonlinear_rhs, rk4_step, unicycle_rhs, LpvKinematics, LpvPlant, NonlinearState,
-    Pose,
+    average_difference_from_voltages, check_plant, nonlinear_rhs, rk4_step, unicycle_rhs,
+    voltages_from_average_difference, LpvKinematics, LpvPlant, NonlinearState, Pose,
 };
 use diffdrive::robot::Robot;
 use nalgebra::{Matrix4, Matrix4x2};
@@ -176,4 +176,16 @@ fn the_condition_limit_admits_1e12_and_refuses_past_it() {
     let tiny = Matrix4::from_diagonal(&nalgebra::Vector4::new(1e-310, -1.0, -1.0, -1.0));
     let e = check_plant(&plant_with(tiny), true).unwrap_err();
     assert!(e.contains("condition number inf"), "{e}");
+}
+
+#[test]
+fn average_and_difference_of_the_armature_voltages_by_hand_and_round_trip() {
+    // e_bar = (e_r + e_l) / 2, delta_e = e_r - e_l (the paper's M^-1).
+    assert_eq!(average_difference_from_voltages(12.0, 4.0), (8.0, 8.0));
+    assert_eq!(average_difference_from_voltages(-3.0, 5.0), (1.0, -8.0));
+    // M then M^-1 is the identity (exact in f64 for these dyadic values).
+    for (e_bar, delta_e) in [(1.5, -0.25), (-6.0, 3.0), (0.0, 12.0)] {
+        let (e_r, e_l) = voltages_from_average_difference(e_bar, delta_e);
+        assert_eq!(average_difference_from_voltages(e_r, e_l), (e_bar, delta_e));
+    }
 }

@@ -22,7 +22,7 @@ pub fn c7_verdict(relative_spread: f64) -> Verdict {
 /// a coincidence no world of ours meets: cargo-mutants' `<` -> `<=` there is taken as
 /// equivalent.)
 pub fn c8_verdict(max_real_pole: f64) -> Verdict {
-    if max_real_pole > 0.0 && (max_real_pole - 1.15).abs() < 0.1 * 1.15 {
+    if (max_real_pole - 1.15).abs() < 0.1 * 1.15 {
         Verdict::Holds
     } else if max_real_pole > 0.0 {
         Verdict::Partly
