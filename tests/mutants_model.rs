@@ -189,3 +189,43 @@ fn average_and_difference_of_the_armature_voltages_by_hand_and_round_trip() {
         assert_eq!(average_difference_from_voltages(e_r, e_l), (e_bar, delta_e));
     }
 }
+
+#[test]
+fn supply_clamp_limits_both_signs_and_passes_inside() {
+    let mut m = Robot::table1().motor;
+    m.supply_voltage = Some(12.0);
+    assert_eq!(m.clamp_voltage(20.0), 12.0);
+    assert_eq!(m.clamp_voltage(-20.0), -12.0);
+    assert_eq!(m.clamp_voltage(5.0), 5.0);
+    assert_eq!(m.clamp_voltage(-5.0), -5.0);
+    m.supply_voltage = None;
+    assert_eq!(m.clamp_voltage(-200.0), -200.0);
+}
+
+#[test]
+fn armature_current_step_matches_fine_euler_of_the_armature_equation() {
+    // l_a di/dt = e - r_a i - k_b k_g omega_w, written out here (not `current_rate`) and
+    // integrated by 10^5 explicit Euler steps: first order, so agreement to ~1e-5 relative.
+    let m = Robot::table1().motor;
+    let (e, i0, w) = (6.0, 0.5, 20.0);
+    let tau = m.inductance / m.resistance;
+    assert_eq!(m.electrical_time_constant(), tau);
+    for dt in [0.3 * tau, tau, 3.0 * tau] {
+        let n = 100_000;
+        let h = dt / n as f64;
+        let mut i = i0;
+        for _ in 0..n {
+            i += h * (e - m.resistance * i - m.back_emf_constant * m.gear_ratio * w) / m.inductance;
+        }
+        let got = m.advance_current(e, i0, w, dt);
+        assert!(
+            (got - i).abs() < 1e-4 * i.abs().max(1.0),
+            "dt {dt}: {got} vs {i}"
+        );
+        // The decay factor is exp(-dt / tau): 1/e at one time constant.
+        let decay = m.current_decay(dt);
+        assert!((decay - (-dt / tau).exp()).abs() < 1e-15, "{decay}");
+        assert_eq!(m.advance_current_by(e, i0, w, decay), got);
+    }
+    assert!((m.current_decay(tau) - (-1.0f64).exp()).abs() < 1e-15);
+}
