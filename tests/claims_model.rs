@@ -74,14 +74,30 @@ fn c4_onset_and_c8_pole_match_the_independent_model_in_both_worlds() {
 /// C4's second part: the marginal offset d = -rho at v = 2, 3, 4, 5 m/s against a bisection on d
 /// of the independent model's Routh-Hurwitz test, and none (JSON null) where the plant is still
 /// stable at the chassis end, d = -14 cm. A third world, Table I with three times k_b, is stable
-/// at d = -4 cm up to 20 m/s (checked here on the independent model), so its onset is none too.
+/// at d = -4 cm up to 20 m/s (checked here on the independent model), so its onset is none too;
+/// two more, k_b / 100 and k_b / 20, put the onset just inside and outside the paper's 10 % band.
+/// The verdict is recomputed from the independent onset and rhos.
 #[test]
 fn c4_marginal_offsets_and_missing_onsets_match_the_independent_model() {
     let mut stiff = Robot::table1();
     stiff.motor.back_emf_constant *= 3.0;
+    // k_b / 100 and k_b / 20 put the onset at 1.47 and 1.94 m/s (the independent model): one
+    // just inside the 10 % band around 1.35 (1.215-1.485), one outside it.
+    let scaled = |s: f64| {
+        let mut r = Robot::table1();
+        r.motor.back_emf_constant *= s;
+        r
+    };
     let [a, b] = worlds();
     let (mut nulls, mut values) = (0, 0);
-    for (name, robot) in [a, b, ("3 k_b", stiff)] {
+    let (mut inside, mut outside) = (0, 0);
+    for (name, robot) in [
+        a,
+        b,
+        ("3 k_b", stiff),
+        ("k_b / 100", scaled(0.01)),
+        ("k_b / 20", scaled(0.05)),
+    ] {
         let cs = model_claims(&robot, None);
         let (_, value, verdict, _) = claim(&cs, "C4");
         let mut want_rhos = Vec::new();
@@ -121,6 +137,14 @@ fn c4_marginal_offsets_and_missing_onsets_match_the_independent_model() {
         // The verdict: onset within 10 % of the paper's 1.35 m/s, and rho strictly shrinking
         // over 2-5 m/s (a missing rho is no marginal offset, so no shrinking).
         let near = !stable_to_20 && (onset(&at(-0.04)) - 1.35).abs() < 0.135;
+        if !stable_to_20 && onset(&at(-0.04)) < 2.8 {
+            // Onsets near the band (within 1.45 m/s of 1.35): which side of it each is on.
+            if near {
+                inside += 1
+            } else {
+                outside += 1
+            }
+        }
         let shrinks = want_rhos.windows(2).all(|p| p[1] < p[0]);
         assert_eq!(
             *verdict,
@@ -128,8 +152,12 @@ fn c4_marginal_offsets_and_missing_onsets_match_the_independent_model() {
             "{name}"
         );
     }
-    // Both branches of the rho search are exercised.
+    // Both branches of the rho search are exercised, and onsets on both sides of the band.
     assert!(nulls > 0 && values > 0, "{nulls} nulls, {values} values");
+    assert!(
+        inside >= 2 && outside >= 1,
+        "{inside} inside, {outside} outside"
+    );
 }
 
 #[test]

@@ -216,6 +216,8 @@ fn claim_c4(robot: &Robot, out: &mut Vec<Claim>) {
         -hi
     };
     let rhos: Vec<f64> = [2.0, 3.0, 4.0, 5.0].iter().map(|&v| rho(v)).collect();
+    // `<` and `<=` in `shrinks` and `near` differ only for two exactly equal rhos or an onset
+    // exactly on the band's edge (equivalent mutants).
     let shrinks = rhos.windows(2).all(|p| p[1] < p[0]);
     let near = (onset - 1.35).abs() < 0.1 * 1.35;
     out.push(Claim::model(
