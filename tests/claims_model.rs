@@ -79,8 +79,6 @@ fn c4_onset_and_c8_pole_match_the_independent_model_in_both_worlds() {
 /// The verdict is recomputed from the independent onset and rhos.
 #[test]
 fn c4_marginal_offsets_and_missing_onsets_match_the_independent_model() {
-    let mut stiff = Robot::table1();
-    stiff.motor.back_emf_constant *= 3.0;
     // k_b / 100 and k_b / 20 put the onset at 1.47 and 1.94 m/s (the independent model): one
     // just inside the 10 % band around 1.35 (1.215-1.485), one outside it.
     let scaled = |s: f64| {
@@ -94,7 +92,7 @@ fn c4_marginal_offsets_and_missing_onsets_match_the_independent_model() {
     for (name, robot) in [
         a,
         b,
-        ("3 k_b", stiff),
+        ("3 k_b", scaled(3.0)),
         ("k_b / 100", scaled(0.01)),
         ("k_b / 20", scaled(0.05)),
     ] {
@@ -136,8 +134,9 @@ fn c4_marginal_offsets_and_missing_onsets_match_the_independent_model() {
         );
         // The verdict: onset within 10 % of the paper's 1.35 m/s, and rho strictly shrinking
         // over 2-5 m/s (a missing rho is no marginal offset, so no shrinking).
-        let near = !stable_to_20 && (onset(&at(-0.04)) - 1.35).abs() < 0.135;
-        if !stable_to_20 && onset(&at(-0.04)) < 2.8 {
+        let independent_onset = (!stable_to_20).then(|| onset(&at(-0.04)));
+        let near = independent_onset.is_some_and(|v| (v - 1.35).abs() < 0.135);
+        if independent_onset.is_some_and(|v| v < 2.8) {
             // Onsets near the band (within 1.45 m/s of 1.35): which side of it each is on.
             if near {
                 inside += 1
