@@ -337,3 +337,53 @@ fn p1_steady_turn_forces() {
 fn p2_steady_turn_forces() {
     check_steady(-0.04, PiGains::D2);
 }
+
+/// `model::contact_forces` in an accelerating turn (v' and omega' both nonzero, so the wheels'
+/// spin-up terms matter) against the two balances written out here: each wheel's spin balance
+/// I_w omega_w' = tau_w - r F_x, with omega_w' the rate of the no-slip wheel speed
+/// omega_w = (v +- omega d_w/2) / r (taken as the difference of that speed one second apart,
+/// exact for the constant rates used), and the lateral m (v omega + omega' x_g) shared equally;
+/// friction use |F| / (mu N_w) with the hand static load.
+#[test]
+fn model_forces_follow_the_wheel_spin_and_lateral_balances() {
+    for d in [0.04, -0.04] {
+        let robot = Robot::table1().with_cg_offset(d);
+        let (m, xg) = mass_and_xg(&robot);
+        let (n_w, _) = hand_static_loads(&robot);
+        let (r, s) = (robot.wheel_radius, robot.wheel_separation);
+        let (v, w, dv, dw) = (1.2, 0.8, 0.6, 9.0);
+        // Torques of the order of the spin-up torque I_w omega_w' (~7e-5 N m here: the table-I
+        // wheel is light), so that both terms of the spin balance are visible.
+        let tau = [3e-4, -1e-4];
+        let got = contact_forces(&robot, (v, w), (dv, dw), (tau[0], tau[1]));
+        // Wheel speeds at t = 0 and t = 1 s; side +1 is the right wheel (outer in a left turn).
+        let wheel = |t: f64, side: f64| ((v + dv * t) + side * (w + dw * t) * s / 2.0) / r;
+        let mut spin_share = 0.0f64;
+        for (i, side) in [(0, 1.0), (1, -1.0)] {
+            let dw_wheel = wheel(1.0, side) - wheel(0.0, side);
+            let f_x = (tau[i] - robot.wheel_inertia * dw_wheel) / r;
+            let f_y = 0.5 * m * (v * w + dw * xg);
+            let use_ = (f_x * f_x + f_y * f_y).sqrt() / (robot.contact.friction_coefficient * n_w);
+            spin_share = spin_share.max((robot.wheel_inertia * dw_wheel / r).abs() / f_x.abs());
+            assert!(
+                close(got.longitudinal[i], f_x, 1e-12),
+                "d = {d}, wheel {i}: {got:?} vs {f_x}"
+            );
+            assert!(
+                close(got.lateral[i], f_y, 1e-12),
+                "d = {d}, wheel {i}: {got:?} vs {f_y}"
+            );
+            assert!(
+                close(got.friction_use[i], use_, 1e-12),
+                "d = {d}: {got:?} vs {use_}"
+            );
+            assert!(
+                close(got.normal[i], n_w, 1e-12),
+                "d = {d}: {got:?} vs {n_w}"
+            );
+        }
+        // The spin-up term is a visible part of the force, so a wrong wheel acceleration (its
+        // half-track lever arm or its radius) shows.
+        assert!(spin_share > 0.05, "d = {d}: spin-up share {spin_share}");
+    }
+}
