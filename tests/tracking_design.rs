@@ -127,3 +127,74 @@ fn reference_geometry_follows_closed_forms() {
         vec![(None, "speed"), (Some(0), "length"), (Some(1), "curvature")]
     );
 }
+
+/// The values no design parameter or gain may take: each must be finite and positive.
+const NOT_FINITE_POSITIVE: [f64; 5] = [f64::NAN, f64::INFINITY, f64::NEG_INFINITY, 0.0, -1.0];
+
+/// Each design parameter and each gain, set alone to a non-finite or non-positive value, is
+/// the one field the validation names; the paper's design and its gains pass. omega_r may be
+/// zero or negative but not |omega_r| >= omega_n2, where k_y = (omega_n2^2 - omega_r^2)/v_r^2
+/// would not be positive.
+#[test]
+fn validation_names_each_bad_field_and_only_it() {
+    let names = |v: Vec<(&'static str, String)>| v.into_iter().map(|(f, _)| f).collect::<Vec<_>>();
+    let good = paper_design(0.0);
+    assert!(good.validate().is_empty());
+    assert!(good.gains().validate().is_empty());
+    for field in ["zeta_1", "omega_n1", "zeta_2", "omega_n2", "v_r"] {
+        for bad in NOT_FINITE_POSITIVE {
+            let mut d = good;
+            match field {
+                "zeta_1" => d.zeta_1 = bad,
+                "omega_n1" => d.omega_n1 = bad,
+                "zeta_2" => d.zeta_2 = bad,
+                "omega_n2" => d.omega_n2 = bad,
+                _ => d.v_r = bad,
+            }
+            let got = names(d.validate());
+            // A bad omega_n2 also leaves no room below it for omega_r = 0 unless it is +inf
+            // or NaN (both comparisons with NaN are false).
+            let also_omega_r = field == "omega_n2" && bad <= 0.0;
+            let want: Vec<&str> = if also_omega_r {
+                vec![field, "omega_r"]
+            } else {
+                vec![field]
+            };
+            assert_eq!(got, want, "{field} = {bad}");
+        }
+    }
+    for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+        assert_eq!(
+            names(paper_design(bad).validate()),
+            ["omega_r"],
+            "omega_r = {bad}"
+        );
+    }
+    // The k_y > 0 boundary |omega_r| < omega_n2, from both sides and at both signs.
+    for w in [3.8, -3.8, 3.9, -3.9] {
+        assert_eq!(
+            names(paper_design(w).validate()),
+            ["omega_r"],
+            "omega_r = {w}"
+        );
+    }
+    for w in [3.79, -3.79, -1.0] {
+        assert!(paper_design(w).validate().is_empty(), "omega_r = {w}");
+        assert!(
+            paper_design(w).gains().validate().is_empty(),
+            "omega_r = {w}"
+        );
+    }
+    let gains = good.gains();
+    for field in ["k_x", "k_y", "k_theta"] {
+        for bad in NOT_FINITE_POSITIVE {
+            let mut g = gains;
+            match field {
+                "k_x" => g.k_x = bad,
+                "k_y" => g.k_y = bad,
+                _ => g.k_theta = bad,
+            }
+            assert_eq!(names(g.validate()), [field], "{field} = {bad}");
+        }
+    }
+}
