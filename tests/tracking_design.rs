@@ -198,3 +198,33 @@ fn validation_names_each_bad_field_and_only_it() {
         }
     }
 }
+
+/// omega_n2 = sqrt(omega_r^2 + k_y v_r^2): at the design's own (v_r, omega_r) it is the design's
+/// omega_n2 (k_y was chosen so), elsewhere the closed form; and the guideline warnings of eqs.
+/// (14-15), 0 < k_x < B_v/5 and 0 < omega_n2 < B_omega/5, each on both sides of its bound.
+#[test]
+fn lateral_bandwidth_and_guideline_warnings_follow_eqs_14_15() {
+    let d = paper_design(2.0);
+    let g = d.gains();
+    assert!((g.lateral_bandwidth(2.0, 2.0) - 3.8).abs() < 1e-12);
+    // At 1 m/s on a straight line: sqrt(k_y) with k_y = (3.8^2 - 2^2)/2^2 = 2.61.
+    assert!((g.lateral_bandwidth(1.0, 0.0) - 2.61f64.sqrt()).abs() < 1e-12);
+    assert!((g.lateral_bandwidth(1.5, -1.0) - (1.0 + 2.61 * 2.25f64).sqrt()).abs() < 1e-12);
+    let (k_x, wn2) = (g.k_x, 3.8);
+    let warn = |b_v: f64, b_w: f64| g.guideline_warnings(2.0, 2.0, b_v, b_w);
+    let above = 1.0 + 1e-9;
+    let below = 1.0 - 1e-9;
+    // Both bounds met just inside: no warning.
+    assert!(warn(5.0 * k_x * above, 5.0 * wn2 * above).is_empty());
+    // Each broken just outside, alone and together.
+    let w = warn(5.0 * k_x * below, 5.0 * wn2 * above);
+    assert!(w.len() == 1 && w[0].contains("eq. 14"), "{w:?}");
+    let w = warn(5.0 * k_x * above, 5.0 * wn2 * below);
+    assert!(w.len() == 1 && w[0].contains("eq. 15"), "{w:?}");
+    assert_eq!(warn(5.0 * k_x * below, 5.0 * wn2 * below).len(), 2);
+    // A non-positive k_x breaks eq. (14) whatever B_v is.
+    let mut neg = g;
+    neg.k_x = -k_x;
+    let w = neg.guideline_warnings(2.0, 2.0, 1e6, 1e6);
+    assert!(w.len() == 1 && w[0].contains("eq. 14"), "{w:?}");
+}
