@@ -387,3 +387,71 @@ fn model_forces_follow_the_wheel_spin_and_lateral_balances() {
         assert!(spin_share > 0.05, "d = {d}: spin-up share {spin_share}");
     }
 }
+
+/// The tip-over limits of `model::normal_loads`, from the moment balances of the module docs
+/// solved for the acceleration at which a contact's load reaches zero (c.g. height h, whole mass
+/// m at x_g, caster at x_c, wheels d_w apart):
+/// - the caster unloads when m a_x h = m g x_g, i.e. a_x = g x_g / h (accelerating, d > 0);
+/// - the wheels unload (the robot rests on its caster) when N_c = m g, i.e.
+///   a_x = g (x_g - x_c) / h (braking);
+/// - the inner wheel unloads when the roll moment m a_y h equals (N_r + N_l) d_w / 2, i.e.
+///   a_y = (m g - N_c) d_w / (2 m h).
+///
+/// Just inside each limit nothing is flagged; just outside, the load is clamped to zero, the
+/// others carry the whole weight, and that contact is flagged. With the c.g. on the axle
+/// (d = 0) the caster carries exactly nothing and is not lifted.
+#[test]
+fn normal_loads_clamp_at_the_tip_over_limits() {
+    let h = 0.05;
+    let mut robot = Robot::table1().with_cg_offset(0.04);
+    robot.contact.cg_height = h;
+    let (m, xg) = mass_and_xg(&robot);
+    let (w, x_c) = (m * G, robot.chassis_length / 2.0);
+    let (inside, outside) = (1.0 - 1e-6, 1.0 + 1e-6);
+    let sum = |n: &diffdrive::model::NormalLoads| n.right + n.left + n.caster;
+    // Caster unloading.
+    let a_lift = G * xg / h;
+    let n = normal_loads(&robot, a_lift * inside, 0.0);
+    assert!(n.caster > 0.0 && n.lifted == [false; 3], "{n:?}");
+    let n = normal_loads(&robot, a_lift * outside, 0.0);
+    assert!(n.caster == 0.0 && n.lifted == [false, false, true], "{n:?}");
+    assert!(
+        close(n.right, w / 2.0, 1e-12) && close(n.left, w / 2.0, 1e-12),
+        "{n:?}"
+    );
+    // Wheels unloading under braking (a_tip < 0).
+    let a_tip = G * (xg - x_c) / h;
+    let n = normal_loads(&robot, a_tip * inside, 0.0);
+    assert!(n.caster < w && n.lifted == [false; 3], "{n:?}");
+    let n = normal_loads(&robot, a_tip * outside, 0.0);
+    assert!(n.caster == w && n.right == 0.0 && n.left == 0.0, "{n:?}");
+    assert_eq!(n.lifted, [true, true, false], "{n:?}");
+    // The inner wheel unloading in a turn, both ways (a_y > 0 is a left turn: left is inner).
+    let (_, n_c) = hand_static_loads(&robot);
+    let a_roll = (w - n_c) * robot.wheel_separation / (2.0 * m * h);
+    for (sign, inner) in [(1.0, 1), (-1.0, 0)] {
+        let n = normal_loads(&robot, 0.0, sign * a_roll * inside);
+        assert!(
+            n.lifted == [false; 3] && n.right > 0.0 && n.left > 0.0,
+            "{n:?}"
+        );
+        let n = normal_loads(&robot, 0.0, sign * a_roll * outside);
+        let (loads, mut want) = ([n.right, n.left], [false; 3]);
+        want[inner] = true;
+        assert_eq!(n.lifted, want, "a_y = {}: {n:?}", sign * a_roll);
+        assert!(
+            loads[inner] == 0.0 && close(loads[1 - inner], w - n_c, 1e-12),
+            "{n:?}"
+        );
+        assert!(close(n.caster, n_c, 1e-12), "{n:?}");
+    }
+    // Every case keeps the vertical balance.
+    for (ax, ay) in [(a_lift * 2.0, 0.0), (a_tip * 2.0, 0.0), (0.0, a_roll * 2.0)] {
+        assert!(close(sum(&normal_loads(&robot, ax, ay)), w, 1e-12));
+    }
+    // The c.g. on the axle: the caster carries nothing and is not lifted.
+    let mut on_axle = Robot::table1().with_cg_offset(0.0);
+    on_axle.contact.cg_height = h;
+    let n = normal_loads(&on_axle, 0.0, 0.0);
+    assert!(n.caster == 0.0 && n.lifted == [false; 3], "{n:?}");
+}
