@@ -97,6 +97,10 @@ pub fn normal_loads(robot: &Robot, a_x: f64, a_y: f64) -> NormalLoads {
     let h = robot.contact.cg_height;
     let mut lifted = [false; 3];
     let mut caster = (weight * robot.com_offset() - m * a_x * h) / robot.caster_x();
+    // A load of exactly zero is carried, not lifted (the c.g. on the axle gives caster = 0).
+    // (cargo-mutants: `> weight` -> `>= weight` below, and `< 0.0` -> `<= 0.0` for the wheels,
+    // differ only when a load comes out exactly zero by an f64 coincidence, and then only in
+    // the flag: equivalent mutants.)
     if caster < 0.0 {
         caster = 0.0;
         lifted[2] = true;
