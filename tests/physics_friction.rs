@@ -352,3 +352,72 @@ fn wheel_spin_balance_holds_gripping_and_sliding() {
         assert_eq!(slid > 400, sliding, "mu {mu}: {slid} sliding steps of 500");
     }
 }
+
+/// `steady_turn_forces` with caster rolling resistance (c_rr = 0.05) and a raised c.g., for a
+/// c.g. ahead and behind: the forces it returns satisfy the three balances of its docs written
+/// out here (the caster force F_c = -c_rr N_c (v, omega x_c) / |(v, omega x_c)| from its
+/// definition): F_x,r + F_x,l + F_c,x = m a_x, F_y + F_c,y = m a_y and zero yaw moment about the
+/// c.g., -x_g F_y + (d_w/2)(F_x,r - F_x,l) + (x_c - x_g) F_c,y = 0, with
+/// a = (-omega^2 x_g, v omega). The drag is a visible part of the longitudinal forces. At
+/// v = 0 (the caster has no direction to resist) every force is zero.
+///
+/// Then the physics plant, started on the turn with the wheel torques r F_x these forces give,
+/// holds its speed and yaw rate: over 0.5 s they move by less than a tenth of what the caster
+/// drag alone would change them by if the torques did not carry it (c_rr N_c t / m_hat).
+#[test]
+fn steady_turn_forces_carry_the_caster_drag() {
+    let (v, radius) = (0.8, 0.6);
+    for (d, x_c) in [(0.04, 0.12), (-0.04, -0.12)] {
+        let mut r = robot(d, x_c, 1.0);
+        r.contact.caster_rolling_resistance = 0.05;
+        r.contact.cg_height = 0.03;
+        let f = steady_turn_forces(&r, v, radius);
+        let m = r.chassis_mass + 2.0 * r.wheel_mass;
+        let xg = r.chassis_mass * d / m;
+        let w = v / radius;
+        let (ax, ay) = (-w * w * xg, v * w);
+        let (cx, cy) = (v, w * x_c);
+        let n_c = f.loads.caster;
+        assert!(n_c > 0.0, "{f:?}");
+        let drag = 0.05 * n_c;
+        let (fcx, fcy) = (-drag * cx / cx.hypot(cy), -drag * cy / cx.hypot(cy));
+        let [fr, fl] = f.longitudinal;
+        let scale = m * ay.abs().max(ax.abs());
+        assert!((fr + fl + fcx - m * ax).abs() < 1e-12 * scale, "{f:?}");
+        assert!(
+            (f.lateral_total + fcy - m * ay).abs() < 1e-12 * scale,
+            "{f:?}"
+        );
+        let yaw = -xg * f.lateral_total + 0.5 * r.wheel_separation * (fr - fl) + (x_c - xg) * fcy;
+        assert!(
+            yaw.abs() < 1e-12 * scale * r.wheel_separation,
+            "yaw {yaw}: {f:?}"
+        );
+        assert!(drag > 0.1 * (fr + fl).abs(), "drag {drag} vs {f:?}");
+        let still = steady_turn_forces(&r, 0.0, radius);
+        assert!(
+            still.longitudinal == [0.0, 0.0] && still.lateral_total == 0.0,
+            "{still:?}"
+        );
+
+        let mut plant = PhysicsPlant::new(r.clone(), Pose::default());
+        plant.set_state(v, w, 0.0, 0.0);
+        let t = 0.5;
+        for _ in 0..(t / DT).round() as usize {
+            plant.step_torques(r.wheel_radius * fr, r.wheel_radius * fl, DT);
+        }
+        let meas = plant.measurement();
+        let m_hat = m + 2.0 * r.wheel_inertia / r.wheel_radius.powi(2);
+        let dv_drag = drag * t / m_hat;
+        assert!(
+            (meas.v - v).abs() < 0.1 * dv_drag,
+            "d {d}: v {} vs {v}",
+            meas.v
+        );
+        assert!(
+            (meas.omega - w).abs() < 0.1 * dv_drag / radius,
+            "d {d}: omega {} vs {w}",
+            meas.omega
+        );
+    }
+}
