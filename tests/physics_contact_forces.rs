@@ -365,22 +365,17 @@ fn model_forces_follow_the_wheel_spin_and_lateral_balances() {
             let f_y = 0.5 * m * (v * w + dw * xg);
             let use_ = (f_x * f_x + f_y * f_y).sqrt() / (robot.contact.friction_coefficient * n_w);
             spin_share = spin_share.max((robot.wheel_inertia * dw_wheel / r).abs() / f_x.abs());
-            assert!(
-                close(got.longitudinal[i], f_x, 1e-12),
-                "d = {d}, wheel {i}: {got:?} vs {f_x}"
-            );
-            assert!(
-                close(got.lateral[i], f_y, 1e-12),
-                "d = {d}, wheel {i}: {got:?} vs {f_y}"
-            );
-            assert!(
-                close(got.friction_use[i], use_, 1e-12),
-                "d = {d}: {got:?} vs {use_}"
-            );
-            assert!(
-                close(got.normal[i], n_w, 1e-12),
-                "d = {d}: {got:?} vs {n_w}"
-            );
+            for (name, got, want) in [
+                ("longitudinal", got.longitudinal[i], f_x),
+                ("lateral", got.lateral[i], f_y),
+                ("friction use", got.friction_use[i], use_),
+                ("normal", got.normal[i], n_w),
+            ] {
+                assert!(
+                    close(got, want, 1e-12),
+                    "d = {d}, wheel {i}, {name}: {got} vs {want}"
+                );
+            }
         }
         // The spin-up term is a visible part of the force, so a wrong wheel acceleration (its
         // half-track lever arm or its radius) shows.
