@@ -421,3 +421,41 @@ fn steady_turn_forces_carry_the_caster_drag() {
         );
     }
 }
+
+/// The steady-turn slide onset of `steady_turn_slide_speed` in closed form and at its defining
+/// condition. With the c.g. on the axle, no c.g. height and no caster drag, the caster carries
+/// nothing and the wheels no longitudinal force (x_g = 0 in the yaw balance), so the turn grips
+/// while m v^2 / R <= mu m g: v* = sqrt(mu g R). Off the axle (c.g. ahead and behind, raised,
+/// with caster drag), at v* the lateral force uses exactly the side capacity the two cones leave,
+/// |F_y| = sum_i sqrt((mu N_i)^2 - F_x,i^2) (to the 1e-12 m/s bisection), and every |F_x,i| < mu N_i.
+#[test]
+fn slide_onset_meets_the_grip_condition() {
+    for (mu, radius) in [(0.5, 0.5), (0.8, 1.5)] {
+        let r = robot(0.0, 0.14, mu);
+        let v_star = steady_turn_slide_speed(&r, radius);
+        let want = (mu * GRAVITY * radius).sqrt();
+        assert!(
+            (v_star - want).abs() < 1e-9,
+            "mu {mu}, R {radius}: {v_star} vs {want}"
+        );
+    }
+    for (d, x_c) in [(0.04, 0.12), (-0.04, -0.12)] {
+        let mut r = robot(d, x_c, 0.5);
+        r.contact.cg_height = 0.03;
+        r.contact.caster_rolling_resistance = 0.05;
+        let radius = 0.4;
+        let v_star = steady_turn_slide_speed(&r, radius);
+        let f = steady_turn_forces(&r, v_star, radius);
+        let cones = [0.5 * f.loads.right, 0.5 * f.loads.left];
+        let mut side = 0.0;
+        for (fx, c) in f.longitudinal.iter().zip(cones) {
+            assert!(fx.abs() < c, "d {d}: {f:?}");
+            side += (c * c - fx * fx).sqrt();
+        }
+        // d|F_y|/dv ~ 2 m v / R ~ 10 N/(m/s) here: 1e-12 m/s of bisection is ~1e-11 N.
+        assert!(
+            (f.lateral_total.abs() - side).abs() < 1e-9,
+            "d {d}: {f:?} vs {side}"
+        );
+    }
+}
