@@ -427,10 +427,12 @@ fn steady_turn_forces_carry_the_caster_drag() {
 /// nothing and the wheels no longitudinal force (x_g = 0 in the yaw balance), so the turn grips
 /// while m v^2 / R <= mu m g: v* = sqrt(mu g R). Off the axle (c.g. ahead and behind, raised,
 /// with caster drag), at v* the lateral force uses exactly the side capacity the two cones leave,
-/// |F_y| = sum_i sqrt((mu N_i)^2 - F_x,i^2) (to the 1e-12 m/s bisection), and every |F_x,i| < mu N_i.
+/// |F_y| = sum_i sqrt((mu N_i)^2 - F_x,i^2) (to the 1e-12 m/s bisection), and every
+/// |F_x,i| < mu N_i. With a caster drag the wheels cannot carry at any speed, the onset is 0.
 #[test]
 fn slide_onset_meets_the_grip_condition() {
-    for (mu, radius) in [(0.5, 0.5), (0.8, 1.5)] {
+    // (R = 1e-5 m puts v* = 0.007 m/s below the scan's first step, 0.01 m/s.)
+    for (mu, radius) in [(0.5, 0.5), (0.8, 1.5), (0.5, 1e-5)] {
         let r = robot(0.0, 0.14, mu);
         let v_star = steady_turn_slide_speed(&r, radius);
         let want = (mu * GRAVITY * radius).sqrt();
@@ -457,5 +459,10 @@ fn slide_onset_meets_the_grip_condition() {
             (f.lateral_total.abs() - side).abs() < 1e-9,
             "d {d}: {f:?} vs {side}"
         );
+        // A caster drag beyond the wheels' grip: the wheels must push with the drag's
+        // longitudinal part c_rr N_c / sqrt(1 + (x_c / R)^2) at every speed (it does not depend
+        // on v), far more than mu (N_r + N_l) when c_rr = 100, so no speed grips: exactly 0.
+        r.contact.caster_rolling_resistance = 100.0;
+        assert_eq!(steady_turn_slide_speed(&r, radius), 0.0, "d {d}");
     }
 }

@@ -200,6 +200,10 @@ pub fn steady_turn_slide_speed(robot: &Robot, radius: f64) -> f64 {
     let step = 0.01;
     let mut lo = 0.0;
     for k in 1..=10_000 {
+        // (cargo-mutants: `step * k` -> `step + k` scans in 1 m/s steps instead, which finds the
+        // same onset to the bisection's 1e-12 m/s whenever grip is lost only once as the speed
+        // rises, as on every robot tested; the fine scan is there for a robot that loses and
+        // regains it.)
         let v = step * f64::from(k);
         if !steady_turn_grips(robot, v, radius) {
             if k == 1 && !steady_turn_grips(robot, 1e-9, radius) {
