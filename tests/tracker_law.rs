@@ -107,6 +107,7 @@ fn errors_and_commands_match_eqs_6_8_9_over_many_poses() {
     assert_eq!(n, 49);
 }
 
+/// The command and the telemetry (leader pose, errors) at each measurement time.
 #[test]
 fn controller_uses_the_leader_at_the_measurement_time() {
     // A straight reference along x at 2 m/s from the origin: the leader is at (2 t, 0, 0),
@@ -137,6 +138,24 @@ fn controller_uses_the_leader_at_the_measurement_time() {
             "t = {t}: omega_c {} vs {w}",
             cmd.omega_c
         );
+        // The telemetry the run records: the leader's pose and the errors of this command.
+        let tel = c.telemetry();
+        let want = [
+            ("x_ref", 2.0 * t),
+            ("y_ref", 0.0),
+            ("theta_ref", 0.0),
+            ("x_e", h.0),
+            ("y_e", h.1),
+            ("theta_e", h.2),
+        ];
+        assert_eq!(tel.len(), want.len(), "{tel:?}");
+        for ((name, got), (want_name, want)) in tel.iter().zip(want) {
+            assert_eq!(*name, want_name, "{tel:?}");
+            assert!(
+                (got - want).abs() < 1e-12,
+                "t = {t}: {name} {got} vs {want}"
+            );
+        }
     }
 }
 
