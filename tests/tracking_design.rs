@@ -222,9 +222,14 @@ fn lateral_bandwidth_and_guideline_warnings_follow_eqs_14_15() {
     let w = warn(5.0 * k_x * above, 5.0 * wn2 * below);
     assert!(w.len() == 1 && w[0].contains("eq. 15"), "{w:?}");
     assert_eq!(warn(5.0 * k_x * below, 5.0 * wn2 * below).len(), 2);
-    // A non-positive k_x breaks eq. (14) whatever B_v is.
-    let mut neg = g;
-    neg.k_x = -k_x;
-    let w = neg.guideline_warnings(2.0, 2.0, 1e6, 1e6);
-    assert!(w.len() == 1 && w[0].contains("eq. 14"), "{w:?}");
+    // A non-positive k_x breaks eq. (14) whatever B_v is, zero included.
+    for k in [-k_x, 0.0] {
+        let mut neg = g;
+        neg.k_x = k;
+        let w = neg.guideline_warnings(2.0, 2.0, 1e6, 1e6);
+        assert!(w.len() == 1 && w[0].contains("eq. 14"), "k_x = {k}: {w:?}");
+    }
+    // At rest on a straight line omega_n2 = 0, which breaks 0 < omega_n2 (eq. 15).
+    let w = g.guideline_warnings(0.0, 0.0, 1e6, 1e6);
+    assert!(w.len() == 1 && w[0].contains("eq. 15"), "{w:?}");
 }
