@@ -107,7 +107,8 @@ fn errors_and_commands_match_eqs_6_8_9_over_many_poses() {
     assert_eq!(n, 49);
 }
 
-/// The command and the telemetry (leader pose, errors) at each measurement time.
+/// The command and the telemetry (leader pose, errors) at each measurement time, and the end
+/// of the run at the reference's end.
 #[test]
 fn controller_uses_the_leader_at_the_measurement_time() {
     // A straight reference along x at 2 m/s from the origin: the leader is at (2 t, 0, 0),
@@ -156,6 +157,11 @@ fn controller_uses_the_leader_at_the_measurement_time() {
                 "t = {t}: {name} {got} vs {want}"
             );
         }
+    }
+    // It finishes at the reference's end: 10 m at 2 m/s is 5 s.
+    for (t, done) in [(0.0, false), (4.999, false), (5.0, true), (7.0, true)] {
+        let m = Measurement::from_motion(&robot, t, pose(0.0, 0.0, 0.0), (1.0, 0.0), (0.0, 0.0));
+        assert_eq!(c.finished(&m), done, "t = {t}");
     }
 }
 
