@@ -210,6 +210,8 @@ pub fn steady_turn_slide_speed(robot: &Robot, radius: f64) -> f64 {
                 return 0.0;
             }
             let mut hi = v;
+            // (cargo-mutants: `>` -> `>=` bisects once more only when the bracket is exactly
+            // 1e-12 m/s wide: the same onset to 1e-12, an equivalent mutant.)
             while hi - lo > 1e-12 {
                 let mid = 0.5 * (lo + hi);
                 if steady_turn_grips(robot, mid, radius) {
