@@ -379,7 +379,7 @@ fn steady_turn_forces_carry_the_caster_drag() {
         let (cx, cy) = (v, w * x_c);
         let n_c = f.loads.caster;
         assert!(n_c > 0.0, "{f:?}");
-        let drag = 0.05 * n_c;
+        let drag = r.contact.caster_rolling_resistance * n_c;
         let (fcx, fcy) = (-drag * cx / cx.hypot(cy), -drag * cy / cx.hypot(cy));
         let [fr, fl] = f.longitudinal;
         let scale = m * ay.abs().max(ax.abs());
@@ -448,7 +448,8 @@ fn slide_onset_meets_the_grip_condition() {
         let radius = 0.4;
         let v_star = steady_turn_slide_speed(&r, radius);
         let f = steady_turn_forces(&r, v_star, radius);
-        let cones = [0.5 * f.loads.right, 0.5 * f.loads.left];
+        let mu = r.contact.friction_coefficient;
+        let cones = [mu * f.loads.right, mu * f.loads.left];
         let mut side = 0.0;
         for (fx, c) in f.longitudinal.iter().zip(cones) {
             assert!(fx.abs() < c, "d {d}: {f:?}");

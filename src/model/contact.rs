@@ -181,9 +181,9 @@ pub fn steady_turn_grips(robot: &Robot, v: f64, radius: f64) -> bool {
     let cones = [mu * f.loads.right, mu * f.loads.left];
     let mut side = 0.0;
     for (fx, c) in f.longitudinal.iter().zip(cones) {
-        // (cargo-mutants: `>` -> `==` gives the same verdict: past the cone c^2 - fx^2 < 0 makes `side`
-        // NaN and the final `<=` false; it and `>` -> `>=` differ from `>` only on an exact
-        // f64 tie |F_x| = mu N, where the cone is just met.)
+        // (cargo-mutants: `>` -> `==` gives the same verdict: past the cone c^2 - fx^2 < 0
+        // makes `side` NaN and the final `<=` false; it and `>` -> `>=` differ from `>` only
+        // on an exact f64 tie |F_x| = mu N, where the cone is just met.)
         if fx.abs() > c {
             return false;
         }
