@@ -1,8 +1,10 @@
 //! The inner-loop analysis: K(s), the loop transfers at both break points, T_e against the
 //! independently assembled InnerClosedLoop, eq. (5) ZOH / Tustin, peaks and bandwidths.
 
-use diffdrive::control::{InnerClosedLoop, LoopAnalysis, LoopTransfers, PiGains};
-use diffdrive::linear::{expm, logspace, sigma_max, C2dMethod, StateSpace};
+use diffdrive::control::{
+    closed_loop_system, InnerClosedLoop, LoopAnalysis, LoopTransfers, PiGains,
+};
+use diffdrive::linear::{expm, logspace, sigma_max, C2dMethod, LinearError, StateSpace};
 use diffdrive::model::LpvPlant;
 use diffdrive::robot::Robot;
 use diffdrive::scene::load_robot;
@@ -61,9 +63,17 @@ fn k_state_space_matches_the_closed_form() {
 #[test]
 fn loop_transfers_match_the_frequency_domain_formulas() {
     // Second computation: the definitions evaluated pointwise with complex 2x2 matrices.
-    for (name, g) in cases() {
-        let p = LpvPlant::new(&robot(name), 2.0, 1.2).to_state_space();
+    // Each PI controller twice: as it is (strictly proper, D_k = 0) and with a static
+    // feedthrough D_k = diag(0.8, 0.5) added, so that the D_k terms of the interconnection
+    // (A_p - B_p D_k C_p, B_p D_k, -D_k C_p) are exercised too.
+    let cases = cases().into_iter().flat_map(|(name, g)| {
         let k = g.to_state_space();
+        let mut kd = k.clone();
+        kd.d = DMatrix::from_diagonal(&nalgebra::DVector::from_vec(vec![0.8, 0.5]));
+        [(name, k), (name, kd)]
+    });
+    for (name, k) in cases {
+        let p = LpvPlant::new(&robot(name), 2.0, 1.2).to_state_space();
         let t = LoopTransfers::new(&p, &k).unwrap();
         for w in logspace(-1.0, 3.0, 25) {
             let pj = p.freq_response(w);
@@ -94,13 +104,72 @@ fn loop_transfers_match_the_frequency_domain_formulas() {
     }
 }
 
+/// closed_loop_system needs square P and K of one size, a strictly proper plant and continuous
+/// time; each case below breaks exactly one of these.
+#[test]
+fn closed_loop_system_refuses_what_it_cannot_close() {
+    let p = LpvPlant::new(&robot("p2"), 2.0, 1.2).to_state_space();
+    let k = PiGains::D2.to_state_space();
+    assert!(closed_loop_system(&p, &k).is_ok());
+    let gain = |rows: usize, cols: usize| {
+        StateSpace::static_gain(DMatrix::from_element(rows, cols, 1.0)).unwrap()
+    };
+    // P with three outputs (K still 2x2), K with one input, K with one output.
+    let mut p3 = p.clone();
+    p3.c = DMatrix::from_fn(3, p.nstates(), |i, j| if i == j { 1.0 } else { 0.0 });
+    p3.d = DMatrix::zeros(3, 2);
+    for (label, pp, kk) in [
+        ("P 3x2", &p3, &k),
+        ("K 2x1", &p, &gain(2, 1)),
+        ("K 1x2", &p, &gain(1, 2)),
+    ] {
+        let r = closed_loop_system(pp, kk);
+        assert!(
+            matches!(r, Err(LinearError::DimensionMismatch(_))),
+            "{label}: {r:?}"
+        );
+    }
+    // A plant with feedthrough.
+    let mut pd = p.clone();
+    pd.d[(0, 0)] = 1e-3;
+    let r = closed_loop_system(&pd, &k);
+    assert!(matches!(r, Err(LinearError::InvalidArgument(_))), "{r:?}");
+    // Either system in discrete time.
+    let (mut p_disc, mut k_disc) = (p.clone(), k.clone());
+    p_disc.dt = Some(1e-3);
+    k_disc.dt = Some(1e-3);
+    for (label, pp, kk) in [("P", &p_disc, &k), ("K", &p, &k_disc)] {
+        let r = closed_loop_system(pp, kk);
+        assert!(
+            matches!(r, Err(LinearError::InvalidArgument(_))),
+            "{label} discrete: {r:?}"
+        );
+    }
+}
+
 #[test]
 fn t_e_equals_the_inner_closed_loop() {
     // InnerClosedLoop::new assembles A_cl entry by entry (a separate implementation).
     for (name, g) in cases() {
         let lpv = LpvPlant::new(&robot(name), 2.0, 1.2);
-        let cl = InnerClosedLoop::new(&lpv, &g).to_state_space();
+        let inner = InnerClosedLoop::new(&lpv, &g);
+        let cl = inner.to_state_space();
         let t = LoopTransfers::new(&lpv.to_state_space(), &g.to_state_space()).unwrap();
+        // InnerClosedLoop's own poles (unsorted eigenvalues of its A) are the same set.
+        let mut own = inner.poles();
+        own.sort_by(|a, b| a.re.total_cmp(&b.re).then(a.im.total_cmp(&b.im)));
+        assert_eq!(own.len(), 8, "{name}");
+        for (a, b) in own.iter().zip(&cl.poles()) {
+            assert!(
+                (a - b).norm() <= 1e-8 * b.norm().max(1.0),
+                "{name}: {a} vs {b}"
+            );
+        }
+        assert_eq!(inner.is_stable(), t.is_stable(), "{name}");
+        assert!(
+            inner.is_stable(),
+            "{name}: the paper's designs close these loops"
+        );
         let (pa, pb) = (t.poles(), cl.poles());
         assert_eq!(pa.len(), pb.len());
         for (a, b) in pa.iter().zip(&pb) {
@@ -250,6 +319,29 @@ fn a_weak_controller_leaves_the_unstable_plant_unstable() {
     };
     let a = LoopAnalysis::new(&p, &weak).unwrap();
     assert!(!a.stable);
+    let lpv = LpvPlant::new(&robot("p2-no-backemf"), 2.0, 1.2);
+    assert!(!InnerClosedLoop::new(&lpv, &weak).is_stable());
+    assert!(InnerClosedLoop::new(&lpv, &PiGains::D2).is_stable());
     assert!(a.poles.iter().any(|p| p.re > 0.0));
     assert!(a.peaks.s_e.gain.is_infinite() && a.channels.is_none());
+}
+
+/// The step horizon is 7 / min |Re p| (python-control's rule) clamped to [1, 30] s; first-order
+/// systems 1/(s + a) give 7/a.
+#[test]
+fn step_horizon_is_seven_slowest_time_constants_clamped_to_1_and_30_s() {
+    use diffdrive::control::loop_analysis::step_horizon;
+    let first_order = |a: f64| {
+        StateSpace::new(
+            DMatrix::from_element(1, 1, -a),
+            DMatrix::from_element(1, 1, 1.0),
+            DMatrix::from_element(1, 1, a),
+            DMatrix::zeros(1, 1),
+        )
+        .unwrap()
+    };
+    for (a, want) in [(0.5, 14.0), (2.0, 3.5), (100.0, 1.0), (0.01, 30.0)] {
+        let h = step_horizon(&first_order(a));
+        assert!((h - want).abs() < 1e-12, "a = {a}: {h} vs {want}");
+    }
 }

@@ -127,6 +127,43 @@ fn designs_are_the_papers_printed_gains() {
 }
 
 #[test]
+fn table2_is_the_papers_printed_table() {
+    use diffdrive::control::PaperTable2;
+    // Table II of the paper, row by row (peaks S_e, S_c, T_e, T_c, KS_e, PS_c; then v_ts,
+    // omega_ts, v_tr, omega_tr, B_v, B_omega), and the overshoots from the text below it
+    // ("16.97% overshoot for both designs", "4.19% and 17% ... for D-I and D-II").
+    for (t, name, peaks, times, overshoots) in [
+        (
+            PaperTable2::D1,
+            "D-I",
+            [1.65, 1.65, 1.47, 1.49, 26.49, -21.96],
+            [0.87, 0.18, 0.16, 0.051, 9.02, 18.26],
+            [16.97, 4.19],
+        ),
+        (
+            PaperTable2::D2,
+            "D-II",
+            [1.68, 1.66, 2.01, 1.65, 26.51, -17.74],
+            [0.87, 0.65, 0.16, 0.053, 9.05, 19.05],
+            [16.97, 17.0],
+        ),
+    ] {
+        assert_eq!(t.design, name);
+        assert_eq!(
+            [t.s_e, t.s_c, t.t_e, t.t_c, t.ks_e_db, t.ps_c_db],
+            peaks,
+            "{name}"
+        );
+        assert_eq!(
+            [t.v_ts, t.omega_ts, t.v_tr, t.omega_tr, t.b_v, t.b_omega],
+            times,
+            "{name}"
+        );
+        assert_eq!([t.v_overshoot, t.omega_overshoot], overshoots, "{name}");
+    }
+}
+
+#[test]
 fn guideline_bandwidths_only_for_the_papers_designs() {
     use diffdrive::study::run::paper_bandwidths;
     // Table II: B_v, B_omega = 9.02, 18.26 (D-I) and 9.05, 19.05 (D-II) rad/s.

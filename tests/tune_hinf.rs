@@ -54,6 +54,49 @@ fn bad_weights_are_rejected() {
     assert_eq!(bad(100.0, 9.0, 2.0)[0].0, "hf_gain"); // never crosses 1
     assert_eq!(bad(f64::NAN, 9.0, 0.5)[0].0, "dc_gain");
     assert!(!Weight::Constant(0.0).validate().is_empty());
+    // A constant weight that is not a positive number is refused as such (not by the range
+    // check that follows it), and one outside [1e-8, 1e8] by the range.
+    for c in [0.0, -1.0, f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+        let bad = Weight::Constant(c).validate();
+        assert_eq!(bad.len(), 1, "{c}: {bad:?}");
+        assert!(bad[0].1.contains("finite and > 0"), "{c}: {}", bad[0].1);
+    }
+    for c in [1e-9, 1e9] {
+        let bad = Weight::Constant(c).validate();
+        assert_eq!(bad.len(), 1, "{c}: {bad:?}");
+        assert!(bad[0].1.contains("must lie in"), "{c}: {}", bad[0].1);
+    }
+    assert!(Weight::Constant(1e-8).validate().is_empty());
+    assert!(Weight::Constant(1e8).validate().is_empty());
+}
+
+/// A weight whose gains and crossover are in range can still put its pole
+/// a = w_c sqrt((1 - h^2)/(k^2 - 1)) outside [1e-6, 1e9] rad/s when a gain is close to 1. With
+/// h = 0.5 and w_c = 1e8 rad/s, k = sqrt(1 + 0.75/r^2) gives a = r w_c: r = 11 (1.1e9 rad/s) and
+/// r = 9 (9e8) sit either side of the upper bound; w_c = 1e-5 gives 1.1e-4 and 9e-5, inside, and
+/// h = 1 - 1e-9 with k = 100 gives a = 4.5e-7 w_c, below the lower bound for w_c = 1 rad/s.
+#[test]
+fn a_weight_pole_outside_the_frequency_range_is_refused_as_dc_gain() {
+    let weight = |k: f64, wc: f64, h: f64| Weight::Weight {
+        dc_gain: k,
+        crossover: wc,
+        hf_gain: h,
+    };
+    let k_for = |r: f64| (1.0 + 0.75 / (r * r)).sqrt();
+    let refused = |w: Weight| {
+        let bad = w.validate();
+        assert_eq!(bad.len(), 1, "{w:?}: {bad:?}");
+        assert_eq!(bad[0].0, "dc_gain", "{w:?}");
+        assert!(bad[0].1.contains("pole a"), "{w:?}: {}", bad[0].1);
+    };
+    refused(weight(k_for(11.0), 1e8, 0.5));
+    assert!(weight(k_for(9.0), 1e8, 0.5).validate().is_empty());
+    assert!(weight(k_for(11.0), 1e-5, 0.5).validate().is_empty());
+    assert!(weight(k_for(9.0), 1e-5, 0.5).validate().is_empty());
+    refused(weight(100.0, 1.0, 1.0 - 1e-9));
+    // The accepted weight's realisation has that pole: -a = -9e8 rad/s.
+    let ss = weight(k_for(9.0), 1e8, 0.5).to_state_space().unwrap();
+    assert!((ss.a[(0, 0)] + 9e8).abs() < 1e-6 * 9e8, "{}", ss.a[(0, 0)]);
 }
 
 #[test]

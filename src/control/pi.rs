@@ -238,6 +238,11 @@ impl PiController {
         for k in 0..2 {
             let excess = demand[k] - achieved[k];
             // Integrate unless the output is limited and the error drives it further out.
+            // The clamp is monotone and 1-Lipschitz, so `achieved[k]` lies between 0 and
+            // `demand[k]`: `demand - achieved` and `demand + achieved` have the same sign, and the
+            // two differ in this test only when the excess is within the tolerance (a wheel over
+            // its limit by less than ~1e-12 V). The tolerance itself (`1e-12 * max(|d|, 1)`, a
+            // relative rounding allowance; `>` or `>=` against it) decides only such excesses.
             let winding = excess.abs() > 1e-12 * demand[k].abs().max(1.0)
                 && excess.signum() == err[k].signum();
             if !winding {
