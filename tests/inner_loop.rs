@@ -104,6 +104,47 @@ fn loop_transfers_match_the_frequency_domain_formulas() {
     }
 }
 
+/// The interconnection is not specific to 2x2 loops: for the SISO plant P = 2/(s + 1) under the
+/// static controller K = 3 (D_k = 3, no states), L = 6/(s + 1) and by hand S_e = S_c =
+/// (s + 1)/(s + 7), T_e = T_c = 6/(s + 7), K S_e = 3 (s + 1)/(s + 7), P S_c = 2/(s + 7), with the
+/// one closed-loop pole at -7.
+#[test]
+fn a_siso_loop_has_the_hand_computed_transfers() {
+    let one = |v: f64| DMatrix::from_element(1, 1, v);
+    let p = StateSpace::new(one(-1.0), one(1.0), one(2.0), one(0.0)).unwrap();
+    let k = StateSpace::static_gain(one(3.0)).unwrap();
+    let t = LoopTransfers::new(&p, &k).unwrap();
+    let poles = t.poles();
+    assert_eq!(poles.len(), 1);
+    assert!(
+        (poles[0] - Complex::new(-7.0, 0.0)).norm() < 1e-12,
+        "{poles:?}"
+    );
+    assert!(t.is_stable());
+    for w in [0.0, 0.3, 1.0, 7.0, 50.0] {
+        let s = j(w);
+        let den = s + 7.0;
+        for (label, sys, want) in [
+            ("S_e", &t.s_e, (s + 1.0) / den),
+            ("S_c", &t.s_c, (s + 1.0) / den),
+            ("T_e", &t.t_e, 6.0 / den),
+            ("T_c", &t.t_c, 6.0 / den),
+            ("KS_e", &t.ks_e, 3.0 * (s + 1.0) / den),
+            ("PS_c", &t.ps_c, 2.0 / den),
+        ] {
+            let got = sys.freq_response(w);
+            assert_eq!((got.nrows(), got.ncols()), (1, 1), "{label}");
+            assert!(
+                (got[(0, 0)] - want).norm() <= 1e-12 * want.norm(),
+                "{label} at {w}: {} vs {want}",
+                got[(0, 0)]
+            );
+        }
+    }
+    // The generalized loop (r, d) -> (e, u, y, u + d) is 4x2 for m = 1.
+    assert_eq!((t.generalized.noutputs(), t.generalized.ninputs()), (4, 2));
+}
+
 /// closed_loop_system needs square P and K of one size, a strictly proper plant and continuous
 /// time; each case below breaks exactly one of these.
 #[test]

@@ -16,12 +16,13 @@
 //!    and rates against the same lateral balance.
 //! 3. On a steady turn at (2 m/s, 1.2 rad/s), the physics plant's longitudinal forces and
 //!    friction use agree within 1 % with `model::contact_forces` at the plant's state and wheel
-//!    torques, and its lateral forces sum to the centripetal m v omega.
+//!    torques, and its lateral forces sum to the centripetal m v omega, shared equally between
+//!    the wheels; with Coulomb wheels (gripping) and with the exact no-slip constraints.
 
 use diffdrive::control::{Command, ScriptedCommands};
 use diffdrive::control::{Discretization, PiController, PiGains};
 use diffdrive::model::{contact_forces, nonlinear_rhs, normal_loads, NonlinearState, Pose};
-use diffdrive::plant::{PhysicsPlant, Plant};
+use diffdrive::plant::{PhysicsPlant, Plant, WheelContact};
 use diffdrive::robot::Robot;
 use diffdrive::sim::{simulate, Outcome, SimConfig};
 
@@ -258,8 +259,17 @@ fn p2_transient_forces_are_the_rigid_body_balance() {
 /// torques (rates from `model::nonlinear_rhs`, about zero), and the lateral force against the
 /// centripetal m v omega.
 fn check_steady(d: f64, gains: PiGains) {
+    for contact in [WheelContact::Coulomb, WheelContact::NoSlip] {
+        check_steady_with(d, gains, contact);
+    }
+}
+
+/// [`check_steady`] with the wheels held by `contact`: Coulomb friction (gripping inside the
+/// cones here) or the exact no-slip constraints, whose impulses come from the no-slip
+/// projection; both split the lateral force equally between the wheels.
+fn check_steady_with(d: f64, gains: PiGains, contact: WheelContact) {
     let robot = Robot::table1().with_cg_offset(d);
-    let mut plant = PhysicsPlant::new(robot.clone(), Pose::default());
+    let mut plant = PhysicsPlant::new(robot.clone(), Pose::default()).with_wheel_contact(contact);
     let mut pi = PiController::new(&robot, gains, 1e-3, Discretization::Tustin);
     let mut outer = ScriptedCommands(|_| Command {
         v_c: 2.0,
@@ -316,7 +326,7 @@ fn check_steady(d: f64, gains: PiGains) {
     ];
     for (name, a, b) in pairs {
         let rel = (a - b).abs() / b.abs();
-        println!("d = {d:+}: {name}: {a:.5} vs {b:.5} ({rel:.2e})");
+        println!("d = {d:+} {contact:?}: {name}: {a:.5} vs {b:.5} ({rel:.2e})");
         assert!(rel < 0.01, "{name}: {a} vs {b}");
     }
     let (mass, _) = mass_and_xg(&robot);
@@ -324,7 +334,12 @@ fn check_steady(d: f64, gains: PiGains) {
     let lat = phys.lateral[0] + phys.lateral[1];
     assert!(
         (lat / centripetal - 1.0).abs() < 0.01,
-        "{lat} vs {centripetal}"
+        "{contact:?}: {lat} vs {centripetal}"
+    );
+    assert!(
+        (phys.lateral[0] - phys.lateral[1]).abs() < 1e-9 * centripetal,
+        "{contact:?}: {:?}",
+        phys.lateral
     );
 }
 

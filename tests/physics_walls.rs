@@ -55,6 +55,15 @@ fn drive_into_wall(contact: WheelContact) {
         panic!("no collision event");
     };
     assert!(t > 0.5 && t < 2.5, "collision at t = {t}");
+    // The motors keep pushing the chassis against the wall from its first touch to the end of
+    // the run (asserted below: at rest, currents > 0.1 A), so the touching never ends and
+    // starts again: one event, not one per step of contact.
+    assert_eq!(
+        rec.events.len(),
+        1,
+        "{:?}",
+        &rec.events[..3.min(rec.events.len())]
+    );
     assert!(
         (x + half_l - WALL_X).abs() < 0.01 && y.abs() < 1e-6,
         "at ({x}, {y})"
@@ -150,13 +159,14 @@ fn turning_along_a_wall_keeps_the_chassis_inside() {
 
 /// With several Rapier steps per plant step, a collision is stamped with the time of the
 /// Rapier step that found it: inside the plant step that reported it, (t, t + dt]. Three
-/// starts a fraction of a step apart put the first contact in different sub-steps.
+/// starts a fraction of a step apart put the first contact in different sub-steps. With one
+/// Rapier step per plant step the stamp is the end of that plant step, t + dt.
 #[test]
 fn collision_time_lies_in_the_step_that_reports_it() {
     let robot = with_supply(Robot::table1().with_cg_offset(0.04));
     let walls = vec![vec![(WALL_X, -3.0), (WALL_X, 3.0)]];
     let dt = 1e-3;
-    for x0 in [0.0, 0.0004, 0.0009] {
+    for (x0, substeps) in [(0.0, 8), (0.0004, 8), (0.0009, 8), (0.0, 1), (0.0004, 1)] {
         let mut plant = PhysicsPlant::new(
             robot.clone(),
             Pose {
@@ -166,7 +176,7 @@ fn collision_time_lies_in_the_step_that_reports_it() {
             },
         )
         .with_walls(&walls);
-        plant.substeps = 8;
+        plant.substeps = substeps;
         let mut found = None;
         for k in 0..4000 {
             plant.step(6.0, 6.0, dt);
@@ -182,5 +192,9 @@ fn collision_time_lies_in_the_step_that_reports_it() {
             "x0 {x0}: collision stamped {t} s, reported by the step [{t0}, {}] s",
             t0 + dt
         );
+        if substeps == 1 {
+            // The plant's clock sums dt per step: the stamp is t0 + dt up to that rounding.
+            assert!((t - (t0 + dt)).abs() < 1e-9, "x0 {x0}: {t} vs {}", t0 + dt);
+        }
     }
 }

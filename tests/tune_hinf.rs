@@ -68,6 +68,19 @@ fn bad_weights_are_rejected() {
     }
     assert!(Weight::Constant(1e-8).validate().is_empty());
     assert!(Weight::Constant(1e8).validate().is_empty());
+    // The same for a first-order weight's dc_gain.
+    for k in [0.0, -1.0, f64::NAN, f64::INFINITY] {
+        let found = bad(k, 9.0, 0.5);
+        assert_eq!(found.len(), 1, "{k}: {found:?}");
+        assert_eq!(found[0].0, "dc_gain");
+        assert!(found[0].1.contains("finite and > 0"), "{k}: {}", found[0].1);
+    }
+    // dc_gain = hf_gain = 1 never crosses 1 (W = 1 at every frequency; its pole
+    // a = w_c sqrt(0/0) is undefined).
+    let found = bad(1.0, 9.0, 1.0);
+    assert_eq!(found.len(), 1, "{found:?}");
+    assert_eq!(found[0].0, "hf_gain");
+    assert!(found[0].1.contains("must cross 1"), "{}", found[0].1);
 }
 
 /// A weight whose gains and crossover are in range can still put its pole

@@ -70,6 +70,8 @@ impl PhysicsPlant {
             return;
         }
         let after = self.world.bodies[self.body].rotation().angle();
+        // A turn of exactly +-pi in one Rapier step is ambiguous either way, so `>` / `>=`
+        // (and `<` / `<=` below) differ only on that exact tie.
         let mut dtheta = after - before;
         if dtheta > std::f64::consts::PI {
             dtheta -= std::f64::consts::TAU;
@@ -80,6 +82,8 @@ impl PhysicsPlant {
         self.last_dtheta = dtheta;
         self.last_angle = Some(after);
 
+        // (`c.dist < CONTACT_DISTANCE` or `<=`: the two differ only at a distance of exactly
+        // 1 mm.)
         let touching = self
             .world
             .narrow_phase
