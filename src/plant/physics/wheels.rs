@@ -138,6 +138,11 @@ impl WheelConstraints {
             };
         }
         let b4 = self.jac4 * *q;
+        // The start only decides where the Gauss-Seidel iteration begins (it is projected onto
+        // the discs first): starts with the lateral halves replaced by 0.5 + lambda_y or
+        // 0.5 / lambda_y ended on the same impulses to the bit in
+        // `tests::coulomb_inside_the_discs_is_the_no_slip_projection_and_sliding_dissipates`'s
+        // sliding case, one sweep later at most.
         let start = warm.map_or_else(
             || Vector4::new(lambda[1], 0.5 * lambda[0], lambda[2], 0.5 * lambda[0]),
             |w| Vector4::from_column_slice(&w),
@@ -181,4 +186,78 @@ fn stick_split(lambda: &Vector3<f64>, cones: [f64; 2]) -> Option<[f64; 4]> {
         return None;
     }
     Some([x[0], y * s[0] / total, x[1], y * s[1] / total])
+}
+
+#[cfg(test)]
+mod tests {
+    //! The stick test and the work report, against hand-computed splits and the no-slip
+    //! projection (`stick_split` and `work` are private, so their checks live here).
+    use super::*;
+
+    fn close(a: &[f64; 4], b: &[f64; 4]) -> bool {
+        a.iter().zip(b).all(|(x, y)| (x - y).abs() < 1e-12)
+    }
+
+    /// lambda = (lateral y, rolling x_r, rolling x_l). Wheel i takes a lateral impulse of at most
+    /// s_i = sqrt(c_i^2 - x_i^2).
+    #[test]
+    fn stick_split_by_hand() {
+        // s = (sqrt(0.91), sqrt(0.99)) = (0.954, 0.995): the equal split 0.1 fits both.
+        let equal = stick_split(&Vector3::new(0.2, 0.3, -0.1), [1.0, 1.0]).unwrap();
+        assert!(close(&equal, &[0.3, 0.1, -0.1, 0.1]), "{equal:?}");
+        // x_r = 0.8 leaves s = (0.6, 1.0): y = 1.4 does not split equally (0.7 > 0.6) but fits
+        // in proportion, (0.6, 1.0) * 1.4 / 1.6 = (0.525, 0.875).
+        let prop = stick_split(&Vector3::new(1.4, 0.8, 0.0), [1.0, 1.0]).unwrap();
+        assert!(close(&prop, &[0.8, 0.525, 0.0, 0.875]), "{prop:?}");
+        // Unequal discs and a negative lateral impulse: cones (2, 0.5) with x_l = -0.3 leave
+        // s = (2, 0.4); half of y = -1.2 exceeds s_l, so in proportion -1.2 (2, 0.4) / 2.4.
+        let mirror = stick_split(&Vector3::new(-1.2, 0.0, -0.3), [2.0, 0.5]).unwrap();
+        assert!(close(&mirror, &[0.0, -1.0, -0.3, -0.2]), "{mirror:?}");
+        // No split fits: the lateral impulse exceeds s_r + s_l = 1.6, or a rolling impulse its
+        // disc.
+        assert_eq!(stick_split(&Vector3::new(1.7, 0.8, 0.0), [1.0, 1.0]), None);
+        assert_eq!(stick_split(&Vector3::new(0.0, 1.1, 0.0), [1.0, 1.0]), None);
+        assert_eq!(stick_split(&Vector3::new(0.0, 0.0, -1.1), [1.0, 1.0]), None);
+        // (`>` or `>=` in the two "does not fit" tests, and `<=` in the equal-split test,
+        // differ only for an impulse exactly on a disc's edge, where sticking and sliding give
+        // the same impulse.)
+    }
+
+    /// Inside the discs the Coulomb solve is the no-slip projection (same impulses, same q);
+    /// its work on the post slip velocities is zero to rounding. With small discs both wheels
+    /// slide and the work is strictly negative (dissipation, `-kappa |P_i|^2`).
+    #[test]
+    fn coulomb_inside_the_discs_is_the_no_slip_projection_and_sliding_dissipates() {
+        let robot = Robot::table1().with_cg_offset(0.04);
+        let w = WheelConstraints::new(&robot, robot.wheel_inertia);
+        // Body-frame (u_f, u_l, omega) and wheel spins that violate every no-slip row.
+        let q0 = Vector5::from_column_slice(&[0.5, 0.05, 0.8, 12.0, 9.0]);
+        let mut q_ns = q0;
+        let ns = w.project_no_slip(&mut q_ns);
+        let scale = ns.p.iter().map(|p| p.abs()).fold(0.0, f64::max) * q0.norm();
+        assert!(scale > 0.0);
+        let mut q_c = q0;
+        let c = w.project_coulomb(&mut q_c, [10.0, 10.0], None);
+        assert_eq!(c.on_cone, [false, false]);
+        assert_eq!(c.sweeps, 0);
+        assert!(close(&c.p, &ns.p), "{:?} vs {:?}", c.p, ns.p);
+        assert_eq!(q_c, q_ns);
+        assert!(ns.work.abs() < 1e-12 * scale, "{}", ns.work);
+        assert!(c.work.abs() < 1e-12 * scale, "{}", c.work);
+        // Discs of a tenth of the no-slip impulses' size: both wheels slide.
+        let small = 0.1 * ns.p.iter().map(|p| p.abs()).fold(0.0, f64::max);
+        let mut q_s = q0;
+        let s = w.project_coulomb(&mut q_s, [small, small], None);
+        assert_eq!(s.on_cone, [true, true]);
+        assert!(s.sweeps > 0);
+        assert!(s.work < -1e-9 * scale, "{}", s.work);
+        // The work is P^T J q' with J's rows (x_r, y_r, x_l, y_l).
+        let jq = w.jac4 * q_s;
+        let by_hand: f64 = (0..4).map(|i| s.p[i] * jq[i]).sum();
+        assert!(
+            (s.work - by_hand).abs() <= 1e-12 * by_hand.abs(),
+            "{} vs {by_hand}",
+            s.work
+        );
+    }
 }
