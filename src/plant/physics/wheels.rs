@@ -169,6 +169,9 @@ impl WheelConstraints {
 /// lateral s_i = sqrt(c_i^2 - x_i^2) at most, so some split fits iff |x_i| <= c_i and
 /// |y| <= s_r + s_l. The equal split is used when it fits, else the split in proportion to s_i.
 fn stick_split(lambda: &Vector3<f64>, cones: [f64; 2]) -> Option<[f64; 4]> {
+    // `>` or `>=` in the two "does not fit" tests (and `<=` or `<` in the equal-split test)
+    // differ only for an impulse exactly on a disc's edge, where sticking and sliding give the
+    // same impulse.
     let (y, x) = (lambda[0], [lambda[1], lambda[2]]);
     if x[0].abs() > cones[0] || x[1].abs() > cones[1] {
         return None;
@@ -218,9 +221,6 @@ mod tests {
         assert_eq!(stick_split(&Vector3::new(1.7, 0.8, 0.0), [1.0, 1.0]), None);
         assert_eq!(stick_split(&Vector3::new(0.0, 1.1, 0.0), [1.0, 1.0]), None);
         assert_eq!(stick_split(&Vector3::new(0.0, 0.0, -1.1), [1.0, 1.0]), None);
-        // (`>` or `>=` in the two "does not fit" tests, and `<=` in the equal-split test,
-        // differ only for an impulse exactly on a disc's edge, where sticking and sliding give
-        // the same impulse.)
     }
 
     /// Inside the discs the Coulomb solve is the no-slip projection (same impulses, same q);
