@@ -130,3 +130,20 @@ fn model_plants_report_the_model_contact_forces_at_their_state() {
     // Neither model plant has walls or other events.
     assert!(nl.drain_events().is_empty() && lpv.drain_events().is_empty());
 }
+
+/// The plant settings' documented defaults, the same whether built in code or read from a scene
+/// that names none of them: the physics plant, one plant step per inner sample, the LPV model
+/// re-linearised at the paper's 15 Hz outer rate, Coulomb wheels, encoder feedback.
+#[test]
+fn plant_settings_default_to_the_documented_values() {
+    use diffdrive::plant::{Feedback, WheelContact};
+    let built = PlantSettings::default();
+    let read: PlantSettings = ron::from_str("()").unwrap();
+    for s in [built, read] {
+        assert_eq!(s.default, PlantKind::Physics);
+        assert_eq!(s.substeps, 1);
+        assert_eq!(s.lpv_relinearize_period, 1.0 / 15.0);
+        assert_eq!(s.wheel_contact, WheelContact::Coulomb);
+        assert_eq!(s.feedback, Feedback::Encoders);
+    }
+}
