@@ -11,15 +11,11 @@
 //! g2 = 10, z2 = 16.5) for D-I, (g1 = 10.8, z1 = 12.5, g2 = 8.5, z2 = 3.5) for D-II, and the
 //! roll-off 100/(s + 100) on both.
 
+mod pi_common;
+
 use diffdrive::control::{Discretization, PiController, PiGains};
 use diffdrive::robot::Robot;
-
-fn errors(n: usize) -> Vec<f64> {
-    // A deterministic, non-smooth error sequence (not a step: exercises every coefficient).
-    (0..n)
-        .map(|k| ((k as f64 * 0.37).sin() + 0.3 * ((k * 7919) % 13) as f64 / 13.0) * 0.2)
-        .collect()
-}
+use pi_common::{channel_output, errors};
 
 /// The hand-derived Tustin difference equation above, from zero initial conditions.
 fn tustin_by_hand(g: f64, z: f64, p: f64, dt: f64, e: &[f64]) -> Vec<f64> {
@@ -41,26 +37,7 @@ fn check_channel(gains: PiGains, channel: usize, dt: f64) {
     let robot = Robot::table1();
     let mut k = PiController::new(&robot, gains, dt, Discretization::Tustin);
     let e = errors(3000);
-    let out: Vec<f64> = e
-        .iter()
-        .map(|&ek| {
-            // The error is command - measurement: drive it through the command.
-            let (er, el) = if channel == 0 {
-                k.voltages(0.0, 0.0, ek, 0.0)
-            } else {
-                k.voltages(0.0, 0.0, 0.0, ek)
-            };
-            // (e_bar, delta_e) = ((e_r + e_l)/2, e_r - e_l); the other channel stays at zero.
-            let (bar, diff) = (0.5 * (er + el), er - el);
-            if channel == 0 {
-                assert!(diff.abs() < 1e-12);
-                bar
-            } else {
-                assert!(bar.abs() < 1e-12);
-                diff
-            }
-        })
-        .collect();
+    let out = channel_output(&mut k, channel, &e);
     let (g, z) = if channel == 0 {
         (gains.g1, gains.z1)
     } else {

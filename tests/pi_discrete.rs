@@ -4,17 +4,13 @@
 //! stop winding up.
 //! (Regression: a floating-point round trip once made the anti-windup skip integration at random.)
 
+mod pi_common;
+
 use diffdrive::control::{Discretization, PiController, PiGains};
 use diffdrive::linear::{c2d, lsim, C2dMethod, TransferFunction};
 use diffdrive::robot::Robot;
 use nalgebra::DVector;
-
-fn errors(n: usize) -> Vec<f64> {
-    // A deterministic, non-smooth error sequence.
-    (0..n)
-        .map(|k| ((k as f64 * 0.37).sin() + 0.3 * ((k * 7919) % 13) as f64 / 13.0) * 0.2)
-        .collect()
-}
+use pi_common::{channel_output, errors};
 
 #[test]
 fn discrete_pi_matches_an_independent_discretisation() {
@@ -30,22 +26,7 @@ fn discrete_pi_matches_an_independent_discretisation() {
             let robot = Robot::table1();
             let mut k = PiController::new(&robot, g, dt, method);
             let e = errors(3000);
-            let mut out = Vec::new();
-            for &ek in &e {
-                let (er, el) = if channel == 0 {
-                    k.voltages(0.0, 0.0, ek, 0.0)
-                } else {
-                    k.voltages(0.0, 0.0, 0.0, ek)
-                };
-                let (bar, diff) = (0.5 * (er + el), er - el);
-                if channel == 0 {
-                    assert!(diff.abs() < 1e-12);
-                    out.push(bar);
-                } else {
-                    assert!(bar.abs() < 1e-12);
-                    out.push(diff);
-                }
-            }
+            let out = channel_output(&mut k, channel, &e);
             let (gain, zero) = g.channel(channel);
             let p = g.rolloff;
             let tf =
