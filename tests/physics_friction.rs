@@ -265,14 +265,35 @@ fn friction_work_is_never_positive() {
     plant.set_state(2.0, 4.0, 0.0, 0.0);
     let mut ke = plant.kinetic_energy();
     let mut sliding = 0;
+    let mut coast_work = 0.0;
     for _ in 0..500 {
         plant.step_torques(0.0, 0.0, DT);
         let next = plant.kinetic_energy();
         assert!(next <= ke * (1.0 + 1e-14), "{next} > {ke}");
         ke = next;
-        sliding += usize::from(plant.slip_telemetry().is_some_and(|t| t.on_cone[0]));
+        let t = plant.slip_telemetry().expect("telemetry");
+        sliding += usize::from(t.on_cone[0]);
+        // One contact solve per tick here, so the reported work is the reported impulses
+        // (forces times DT) times the slip velocities the telemetry reports after them: rows
+        // (u_f +- omega d_w/2 - r omega_w) = -wheel_slip and (u_l - x_g omega) = lateral_slip.
+        let f = plant.contact_forces().expect("contact forces");
+        let parts = [
+            -f.longitudinal[0] * t.wheel_slip[0],
+            -f.longitudinal[1] * t.wheel_slip[1],
+            (f.lateral[0] + f.lateral[1]) * t.lateral_slip,
+        ];
+        let by_parts = DT * parts.iter().sum::<f64>();
+        let scale = DT * parts.iter().map(|x| x.abs()).sum::<f64>();
+        assert!(
+            (t.friction_work - by_parts).abs() <= 1e-12 * scale,
+            "{} vs {by_parts}",
+            t.friction_work
+        );
+        coast_work += t.friction_work;
     }
     assert!(sliding > 50, "{sliding}");
+    // A sliding wheel's impulse does the work -kappa |P|^2 < 0 (`friction` module docs).
+    assert!(coast_work < 0.0, "{coast_work}");
 }
 
 /// The same sliding run twice gives the same numbers bit for bit.

@@ -143,7 +143,210 @@ pub fn solve_cones(
 
 #[cfg(test)]
 mod tests {
+    //! The disc solve and the Gauss-Seidel solve against references that share no code with
+    //! them: each wheel's disc problem by bisection on the multiplier with a plain matrix
+    //! inverse, and the coupled problem by its KKT conditions (sufficient for this convex
+    //! problem), on W = J M^-1 J^T built here from the Table I robot.
     use super::*;
+    use crate::robot::Robot;
+    use nalgebra::SMatrix;
+
+    /// The symmetric matrix with eigenvalues `a0`, `a1` and first eigenvector at `angle`.
+    fn spd(a0: f64, a1: f64, angle: f64) -> Matrix2<f64> {
+        let (s, c) = angle.sin_cos();
+        let q = Matrix2::new(c, -s, s, c);
+        q * Matrix2::new(a0, 0.0, 0.0, a1) * q.transpose()
+    }
+
+    /// The minimiser of (1/2) p^T A p + b^T p over |p| <= c by the textbook route: the free
+    /// minimiser -A^-1 b if it fits, else -(A + kappa I)^-1 b with |p| = c, kappa found by
+    /// bisection (|p(kappa)| decreases in kappa and is at most |b| / kappa).
+    fn disc_reference(a: &Matrix2<f64>, b: &Vector2<f64>, c: f64) -> (Vector2<f64>, bool) {
+        let p_of = |k: f64| -((a + Matrix2::identity() * k).try_inverse().unwrap() * b);
+        if p_of(0.0).norm() <= c {
+            return (p_of(0.0), false);
+        }
+        let (mut lo, mut hi) = (0.0, b.norm() / c);
+        for _ in 0..200 {
+            let mid = 0.5 * (lo + hi);
+            if p_of(mid).norm() > c {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        (p_of(0.5 * (lo + hi)), true)
+    }
+
+    /// A 4x4 matrix with `a` as its first diagonal block (the solve reads only that block).
+    fn embed(a: &Matrix2<f64>) -> Matrix4<f64> {
+        let mut w = Matrix4::identity();
+        w.fixed_view_mut::<2, 2>(0, 0).copy_from(a);
+        w
+    }
+
+    /// Over conditioning 1 to 1e3, eigenbases at several angles, every direction of b and
+    /// discs from well inside to far outside the free minimiser, the disc solve returns the
+    /// bisection reference and its edge flag. Both solve the same scalar equation to a few
+    /// ulps of kappa; 1e-10 c leaves room for the conditioning (|dp/dkappa| <= |p| / a_min).
+    #[test]
+    fn disc_solve_matches_the_bisection_reference() {
+        let mut edges = [0usize; 2];
+        for (a0, a1) in [(1.0, 1.0), (0.5, 40.0), (3.0, 3.0e3), (250.0, 2.0)] {
+            for angle in [0.0, 0.3, 1.1, 2.5] {
+                let a = spd(a0, a1, angle);
+                let block = DiscBlock::new(&embed(&a), 0);
+                for k in 0..8 {
+                    let phi = 0.7 + k as f64 * std::f64::consts::FRAC_PI_4;
+                    for mag in [0.1, 1.0, 10.0] {
+                        let b = Vector2::new(phi.cos(), phi.sin()) * mag;
+                        for c in [0.002, 0.05, 0.5, 5.0, 50.0] {
+                            let (p, edge) = block.solve(&b, c);
+                            let (p_ref, edge_ref) = disc_reference(&a, &b, c);
+                            assert_eq!(edge, edge_ref, "A {a} b {b} c {c}");
+                            assert!(
+                                (p - p_ref).norm() <= 1e-10 * c,
+                                "A {a} b {b} c {c}: {p} vs {p_ref}"
+                            );
+                            edges[usize::from(edge)] += 1;
+                        }
+                    }
+                }
+            }
+        }
+        // Both regimes were exercised.
+        assert!(edges[0] > 50 && edges[1] > 50, "{edges:?}");
+    }
+
+    /// W = J M^-1 J^T of the per-wheel rows (x_r, y_r, x_l, y_l) for the Table I robot with
+    /// the c.g. `d` ahead of the axle, written out from the slip velocities of the physics
+    /// plant's module docs.
+    fn robot_w(d: f64) -> (Matrix4<f64>, SMatrix<f64, 4, 5>) {
+        let robot = Robot::table1().with_cg_offset(d);
+        let m = robot.total_mass();
+        let xg = robot.com_offset();
+        let i_cm = robot.yaw_inertia - m * xg * xg;
+        let (r, half, iw) = (
+            robot.wheel_radius,
+            0.5 * robot.wheel_separation,
+            robot.wheel_inertia,
+        );
+        #[rustfmt::skip]
+        let j = SMatrix::<f64, 4, 5>::from_row_slice(&[
+            1.0, 0.0, half, -r, 0.0,
+            0.0, 1.0, -xg, 0.0, 0.0,
+            1.0, 0.0, -half, 0.0, -r,
+            0.0, 1.0, -xg, 0.0, 0.0,
+        ]);
+        let minv =
+            SMatrix::<f64, 5, 5>::from_diagonal(&SMatrix::<f64, 5, 1>::from_column_slice(&[
+                1.0 / m,
+                1.0 / m,
+                1.0 / i_cm,
+                1.0 / iw,
+                1.0 / iw,
+            ]));
+        (j * minv * j.transpose(), j)
+    }
+
+    /// The coupled solve meets the KKT conditions of min (1/2) P^T W P + b^T P over the two
+    /// discs, wheel by wheel with g_i = (W P + b)_i: a wheel inside its disc has g_i = 0; a
+    /// wheel on its edge has g_i = -kappa_i P_i, kappa_i >= 0 (g_i anti-parallel to P_i). The
+    /// iteration stops when a sweep moves no impulse by more than 1e-13 of the largest disc, so
+    /// g is zero to about |W| 1e-13 c / (1 - rate); 1e-8 |W| c_max allows a contraction rate
+    /// up to 1 - 1e-5 per sweep.
+    #[test]
+    fn gauss_seidel_meets_the_kkt_conditions() {
+        let mut slid = [0usize; 2];
+        for d in [-0.05, 0.0, 0.04] {
+            let (w, j) = robot_w(d);
+            let blocks = [DiscBlock::new(&w, 0), DiscBlock::new(&w, 2)];
+            let w_norm = w.norm();
+            // (u_f, u_l, omega, omega_w,r, omega_w,l): a launch with the wheels spinning
+            // ahead, a sideways slide, a spin on the spot, one wheel locked.
+            let states = [
+                [0.0, 0.0, 0.0, 40.0, 38.0],
+                [1.0, 0.6, 0.3, 20.0, 22.0],
+                [0.0, 0.0, 2.0, 3.0, -3.0],
+                [1.2, -0.2, -0.5, 0.0, 25.0],
+            ];
+            for s in states {
+                let b = j * SMatrix::<f64, 5, 1>::from_column_slice(&s);
+                for cones in [[0.01, 0.01], [0.2, 0.03], [0.0, 0.05], [1e-4, 0.3]] {
+                    let sol = solve_cones(&w, &blocks, &b, cones, Vector4::zeros());
+                    let g = w * sol.p + b;
+                    let tol = 1e-8 * w_norm * cones[0].max(cones[1]);
+                    // Both wheels sticking (g = 0) leaves the lateral split free (W is
+                    // singular): a segment of minimisers along which the iterate may creep by
+                    // more than the stopping rule's step without changing the motion. The
+                    // plant never hands this case to the solve (`stick_split` takes it); only
+                    // there may the sweep limit end the iteration.
+                    let sticking = (0..2).all(|i| g[2 * i].hypot(g[2 * i + 1]) <= tol);
+                    assert!(sol.sweeps <= MAX_SWEEPS);
+                    assert!(
+                        sticking || sol.sweeps < MAX_SWEEPS,
+                        "d {d} q {s:?} cones {cones:?}: {} sweeps",
+                        sol.sweeps
+                    );
+                    for i in 0..2 {
+                        let pi = Vector2::new(sol.p[2 * i], sol.p[2 * i + 1]);
+                        let gi = Vector2::new(g[2 * i], g[2 * i + 1]);
+                        let c = cones[i];
+                        assert!(pi.norm() <= c * (1.0 + 1e-12), "{pi} outside {c}");
+                        let what =
+                            format!("d {d} q {s:?} cones {cones:?} wheel {i}: P {pi} g {gi}");
+                        if sol.on_cone[i] {
+                            slid[i] += 1;
+                            assert!((pi.norm() - c).abs() <= 1e-12 * c, "{what}");
+                            // Anti-parallel: no tangential part, non-positive along P.
+                            let cross = gi[0] * pi[1] - gi[1] * pi[0];
+                            assert!(cross.abs() <= tol * c, "{what}");
+                            assert!(gi.dot(&pi) <= tol * c, "{what}");
+                        } else {
+                            assert!(gi.norm() <= tol, "{what}");
+                        }
+                    }
+                }
+            }
+        }
+        assert!(slid[0] > 10 && slid[1] > 10, "{slid:?}");
+    }
+
+    /// A start outside the discs is first scaled radially onto them: the solve from it is the
+    /// solve from its projection worked here, bit for bit (the sweeps are deterministic), and
+    /// ends on the same motion J^T P as a solve from zero (minimisers differ only by null
+    /// vectors of W).
+    #[test]
+    fn the_start_is_projected_onto_the_discs() {
+        let (w, j) = robot_w(0.04);
+        let blocks = [DiscBlock::new(&w, 0), DiscBlock::new(&w, 2)];
+        let b = j * SMatrix::<f64, 5, 1>::from_column_slice(&[1.0, 0.6, 0.3, 20.0, 22.0]);
+        let cones = [0.02, 0.05];
+        // Outside both discs (|(3, -7)| = 7.6, |(0.5, 9)| = 9.0), then outside one disc each.
+        for far in [
+            Vector4::<f64>::new(3.0, -7.0, 0.5, 9.0),
+            Vector4::new(0.01, 0.005, -0.2, 0.1),
+            Vector4::new(0.1, 0.1, 0.01, -0.02),
+        ] {
+            let mut projected = far;
+            for (i, c) in cones.into_iter().enumerate() {
+                let n = far[2 * i].hypot(far[2 * i + 1]);
+                if n > c {
+                    projected[2 * i] = far[2 * i] * (c / n);
+                    projected[2 * i + 1] = far[2 * i + 1] * (c / n);
+                }
+            }
+            assert_ne!(projected, far);
+            let from_far = solve_cones(&w, &blocks, &b, cones, far);
+            let from_projection = solve_cones(&w, &blocks, &b, cones, projected);
+            assert_eq!(from_far.p, from_projection.p, "start {far}");
+            assert_eq!(from_far.sweeps, from_projection.sweeps);
+            let zero = solve_cones(&w, &blocks, &b, cones, Vector4::zeros());
+            let motion = |p: &Vector4<f64>| j.transpose() * p;
+            assert!((motion(&zero.p) - motion(&from_far.p)).norm() <= 1e-9 * cones[1]);
+            assert_eq!(zero.on_cone, from_far.on_cone);
+        }
+    }
 
     /// A wheel with no normal load (lifted: disc radius 0) carries no impulse; it counts as
     /// sliding exactly when something asks it for one (b != 0), as a wheel on a friction cone
