@@ -2,12 +2,13 @@
 //! bit for bit, walls and collision events included), and a divergence ends a run with a
 //! reported `Outcome::Diverged` that names the time, never a panic. The reference numbers are the
 //! first run's own record; the divergences are provoked by an infinite and an absurd (1e6 m/s)
-//! speed command.
+//! speed command. The plant's output depends on its state and inputs only: a plant that
+//! stepped at another step length before gives what a fresh one gives from the same state.
 
 use diffdrive::control::{Command, ScriptedCommands};
 use diffdrive::control::{Discretization, PiController, PiGains};
 use diffdrive::model::Pose;
-use diffdrive::plant::{PhysicsPlant, Plant};
+use diffdrive::plant::{PhysicsPlant, Plant, WheelContact};
 use diffdrive::robot::Robot;
 use diffdrive::sim::{simulate, Outcome, Record, SimConfig};
 
@@ -97,5 +98,38 @@ fn runaway_is_reported_with_its_time() {
             assert!(reason.contains("exceeds"), "{reason}");
         }
         other => panic!("expected a divergence, got {other:?}"),
+    }
+}
+
+/// The motor-step constants (armature decay, mean current gap, implicit damping) depend on
+/// the step length: after 1 ms steps, a plant reset by `set_state` and stepped at 2.5 ms moves
+/// as a fresh plant stepped at 2.5 ms from the same state (the pose differs, which the
+/// body-frame dynamics ignore to rounding). With the 1 ms constants kept, the armature decay
+/// over a 0.5 ms motor step would be exp(-0.2 ms / tau_e) instead of exp(-0.5 ms / tau_e).
+#[test]
+fn a_new_step_length_rebuilds_the_motor_constants() {
+    let robot = Robot::table1().with_cg_offset(0.04);
+    let start = |p: &mut PhysicsPlant| p.set_state(0.6, 0.4, 0.3, -0.2);
+    let mut reused =
+        PhysicsPlant::new(robot.clone(), Pose::default()).with_wheel_contact(WheelContact::NoSlip);
+    for _ in 0..3 {
+        reused.step(5.0, 3.0, 1e-3);
+    }
+    start(&mut reused);
+    let mut fresh =
+        PhysicsPlant::new(robot, Pose::default()).with_wheel_contact(WheelContact::NoSlip);
+    start(&mut fresh);
+    for _ in 0..4 {
+        reused.step(8.0, -2.0, 2.5e-3);
+        fresh.step(8.0, -2.0, 2.5e-3);
+    }
+    let (a, b) = (reused.measurement(), fresh.measurement());
+    for (x, y) in [
+        (a.v, b.v),
+        (a.omega, b.omega),
+        (a.i_r, b.i_r),
+        (a.i_l, b.i_l),
+    ] {
+        assert!((x - y).abs() <= 1e-12 * (1.0 + y.abs()), "{a:?} vs {b:?}");
     }
 }
