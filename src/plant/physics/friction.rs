@@ -70,6 +70,10 @@ impl DiscBlock {
             }
             kappa += step;
             y = at(kappa);
+            // (cargo-mutants: `*` -> `/` here, and in the rescale below `>` -> `<` or `==`,
+            // survive: Newton has converged to a few ulps of |y| = c by then, so one iteration
+            // more or less, or skipping the final rescale onto the edge, moves p by rounding
+            // only.)
             if step.abs() <= 1e-15 * kappa {
                 break;
             }

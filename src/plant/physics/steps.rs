@@ -35,10 +35,16 @@ impl PhysicsPlant {
                 wheels.project_coulomb(q, cones, self.warm)
             }
         };
+        // (cargo-mutants: `&&` -> `||` survives. The impulses come from q and q is updated by
+        // them, so one is non-finite when the other is; only an overflow of a finite q plus a
+        // finite impulse differs, and the next step's impulses report it.)
         if !(q.iter().all(|x| x.is_finite()) && imp.p.iter().all(|x| x.is_finite())) {
             self.diverged = true;
             return;
         }
+        // (cargo-mutants: any other test than `sweeps > 0` survives. The warm start only picks
+        // where the friction solve begins, hence which of its minimisers it reaches, all of
+        // which move the robot the same; see `friction::solve_cones`.)
         self.warm = (imp.sweeps > 0).then_some(imp.p);
         for (s, p) in self.impulse_sum.iter_mut().zip(imp.p) {
             *s += p;
@@ -121,13 +127,7 @@ impl PhysicsPlant {
             return (s.decay, s.mean_gap, s.damping);
         }
         let mot = &self.robot.motor;
-        // Mean of the exponential approach over a motor step, as a fraction of the initial gap.
-        let x = hm / mot.electrical_time_constant();
-        let mean_gap = if x > 1e-8 {
-            -(-x).exp_m1() / x
-        } else {
-            1.0 - 0.5 * x
-        };
+        let mean_gap = mean_gap(hm / mot.electrical_time_constant());
         let kt = mot.torque_constant * mot.gear_ratio;
         let kb = mot.back_emf_constant * mot.gear_ratio;
         let beta = mot.damping * mot.gear_ratio * mot.gear_ratio;
@@ -201,6 +201,52 @@ impl FrameTurn {
             let (uf, ul) = (q[0], q[1]);
             q[0] = c * uf + s * ul;
             q[1] = -s * uf + c * ul;
+        }
+    }
+}
+
+/// The mean of the exponential approach e^-s over 0 <= s <= x, (1 - e^-x) / x: the mean
+/// fraction of the armature current's initial gap to its equilibrium over a motor step of x
+/// electrical time constants. Below x = 1e-8 its series 1 - x/2 (error x^2/6 < 2e-17) replaces
+/// the quotient, which is 0/0 at x = 0.
+fn mean_gap(x: f64) -> f64 {
+    if x > 1e-8 {
+        -(-x).exp_m1() / x
+    } else {
+        1.0 - 0.5 * x
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::mean_gap;
+
+    /// Against Simpson's rule on e^-s (error below 1e-13 with 2000 panels for x <= 3) and, for
+    /// small x, the Taylor series 1 - x/2 + x^2/6 - x^3/24.
+    #[test]
+    fn mean_gap_is_the_mean_of_the_exponential() {
+        for x in [0.05, 0.348, 1.0, 3.0] {
+            let n = 2000;
+            let h = x / n as f64;
+            let f = |s: f64| (-s).exp();
+            let mut sum = f(0.0) + f(x);
+            for k in 1..n {
+                sum += f(k as f64 * h) * if k % 2 == 1 { 4.0 } else { 2.0 };
+            }
+            let want = sum * h / 3.0 / x;
+            assert!(
+                (mean_gap(x) - want).abs() < 1e-12,
+                "x {x}: {} vs {want}",
+                mean_gap(x)
+            );
+        }
+        for x in [0.0, 1e-12, 1e-9, 2e-8, 1e-6] {
+            let want = 1.0 - x / 2.0 + x * x / 6.0 - x * x * x / 24.0;
+            assert!(
+                (mean_gap(x) - want).abs() <= 2e-16,
+                "x {x}: {} vs {want}",
+                mean_gap(x)
+            );
         }
     }
 }
