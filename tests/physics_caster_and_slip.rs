@@ -21,30 +21,38 @@ fn caster_rolling_resistance_decelerates_a_straight_coast_at_the_closed_form_rat
         let r = robot.wheel_radius;
         let m_eff = robot.total_mass() + 2.0 * robot.wheel_inertia / (r * r);
         let rate = robot.contact.caster_rolling_resistance * n_c / m_eff;
-        let mut plant = PhysicsPlant::new(robot.clone(), Pose::default())
-            .with_wheel_contact(WheelContact::NoSlip);
-        let v0 = 1.5;
-        plant.set_state(v0, 0.0, 0.0, 0.0);
-        let (h, n) = (1e-3, 500);
-        for _ in 0..n {
-            plant.step_torques(0.0, 0.0, h);
+        // One Rapier step per call, and four (the deceleration is constant, so the closed form
+        // holds at any step length); the clock is the sum of the step lengths given.
+        for substeps in [1, 4] {
+            let mut plant = PhysicsPlant::new(robot.clone(), Pose::default())
+                .with_wheel_contact(WheelContact::NoSlip);
+            plant.substeps = substeps;
+            let v0 = 1.5;
+            plant.set_state(v0, 0.0, 0.0, 0.0);
+            let (h, n) = (1e-3, 500);
+            let mut clock = 0.0;
+            for _ in 0..n {
+                plant.step_torques(0.0, 0.0, h);
+                clock += h;
+            }
+            let m = plant.measurement();
+            assert_eq!(m.t, clock);
+            let want = v0 - rate * n as f64 * h;
+            assert!(
+                rate > 0.05,
+                "d {d}: a deceleration worth testing, got {rate} m/s^2"
+            );
+            assert!(
+                (m.v - want).abs() < 1e-9,
+                "d {d}, {substeps} substeps: v {} m/s after {} s, closed form {want} m/s",
+                m.v,
+                n as f64 * h
+            );
+            assert!(
+                m.omega.abs() < 1e-12 && m.pose.theta.abs() < 1e-12 && m.pose.y.abs() < 1e-12,
+                "d {d}: the straight coast turned: {m:?}"
+            );
         }
-        let m = plant.measurement();
-        let want = v0 - rate * n as f64 * h;
-        assert!(
-            rate > 0.05,
-            "d {d}: a deceleration worth testing, got {rate} m/s^2"
-        );
-        assert!(
-            (m.v - want).abs() < 1e-9,
-            "d {d}: v {} m/s after {} s, closed form {want} m/s",
-            m.v,
-            n as f64 * h
-        );
-        assert!(
-            m.omega.abs() < 1e-12 && m.pose.theta.abs() < 1e-12 && m.pose.y.abs() < 1e-12,
-            "d {d}: the straight coast turned: {m:?}"
-        );
     }
 }
 

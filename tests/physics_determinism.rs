@@ -133,3 +133,15 @@ fn a_new_step_length_rebuilds_the_motor_constants() {
         assert!((x - y).abs() <= 1e-12 * (1.0 + y.abs()), "{a:?} vs {b:?}");
     }
 }
+
+/// `diverged()` reads false on a fresh plant and true once a torque is not finite; the plant
+/// then measures NaN.
+#[test]
+fn diverged_reads_the_non_finite_state() {
+    let mut plant = PhysicsPlant::new(Robot::table1(), Pose::default());
+    plant.step_torques(0.01, 0.01, 1e-3);
+    assert!(!plant.diverged());
+    plant.step_torques(f64::NAN, 0.0, 1e-3);
+    assert!(plant.diverged());
+    assert!(plant.measurement().v.is_nan());
+}
