@@ -104,11 +104,14 @@ pub fn solve_cones(
     cones: [f64; 2],
     start: Vector4<f64>,
 ) -> ConeSolution {
-    // The warm start projected onto the discs. (cargo-mutants: scaling the wrong components here
-    // survives the tests. The start is only where the sweeps begin: every minimiser moves the
-    // robot the same (two minimisers of a convex quadratic differ by a null vector of
-    // W = J M^-1 J^T, hence of J^T), but which one the sweeps reach, i.e. how the lateral
-    // impulse is split between the wheels (W's singularity leaves it free), can depend on it.)
+    // The warm start projected onto the discs. (cargo-mutants: scaling the wrong components here,
+    // or `>` / `<` / `>=` in the two tests, survives the tests. The start is only where the
+    // sweeps begin, and wheel i's block solve reads only the other wheel's impulse, so the right
+    // wheel's start enters nothing but the first sweep's change; every minimiser moves the robot
+    // the same (two minimisers of a convex quadratic differ by a null vector of
+    // W = J M^-1 J^T, hence of J^T), and in `tests::the_start_is_projected_onto_the_discs`,
+    // with one minimiser and with a segment of them, mutated projections ended on the same
+    // impulses to the bit.)
     let mut p = start;
     for (i, &c) in cones.iter().enumerate() {
         let n = p[2 * i].hypot(p[2 * i + 1]);
@@ -319,36 +322,42 @@ mod tests {
     /// A start outside the discs is first scaled radially onto them: the solve from it is the
     /// solve from its projection worked here, bit for bit (the sweeps are deterministic), and
     /// ends on the same motion J^T P as a solve from zero (minimisers differ only by null
-    /// vectors of W).
+    /// vectors of W). Two problems: both wheels sliding (one minimiser), and both sticking
+    /// with the lateral split free (a segment of minimisers).
     #[test]
     fn the_start_is_projected_onto_the_discs() {
-        let (w, j) = robot_w(0.04);
-        let blocks = [DiscBlock::new(&w, 0), DiscBlock::new(&w, 2)];
-        let b = j * SMatrix::<f64, 5, 1>::from_column_slice(&[1.0, 0.6, 0.3, 20.0, 22.0]);
-        let cones = [0.02, 0.05];
-        // Outside both discs (|(3, -7)| = 7.6, |(0.5, 9)| = 9.0), then outside one disc each.
-        for far in [
-            Vector4::<f64>::new(3.0, -7.0, 0.5, 9.0),
-            Vector4::new(0.01, 0.005, -0.2, 0.1),
-            Vector4::new(0.1, 0.1, 0.01, -0.02),
-        ] {
-            let mut projected = far;
-            for (i, c) in cones.into_iter().enumerate() {
-                let n = far[2 * i].hypot(far[2 * i + 1]);
-                if n > c {
-                    projected[2 * i] = far[2 * i] * (c / n);
-                    projected[2 * i + 1] = far[2 * i + 1] * (c / n);
+        let problems = [
+            (0.04, [1.0, 0.6, 0.3, 20.0, 22.0], [0.02, 0.05]),
+            (-0.05, [0.0, 0.0, 2.0, 3.0, -3.0], [1e-4, 0.3]),
+        ];
+        for (d, state, cones) in problems {
+            let (w, j) = robot_w(d);
+            let blocks = [DiscBlock::new(&w, 0), DiscBlock::new(&w, 2)];
+            let b = j * SMatrix::<f64, 5, 1>::from_column_slice(&state);
+            // Outside both discs, then outside one disc each.
+            for far in [
+                Vector4::<f64>::new(3.0, -7.0, 0.5, 9.0),
+                Vector4::new(0.01, 0.005, -0.2, 0.4),
+                Vector4::new(0.1, 0.1, 0.01, -0.02),
+            ] {
+                let mut projected = far;
+                for (i, c) in cones.into_iter().enumerate() {
+                    let n = far[2 * i].hypot(far[2 * i + 1]);
+                    if n > c {
+                        projected[2 * i] = far[2 * i] * (c / n);
+                        projected[2 * i + 1] = far[2 * i + 1] * (c / n);
+                    }
                 }
+                assert_ne!(projected, far);
+                let from_far = solve_cones(&w, &blocks, &b, cones, far);
+                let from_projection = solve_cones(&w, &blocks, &b, cones, projected);
+                assert_eq!(from_far.p, from_projection.p, "d {d}, start {far}");
+                assert_eq!(from_far.sweeps, from_projection.sweeps);
+                let zero = solve_cones(&w, &blocks, &b, cones, Vector4::zeros());
+                let motion = |p: &Vector4<f64>| j.transpose() * p;
+                assert!((motion(&zero.p) - motion(&from_far.p)).norm() <= 1e-9 * cones[1]);
+                assert_eq!(zero.on_cone, from_far.on_cone);
             }
-            assert_ne!(projected, far);
-            let from_far = solve_cones(&w, &blocks, &b, cones, far);
-            let from_projection = solve_cones(&w, &blocks, &b, cones, projected);
-            assert_eq!(from_far.p, from_projection.p, "start {far}");
-            assert_eq!(from_far.sweeps, from_projection.sweeps);
-            let zero = solve_cones(&w, &blocks, &b, cones, Vector4::zeros());
-            let motion = |p: &Vector4<f64>| j.transpose() * p;
-            assert!((motion(&zero.p) - motion(&from_far.p)).norm() <= 1e-9 * cones[1]);
-            assert_eq!(zero.on_cone, from_far.on_cone);
         }
     }
 
