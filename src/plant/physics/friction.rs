@@ -70,10 +70,10 @@ impl DiscBlock {
             }
             kappa += step;
             y = at(kappa);
-            // (cargo-mutants: `*` -> `/` here, and in the rescale below `>` -> `<` or `==`,
-            // survive: Newton has converged to a few ulps of |y| = c by then, so one iteration
-            // more or less, or skipping the final rescale onto the edge, moves p by rounding
-            // only.)
+            // (cargo-mutants: `*` -> `/` here, and in the rescale below `>` -> `<`, `==` or
+            // `>=` and `y * (c / n)` -> `y / (c / n)`, survive: Newton has converged to a few
+            // ulps of |y| = c by then (n > 0 on the edge), so one iteration more or less, or
+            // skipping the final rescale onto the edge, moves p by rounding only.)
             if step.abs() <= 1e-15 * kappa {
                 break;
             }
@@ -141,6 +141,10 @@ pub fn solve_cones(
             p[own + 1] = new[1];
             on_cone[i] = edge;
         }
+        // (cargo-mutants: `SWEEP_TOLERANCE / scale` survives: with the discs of the tests
+        // (largest 0.01-0.3 N s) it stops when no impulse moves by 1e-11 to 3e-13 N s instead of
+        // 1e-15 to 3e-14, which the KKT check of `tests::gauss_seidel_meets_the_kkt_conditions`,
+        // its tolerance set by the slowest contraction it allows, does not resolve.)
         if change <= SWEEP_TOLERANCE * scale {
             break;
         }
