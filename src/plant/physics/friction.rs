@@ -109,9 +109,9 @@ pub fn solve_cones(
     // sweeps begin, and wheel i's block solve reads only the other wheel's impulse, so the right
     // wheel's start enters nothing but the first sweep's change; every minimiser moves the robot
     // the same (two minimisers of a convex quadratic differ by a null vector of
-    // W = J M^-1 J^T, hence of J^T), and in `tests::the_start_is_projected_onto_the_discs`,
-    // with one minimiser and with a segment of them, mutated projections ended on the same
-    // impulses to the bit.)
+    // W = J M^-1 J^T, hence of J^T), and in `tests::the_start_is_projected_onto_the_discs`
+    // mutated projections ended on the same impulses to the bit: all 13 in the cargo-mutants
+    // run with its sliding problem, `*=` -> `+=` by hand with its sticking one too.)
     let mut p = start;
     for (i, &c) in cones.iter().enumerate() {
         let n = p[2 * i].hypot(p[2 * i + 1]);
