@@ -104,14 +104,15 @@ pub fn solve_cones(
     cones: [f64; 2],
     start: Vector4<f64>,
 ) -> ConeSolution {
-    // The warm start projected onto the discs. (cargo-mutants: scaling the wrong components here,
-    // or `>` / `<` / `>=` in the two tests, survives the tests. The start is only where the
-    // sweeps begin, and wheel i's block solve reads only the other wheel's impulse, so the right
-    // wheel's start enters nothing but the first sweep's change; every minimiser moves the robot
-    // the same (two minimisers of a convex quadratic differ by a null vector of
-    // W = J M^-1 J^T, hence of J^T), and in `tests::the_start_is_projected_onto_the_discs`
-    // mutated projections ended on the same impulses to the bit: all 13 in the cargo-mutants
-    // run with its sliding problem, `*=` -> `+=` by hand with its sticking one too.)
+    // The warm start projected onto the discs. (cargo-mutants: 9 mutants here survive the
+    // tests: the norm of the wrong components, `==` / `<` / `>=` for either `>`, and `+=` for
+    // the first `*=`; 7 others are caught. The start is only where the sweeps begin, and wheel
+    // i's block solve reads only the other wheel's impulse, so the right wheel's start enters
+    // nothing but the first sweep's change; every minimiser moves the robot the same (two
+    // minimisers of a convex quadratic differ by a null vector of W = J M^-1 J^T, hence of
+    // J^T); and in `tests::the_start_is_projected_onto_the_discs` these 9 ended on the same
+    // impulses to the bit (cargo-mutants' run with its sliding problem; `*=` -> `+=` by hand
+    // with its sticking one too).)
     let mut p = start;
     for (i, &c) in cones.iter().enumerate() {
         let n = p[2 * i].hypot(p[2 * i + 1]);
