@@ -210,6 +210,8 @@ impl FrameTurn {
 /// electrical time constants. Below x = 1e-8 its series 1 - x/2 (error x^2/6 < 2e-17) replaces
 /// the quotient, which is 0/0 at x = 0.
 fn mean_gap(x: f64) -> f64 {
+    // (cargo-mutants: `>` -> `>=` survives: it differs only at x = 1e-8 exactly, where the
+    // quotient and the series agree to 2e-17.)
     if x > 1e-8 {
         -(-x).exp_m1() / x
     } else {
