@@ -211,7 +211,7 @@ impl FrameTurn {
 /// the quotient, which is 0/0 at x = 0.
 fn mean_gap(x: f64) -> f64 {
     // (cargo-mutants: `>` -> `>=` survives: it differs only at x = 1e-8 exactly, where the
-    // quotient and the series agree to 2e-17.)
+    // quotient and the series agree to rounding: the series is off by x^2/6 = 1.7e-17 there.)
     if x > 1e-8 {
         -(-x).exp_m1() / x
     } else {
