@@ -135,13 +135,16 @@ fn a_new_step_length_rebuilds_the_motor_constants() {
 }
 
 /// `diverged()` reads false on a fresh plant and true once a torque is not finite; the plant
-/// then measures NaN.
+/// then measures NaN and has no slip telemetry (nor before its first step).
 #[test]
 fn diverged_reads_the_non_finite_state() {
     let mut plant = PhysicsPlant::new(Robot::table1(), Pose::default());
+    assert!(plant.slip_telemetry().is_none());
     plant.step_torques(0.01, 0.01, 1e-3);
     assert!(!plant.diverged());
+    assert!(plant.slip_telemetry().is_some());
     plant.step_torques(f64::NAN, 0.0, 1e-3);
     assert!(plant.diverged());
     assert!(plant.measurement().v.is_nan());
+    assert!(plant.slip_telemetry().is_none());
 }

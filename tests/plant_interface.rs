@@ -147,3 +147,25 @@ fn plant_settings_default_to_the_documented_values() {
         assert_eq!(s.feedback, Feedback::Encoders);
     }
 }
+
+/// `set_motion` (how the validation and the run start a plant at speed) puts every plant at the
+/// speed, yaw rate and armature currents given, read back by its measurement before any step.
+#[test]
+fn set_motion_starts_every_plant_at_the_motion_given() {
+    let robot = Robot::table1().with_cg_offset(0.04);
+    let (v, omega, i_r, i_l) = (0.7, -0.4, 0.25, 0.1);
+    for kind in PlantKind::ALL {
+        let mut plant = build_plant(
+            kind,
+            &robot,
+            Pose::default(),
+            &PlantSettings::default(),
+            &[],
+        );
+        plant.set_motion(v, omega, i_r, i_l);
+        let m = plant.measurement();
+        for (got, want) in [(m.v, v), (m.omega, omega), (m.i_r, i_r), (m.i_l, i_l)] {
+            assert!((got - want).abs() <= 1e-12, "{kind:?}: {m:?}");
+        }
+    }
+}
