@@ -264,3 +264,22 @@ impl MpcConfig {
         )
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The insets of a 0.28 m x 0.25 m chassis (Table I) by hand: half the width 0.125 m, half
+    /// the diagonal sqrt(0.0784 + 0.0625) / 2 = 0.187683 m, and an explicit distance as given.
+    #[test]
+    fn border_insets_by_hand() {
+        let footprint = Footprint {
+            length: 0.28,
+            width: 0.25,
+        };
+        assert_eq!(BorderInset::HalfWidth.metres(&footprint), 0.125);
+        let diagonal = BorderInset::HalfDiagonal.metres(&footprint);
+        assert!((diagonal - 0.187_683_243_791_2).abs() < 1e-12, "{diagonal}");
+        assert_eq!(BorderInset::Metres(0.07).metres(&footprint), 0.07);
+    }
+}
