@@ -282,4 +282,18 @@ mod tests {
         assert!((diagonal - 0.187_683_243_791_2).abs() < 1e-12, "{diagonal}");
         assert_eq!(BorderInset::Metres(0.07).metres(&footprint), 0.07);
     }
+
+    /// The speed band must lie below v_max (a band of v_max would allow a standstill command):
+    /// a band equal to v_max is refused, one just below accepted.
+    #[test]
+    fn the_speed_band_must_be_below_v_max() {
+        let at = |e: f64| MpcConfig {
+            speed_band: Some(e),
+            ..MpcConfig::default()
+        };
+        let v_max = MpcConfig::default().v_max;
+        let err = at(v_max).validate().unwrap_err();
+        assert_eq!(err.field, "speed_band");
+        assert!(at(0.999 * v_max).validate().is_ok());
+    }
 }
