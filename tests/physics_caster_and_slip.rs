@@ -7,6 +7,10 @@
 //! - The slip telemetry: on the no-slip manifold each wheel's r omega_w equals its contact
 //!   point's forward speed v +- omega d_w / 2 and the axle centre has no lateral velocity, so
 //!   every slip reads zero; a wheel spun up on a slippery floor spins faster than it rolls.
+//! - The caster impulse and the load transfer, worked by hand: the impulse on a body the wheels
+//!   cannot hold (mu = 0), capped near rest; the caster load at the coast's own deceleration;
+//!   the loads of the first step after `set_state` (its steady turn) and of the step after a
+//!   caster impulse alone. And the plant's `Debug`.
 
 use diffdrive::model::{normal_loads, NormalLoads, Pose, GRAVITY};
 use diffdrive::plant::{PhysicsPlant, Plant, WheelContact};
