@@ -13,19 +13,18 @@ use diffdrive::plant::{
 use diffdrive::robot::Robot;
 use nalgebra::{Vector2, Vector4};
 
+/// The plant of `kind` for `robot` at the origin, with the default settings and no walls.
+fn default_plant(kind: PlantKind, robot: &Robot) -> Box<dyn Plant> {
+    build_plant(kind, robot, Pose::default(), &PlantSettings::default(), &[])
+}
+
 #[test]
 fn the_factory_builds_the_plant_its_kind_names() {
     let robot = Robot::table1().with_cg_offset(-0.04);
     let names: Vec<&str> = PlantKind::ALL.iter().map(|k| k.name()).collect();
     assert_eq!(names, ["lpv", "nonlinear", "physics"]);
     for kind in PlantKind::ALL {
-        let mut plant = build_plant(
-            kind,
-            &robot,
-            Pose::default(),
-            &PlantSettings::default(),
-            &[],
-        );
+        let mut plant = default_plant(kind, &robot);
         assert_eq!(plant.name(), kind.name());
         // Drive it into a turn so that body motion and slip are not trivially zero.
         for _ in 0..300 {
@@ -50,13 +49,7 @@ fn a_scripted_outer_loop_only_commands() {
         omega_c: 0.0,
     });
     let robot = Robot::table1();
-    let plant = build_plant(
-        PlantKind::Nonlinear,
-        &robot,
-        Pose::default(),
-        &PlantSettings::default(),
-        &[],
-    );
+    let plant = default_plant(PlantKind::Nonlinear, &robot);
     let m = plant.measurement();
     assert!(outer.telemetry().is_empty());
     assert!(!outer.finished(&m));
@@ -155,13 +148,7 @@ fn set_motion_starts_every_plant_at_the_motion_given() {
     let robot = Robot::table1().with_cg_offset(0.04);
     let (v, omega, i_r, i_l) = (0.7, -0.4, 0.25, 0.1);
     for kind in PlantKind::ALL {
-        let mut plant = build_plant(
-            kind,
-            &robot,
-            Pose::default(),
-            &PlantSettings::default(),
-            &[],
-        );
+        let mut plant = default_plant(kind, &robot);
         plant.set_motion(v, omega, i_r, i_l);
         let m = plant.measurement();
         for (got, want) in [(m.v, v), (m.omega, omega), (m.i_r, i_r), (m.i_l, i_l)] {
