@@ -140,10 +140,13 @@ fn a_blown_up_prediction_is_reported_as_diverged() {
     let plant = LpvModelPlant::new(robot, pose, 1.0 / 15.0);
     let m = plant.measurement();
     use diffdrive::control::OuterLoop;
+    assert_eq!(OuterLoop::diverged(&mpc), None);
     let c = mpc.command(&m);
     let why = mpc.abort().expect("the controller reports the blow-up");
     assert!(why.starts_with("diverged:"), "{why}");
     assert_eq!(mpc.diverged(), Some(why.as_str()));
+    // The outer-loop interface (what the sim loop reads) gives the same reason.
+    assert_eq!(OuterLoop::diverged(&mpc), Some(why.clone()));
     assert_eq!((c.v_c, c.omega_c), (0.0, 0.0));
     // Later ticks do not solve again.
     let solves = mpc.stats().solves;
@@ -188,7 +191,8 @@ fn a_failed_qp_costs_at_most_two_solves_on_the_next_tick() {
         }
     };
     drive(&mut mpc, &mut plant, 30);
-    assert_eq!(mpc.stats().qp_failures, 0);
+    assert_eq!((mpc.stats().qp_failures, mpc.qp_failures()), (0, 0));
+    assert!(mpc.failures().is_empty());
     // Teleport the measured robot 4 m sideways: the shifted plan's trust region (L = 1.5 m,
     // not softened) cannot be met, so this QP fails and the next tick re-initialises.
     let mut m = plant.measurement();
@@ -197,6 +201,14 @@ fn a_failed_qp_costs_at_most_two_solves_on_the_next_tick() {
     mpc.step(&m);
     let st = mpc.stats();
     assert_eq!(st.qp_failures, 1, "the teleported tick's QP fails");
+    assert_eq!(
+        mpc.failures()[0].0,
+        m.t,
+        "the failure is logged at its tick's time"
+    );
+    assert_eq!(mpc.qp_failures(), 1);
+    assert_eq!(mpc.failures().len(), 1);
+    assert_eq!(mpc.failures()[0].1, mpc.last_status());
     let before = st.solves;
     mpc.step(&plant.measurement());
     let st = mpc.stats();

@@ -369,3 +369,33 @@ impl RacingMpc {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::wrap_angle;
+    use std::f64::consts::PI;
+
+    /// `wrap_angle` against its definition: the angle a - 2 pi k in [-pi, pi), with k picked by
+    /// hand for each case.
+    #[test]
+    fn wrap_angle_maps_onto_minus_pi_to_pi() {
+        let cases = [
+            (0.0, 0.0),
+            (0.3, 0.3),
+            (-0.3, -0.3),
+            (3.0, 3.0),
+            (-3.0, -3.0),
+            (PI, -PI),
+            (-PI, -PI),
+            (1.5 * PI, -0.5 * PI),
+            (-1.5 * PI, 0.5 * PI),
+            (7.0, 7.0 - 2.0 * PI),
+            (-7.0, -7.0 + 2.0 * PI),
+            (20.0, 20.0 - 6.0 * PI),
+        ];
+        for (a, want) in cases {
+            let got = wrap_angle(a);
+            assert!((got - want).abs() < 1e-12, "wrap({a}) = {got}, want {want}");
+        }
+    }
+}
