@@ -3,12 +3,13 @@
 //! measurement (the quasi-static armature equation and the PI law, inverted by hand), the
 //! progress it reads along a circle, the plan it keeps and the Clarabel solver it builds once.
 
-use diffdrive::control::mpc::{MpcConfig, RacingMpc, NX};
+use diffdrive::control::mpc::{LpvInner, MpcConfig, RacingMpc, StepModel, NX};
 use diffdrive::control::{Discretization, PiController, PiGains};
 use diffdrive::model::Pose;
 use diffdrive::plant::{LpvModelPlant, Measurement, Plant};
 use diffdrive::robot::Robot;
 use diffdrive::track::Track;
+use nalgebra::Vector2;
 
 /// A counter-clockwise circle of radius 4 m, 200 points, 1.5 m wide: its centre line's Menger
 /// curvature is exactly 1/R at every point (three points of a circle span that circle).
@@ -284,4 +285,79 @@ fn the_last_qp_saved_in_clarabels_format_solves_to_the_same_plan() {
     // equilibration.
     assert!(err < 1e-7, "{err:e}");
     std::fs::remove_dir_all(&dir).ok();
+}
+
+/// Successive linearisation (module docs of `control::mpc`, step 2): the second tick's QP is
+/// built along the first tick's plan shifted one step, [x0, x_2, ..., x_H, 2 x_H - x_{H-1}]:
+/// step k predicts the position of reference k + 1 and is linearised at reference k, the
+/// kinematics always afresh, the inner loop either afresh (the same bits as
+/// `StepModel::linearize` there) or re-used from the first tick's step k + 1 (the same bits as
+/// that step's inner block). Both kinds occur on this run.
+#[test]
+fn the_second_tick_linearises_along_the_shifted_plan() {
+    let robot = Robot::table1().with_cg_offset(-0.04);
+    let track = circle();
+    let pose = track.start_pose();
+    let cfg = MpcConfig::default();
+    let (h, dt) = (cfg.horizon, 1.0 / cfg.rate_hz);
+    let mut mpc = RacingMpc::new(track, robot.clone(), PiGains::D2, cfg);
+    let mut plant = LpvModelPlant::new(robot.clone(), pose, 1.0 / 15.0);
+    let mut inner = PiController::new(&robot, PiGains::D2, 1e-3, Discretization::Tustin);
+    let c = mpc.step(&plant.measurement());
+    for _ in 0..67 {
+        let m = plant.measurement();
+        let (er, el) = inner.voltages(m.v, m.omega, c.v_c, c.omega_c);
+        plant.step(er, el, 1e-3);
+    }
+    let plan1 = mpc.plan().unwrap().clone();
+    let steps1 = mpc.last_problem().steps.clone();
+    let solves1 = mpc.stats().solves;
+    let m = plant.measurement();
+    let x0 = mpc.estimate_state(&m);
+    mpc.step(&m);
+    assert_eq!(
+        mpc.stats().solves,
+        solves1 + 1,
+        "one solve on a shifted tick"
+    );
+    let mut reference = vec![x0];
+    reference.extend(plan1.shifted().x);
+    assert_eq!(reference.len(), h + 1);
+    let pr = mpc.last_problem();
+    assert_eq!(pr.x0, x0);
+    let disc = LpvInner {
+        robot: robot.clone(),
+        gains: PiGains::D2,
+        method: cfg.inner_method,
+    };
+    let (mut fresh, mut reused) = (0, 0);
+    for k in 0..h {
+        let next = reference[k + 1];
+        assert_eq!(pr.p_ref[k], Vector2::new(next[0], next[1]), "step {k}");
+        let op = reference[k];
+        let want = StepModel::linearize(&disc, op[2], op[3], op[4], dt);
+        let got = &pr.steps[k];
+        let kinematic = |m: &StepModel| {
+            (
+                m.a.fixed_rows::<3>(0).into_owned(),
+                m.e.fixed_rows::<3>(0).into_owned(),
+            )
+        };
+        assert_eq!(kinematic(got), kinematic(&want), "step {k}");
+        let inner_block = |m: &StepModel| {
+            (
+                m.a.fixed_view::<8, 8>(3, 3).into_owned(),
+                m.b.fixed_rows::<8>(3).into_owned(),
+                m.e.fixed_rows::<8>(3).into_owned(),
+            )
+        };
+        if inner_block(got) == inner_block(&want) {
+            fresh += 1;
+        } else {
+            assert!(k + 1 < h, "step {k}: the last step has nothing to re-use");
+            assert_eq!(inner_block(got), inner_block(&steps1[k + 1]), "step {k}");
+            reused += 1;
+        }
+    }
+    assert!(fresh > 0 && reused > 0, "{fresh} fresh, {reused} re-used");
 }
