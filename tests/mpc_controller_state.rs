@@ -360,4 +360,17 @@ fn the_second_tick_linearises_along_the_shifted_plan() {
         }
     }
     assert!(fresh > 0 && reused > 0, "{fresh} fresh, {reused} re-used");
+    // The progress direction of (26a) is the tangent at the centre-line point nearest the last
+    // predicted position: on the circle, at the vertex nearest its polar angle, the tangent
+    // (-sin a_j, cos a_j) (central differences of a regular polygon are perpendicular to the
+    // radius).
+    let last = pr.p_ref[h - 1];
+    let step = std::f64::consts::TAU / 200.0;
+    let a_j = (last.y.atan2(last.x) / step).round() * step;
+    let want = Vector2::new(-a_j.sin(), a_j.cos());
+    assert!(
+        (pr.progress_dir - want).norm() < 1e-9,
+        "{:?} vs {want:?}",
+        pr.progress_dir
+    );
 }
