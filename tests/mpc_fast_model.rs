@@ -153,3 +153,83 @@ fn tustin_inner_model_agrees_with_zoh_to_second_order() {
         }
     }
 }
+
+/// `zoh_structured` on a diagonal loop against the closed form: with A = diag(lambda_i),
+/// A_d = diag(e^{lambda_i dt}) and [B_d E_d] = diag((e^{lambda_i dt} - 1) / lambda_i) [B E].
+/// The comparison with `zoh_by_expm` above cannot resolve the scaling (both agree to ~1e-11
+/// there); this one can: lambda dt from -0.01 to -4 covers the case where too few squarings
+/// leave the degree-16 series at a norm of 4 (truncation ~ 4^17 / 17! ~ 5e-5). Each squaring
+/// adds a few rounding errors, so 1e-13 relative bounds the correct code.
+#[test]
+fn structured_zoh_of_a_diagonal_loop_is_the_scalar_exponential() {
+    use nalgebra::{SMatrix, SVector};
+    let lambdas = [-0.15, -1.0, -3.0, -6.0, -15.0, -30.0, -45.0, -60.0];
+    for dt in [1.0 / 15.0, 1e-3] {
+        let mut a = SMatrix::<f64, 8, 8>::zeros();
+        let mut b = SMatrix::<f64, 8, 2>::zeros();
+        let mut e = SVector::<f64, 8>::zeros();
+        for (i, l) in lambdas.iter().enumerate() {
+            a[(i, i)] = *l;
+            b[(i, i % 2)] = 1.0 + i as f64;
+            e[i] = 0.5 - i as f64;
+        }
+        let cl = diffdrive::control::InnerClosedLoop {
+            a,
+            b,
+            c: SMatrix::<f64, 2, 8>::zeros(),
+            e,
+        };
+        let d = zoh_structured(&cl, dt);
+        for (i, l) in lambdas.iter().enumerate() {
+            let phi = (l * dt).exp();
+            let gamma = (l * dt).exp_m1() / l;
+            let rel = |got: f64, want: f64| (got - want).abs() / want.abs();
+            assert!(
+                rel(d.a[(i, i)], phi) < 1e-13,
+                "dt {dt}, lambda {l}: {}",
+                d.a[(i, i)]
+            );
+            assert!(
+                rel(d.b[(i, i % 2)], gamma * b[(i, i % 2)]) < 1e-13,
+                "dt {dt}, lambda {l}"
+            );
+            assert!(rel(d.e[i], gamma * e[i]) < 1e-13, "dt {dt}, lambda {l}");
+            for j in 0..8 {
+                if j != i {
+                    assert_eq!(d.a[(i, j)], 0.0);
+                }
+            }
+        }
+    }
+}
+
+/// The forward-Euler and Tustin models against their one-step definitions, evaluated without
+/// any matrix inverse: Euler x+ = x + dt (A x + B u + E); Tustin (the trapezoidal rule with
+/// the command held) x+ - x = dt/2 (A x + A x+) + dt (B u + E).
+#[test]
+fn euler_and_tustin_models_satisfy_their_step_definitions() {
+    use nalgebra::{SVector, Vector2};
+    let lpv = inner(-0.04, PiGains::D2);
+    let cl = lpv.continuous(1.2, 0.7);
+    let x = SVector::<f64, 8>::from_fn(|i, _| 0.3 * i as f64 - 1.0);
+    let u = Vector2::new(1.5, -0.4);
+    for dt in [1.0 / 15.0, 1e-3] {
+        let rate = cl.a * x + cl.b * u + cl.e;
+        let eu = discretize_inner(&cl, dt, InnerMethod::Euler);
+        let next = eu.a * x + eu.b * u + eu.e;
+        let want = x + rate * dt;
+        let scale = 1.0 + want.amax();
+        assert!((next - want).amax() < 1e-12 * scale, "Euler, dt {dt}");
+
+        let tu = discretize_inner(&cl, dt, InnerMethod::Tustin);
+        let next = tu.a * x + tu.b * u + tu.e;
+        let residual = next - x - (cl.a * x + cl.a * next) * (0.5 * dt) - (cl.b * u + cl.e) * dt;
+        // The residual is a difference of terms up to |A| |x+| dt ~ 1e4 in size.
+        let scale = 1.0 + (cl.a * next).amax() * dt;
+        assert!(
+            residual.amax() < 1e-12 * scale,
+            "Tustin, dt {dt}: {}",
+            residual.amax()
+        );
+    }
+}

@@ -80,7 +80,7 @@ pub fn zoh_by_expm(cl: &InnerClosedLoop, dt: f64) -> DiscreteInner {
 /// ZOH of the inner loop exploiting the augmented matrix's three zero rows: with
 /// M = [X W; 0 0] (X = A dt, W = [B E] dt), e^M = [e^X, S W; 0, I] where
 /// S = sum_{k>=0} X^k / (k+1)!. Scaling and squaring on the pair (Phi, Psi) = (e^X, S W):
-/// X is scaled by 2^-s so that its infinity norm is at most 1/4, the pair is evaluated by a
+/// X is scaled by 2^-s so that its 1-norm (largest absolute column sum) is at most 1/4, the pair is evaluated by a
 /// degree-16 Taylor series in Horner form (truncation below 0.25^17 / 17! ~ 2e-25 relative), and
 /// squared s times with (Phi, Psi) -> (Phi^2, Phi Psi + Psi). Only 8x8 and 8x3 products.
 pub fn zoh_structured(cl: &InnerClosedLoop, dt: f64) -> DiscreteInner {
@@ -90,7 +90,11 @@ pub fn zoh_structured(cl: &InnerClosedLoop, dt: f64) -> DiscreteInner {
     w.fixed_view_mut::<8, 1>(0, 2).copy_from(&(cl.e * dt));
     let norm = x.abs().row_sum().max();
     // Bounded: a non-finite or huge norm gives at most 1100 squarings (then the result is NaN
-    // or infinite, which the MPC reports as a divergence).
+    // or infinite, which the MPC reports as a divergence). (cargo-mutants: `&&` -> `||` and
+    // `>` -> `>=` are equivalent mutants: a finite norm <= 0.25 then takes the first branch,
+    // whose ceil(log2(norm / 0.25)) <= 0 saturates to 0 squarings, the second branch's value;
+    // an infinite norm gives 1100 squarings of a scale 2^-1100 = 0, so inf * 0 = NaN entries,
+    // a non-finite result as in the third branch; a NaN norm fails both forms of the test.)
     let squarings = if norm.is_finite() && norm > 0.25 {
         ((norm / 0.25).log2().ceil() as u32).min(1100)
     } else if norm.is_finite() {
