@@ -374,3 +374,138 @@ fn the_second_tick_linearises_along_the_shifted_plan() {
         pr.progress_dir
     );
 }
+
+/// `abort` asks to stop once the robot's footprint is beyond the border by more than the
+/// track's narrowest width (1.5 m here): not on the centre line, not 0.5 m beyond the outer
+/// border, yes 3 m beyond it.
+#[test]
+fn the_run_is_aborted_once_the_robot_is_a_track_width_outside() {
+    use diffdrive::control::OuterLoop;
+    let robot = Robot::table1().with_cg_offset(-0.04);
+    for (radius, aborted) in [(4.0, false), (4.75 + 0.5, false), (4.75 + 3.0, true)] {
+        let mut mpc = RacingMpc::new(circle(), robot.clone(), PiGains::D2, MpcConfig::default());
+        let pose = Pose {
+            x: radius,
+            y: 0.0,
+            theta: std::f64::consts::FRAC_PI_2,
+        };
+        mpc.step(&Measurement::from_motion(
+            &robot,
+            0.0,
+            pose,
+            (0.5, 0.0),
+            (0.0, 0.0),
+        ));
+        let why = mpc.abort();
+        assert_eq!(why.is_some(), aborted, "r = {radius}: {why:?}");
+        if let Some(why) = why {
+            assert!(why.starts_with("the robot left the track"), "{why}");
+        }
+    }
+}
+
+/// The run's totals add up over its solves: every solve takes at least one interior-point
+/// iteration, so total_iterations >= solves and >= the last solve's count; the time spent
+/// linearising and solving is positive and within the ticks' total.
+#[test]
+fn the_stats_accumulate_over_the_solves() {
+    let robot = Robot::table1().with_cg_offset(-0.04);
+    let track = circle();
+    let pose = track.start_pose();
+    let mut mpc = RacingMpc::new(track, robot.clone(), PiGains::D2, MpcConfig::default());
+    drive(&mut mpc, &robot, pose, 8);
+    let s = mpc.stats();
+    assert!(s.solves >= 8 && s.last_iterations >= 1, "{s:?}");
+    assert!(
+        s.total_iterations >= s.solves as u64 && s.total_iterations > s.last_iterations as u64,
+        "{s:?}"
+    );
+    assert!(s.total_linearize_s > 0.0 && s.total_solve_s > 0.0, "{s:?}");
+    assert!(
+        s.total_linearize_s + s.total_solve_s <= s.total_tick_s,
+        "{s:?}"
+    );
+}
+
+/// The blow-up limits of `RUNAWAY_FACTOR` (10): a speed above 10 v_max = 20 m/s, a position
+/// farther than 10 v_max H dt from x(0) (H = 10, dt = 1/15 s: 13.3 m). A measured robot put
+/// 12.3 m from the plan it was following stays inside the limit; one put 17 m away is
+/// reported as a blown-up reference.
+#[test]
+fn a_reference_farther_than_the_runaway_distance_is_a_divergence() {
+    let robot = Robot::table1().with_cg_offset(-0.04);
+    let cfg = MpcConfig {
+        horizon: 10,
+        ..MpcConfig::default()
+    };
+    for (jump, diverged) in [(12.3, false), (17.0, true)] {
+        let track = circle();
+        let pose = track.start_pose();
+        let mut mpc = RacingMpc::new(track, robot.clone(), PiGains::D2, cfg);
+        drive(&mut mpc, &robot, pose, 3);
+        let mut m = Measurement::from_motion(&robot, 0.2, pose, (0.3, 0.0), (0.0, 0.0));
+        // Straight out from the centre, away from the plan near (4, 0.3).
+        m.pose.x += jump;
+        mpc.step(&m);
+        let why = mpc.diverged();
+        assert_eq!(why.is_some(), diverged, "{jump} m: {why:?}");
+        if let Some(why) = why {
+            assert!(
+                why.contains("reference trajectory: predicted position"),
+                "{why}"
+            );
+        }
+    }
+}
+
+/// An inner loop whose speed state jumps to `v` in one step (A_d = 0, B_d = 0, E_d = v on the
+/// speed): its predicted speed is `v` from step 1 on.
+struct SpeedJump(f64);
+
+impl diffdrive::control::mpc::InnerDiscretizer for SpeedJump {
+    fn discrete(&self, _v: f64, _omega: f64, _dt: f64) -> diffdrive::control::mpc::DiscreteInner {
+        let mut e = nalgebra::SVector::<f64, 8>::zeros();
+        e[0] = self.0;
+        diffdrive::control::mpc::DiscreteInner {
+            a: nalgebra::SMatrix::zeros(),
+            b: nalgebra::SMatrix::zeros(),
+            e,
+        }
+    }
+}
+
+/// A predicted speed of 15 m/s is under the 20 m/s limit (and its 10 steps of 1/15 s cover
+/// 10 m, under the 13.3 m one); 25 m/s is reported as a predicted speed beyond 20 m/s.
+#[test]
+fn a_predicted_speed_beyond_ten_times_v_max_is_a_divergence() {
+    let robot = Robot::table1().with_cg_offset(-0.04);
+    let cfg = MpcConfig {
+        horizon: 10,
+        ..MpcConfig::default()
+    };
+    for (v, diverged) in [(15.0, false), (25.0, true)] {
+        let track = circle();
+        let pose = track.start_pose();
+        let mut mpc = RacingMpc::with_discretizer(
+            track,
+            robot.clone(),
+            PiGains::D2,
+            Box::new(SpeedJump(v)),
+            cfg,
+        )
+        .unwrap();
+        mpc.step(&Measurement::from_motion(
+            &robot,
+            0.0,
+            pose,
+            (0.0, 0.0),
+            (0.0, 0.0),
+        ));
+        let why = mpc.diverged();
+        assert_eq!(why.is_some(), diverged, "{v} m/s: {why:?}");
+        if let Some(why) = why {
+            assert!(why.contains("predicted speed"), "{why}");
+            assert!(why.contains("exceeds 20 m/s"), "{why}");
+        }
+    }
+}

@@ -399,3 +399,112 @@ mod tests {
         }
     }
 }
+
+#[cfg(test)]
+mod inset_tests {
+    use super::super::{MpcConfig, RacingMpc};
+    use super::{Plan, State, INSET_TOLERANCE};
+    use crate::control::PiGains;
+    use crate::model::Pose;
+    use crate::plant::Measurement;
+    use crate::robot::Robot;
+    use crate::track::Track;
+    use nalgebra::Vector2;
+
+    /// An MPC on a 4 m circle after one tick, so that its last problem holds inset lines.
+    fn ticked() -> RacingMpc {
+        let robot = Robot::table1();
+        let track = Track::circle(4.0, 200, 1.5).unwrap();
+        let mut mpc = RacingMpc::new(track, robot.clone(), PiGains::D2, MpcConfig::default());
+        let pose = Pose {
+            x: 4.0,
+            y: 0.0,
+            theta: std::f64::consts::FRAC_PI_2,
+        };
+        mpc.step(&Measurement::from_motion(
+            &robot,
+            0.0,
+            pose,
+            (1.0, 0.25),
+            (0.0, 0.0),
+        ));
+        mpc
+    }
+
+    /// A plan whose k-th axle centre q satisfies n_k . q = `offset(k)` (q = n_k offset(k)).
+    fn plan_at(mpc: &RacingMpc, offset: impl Fn(usize) -> f64) -> Plan {
+        let pr = &mpc.problem;
+        let x = (0..pr.normals.len())
+            .map(|k| {
+                let q = pr.normals[k] * offset(k);
+                let mut s = State::zeros();
+                s[0] = q.x;
+                s[1] = q.y;
+                s
+            })
+            .collect();
+        Plan {
+            x,
+            u: vec![Vector2::zeros(); pr.normals.len()],
+            rho: 0.0,
+        }
+    }
+
+    /// A crossing is an axle centre beyond its inset line by more than `INSET_TOLERANCE`
+    /// (1 mm), on either side, at any step: 2 mm beyond counts, 0.5 mm beyond or inside does
+    /// not.
+    #[test]
+    fn an_inset_crossing_is_a_step_beyond_either_line_by_more_than_a_millimetre() {
+        let mpc = ticked();
+        let pr = &mpc.problem;
+        let (bl, br) = (pr.left_bound.clone(), pr.right_bound.clone());
+        assert!(bl.iter().zip(&br).all(|(l, r)| l > r));
+        let mid = |k: usize| 0.5 * (bl[k] + br[k]);
+        assert!(!mpc.crosses_inset(&plan_at(&mpc, mid)));
+        let tol = INSET_TOLERANCE;
+        for step in [0, 7, 14] {
+            for (side, beyond) in [
+                (0, 2.0 * tol),
+                (0, 0.5 * tol),
+                (1, 2.0 * tol),
+                (1, 0.5 * tol),
+            ] {
+                let plan = plan_at(&mpc, |k| {
+                    if k != step {
+                        mid(k)
+                    } else if side == 0 {
+                        bl[k] + beyond
+                    } else {
+                        br[k] - beyond
+                    }
+                });
+                assert_eq!(
+                    mpc.crosses_inset(&plan),
+                    beyond > tol,
+                    "step {step}, side {side}, {beyond} m beyond"
+                );
+            }
+        }
+    }
+
+    /// An accepted plan that crosses adds one to `inset_crossings`; one that does not, none.
+    #[test]
+    fn accepted_crossing_plans_are_counted() {
+        let mut mpc = ticked();
+        let before = mpc.stats.inset_crossings;
+        let (bl, br) = (
+            mpc.problem.left_bound.clone(),
+            mpc.problem.right_bound.clone(),
+        );
+        let inside = plan_at(&mpc, |k| 0.5 * (bl[k] + br[k]));
+        let crossing = plan_at(&mpc, |k| bl[k] + 0.01);
+        mpc.cache.plan = Some(inside);
+        mpc.settle_plan(true, None, Vec::new());
+        assert_eq!(mpc.stats.inset_crossings, before);
+        mpc.cache.plan = Some(crossing);
+        mpc.settle_plan(true, None, Vec::new());
+        mpc.cache.plan = Some(plan_at(&mpc, |k| br[k] - 0.01));
+        mpc.settle_plan(true, None, Vec::new());
+        assert_eq!(mpc.stats.inset_crossings, before + 2);
+    }
+}
