@@ -312,6 +312,9 @@ fn the_second_tick_linearises_along_the_shifted_plan() {
     let plan1 = mpc.plan().unwrap().clone();
     let steps1 = mpc.last_problem().steps.clone();
     let solves1 = mpc.stats().solves;
+    // The first tick: the rollout's solve and `warmup_iterations` (3) re-linearised ones.
+    assert_eq!(solves1, 1 + cfg.warmup_iterations);
+    assert_eq!(cfg.warmup_iterations, 3);
     let m = plant.measurement();
     let x0 = mpc.estimate_state(&m);
     mpc.step(&m);
@@ -508,4 +511,14 @@ fn a_predicted_speed_beyond_ten_times_v_max_is_a_divergence() {
             assert!(why.contains("exceeds 20 m/s"), "{why}");
         }
     }
+}
+
+/// The command "before" the first tick is the motion the robot already has (see
+/// `RacingMpc::step`): the first QP's u0, from which dU is counted, is the measured (v, omega).
+#[test]
+fn a_start_in_motion_counts_its_motion_as_the_last_command() {
+    let robot = Robot::table1().with_cg_offset(-0.04);
+    let mut mpc = RacingMpc::new(circle(), robot.clone(), PiGains::D2, MpcConfig::default());
+    mpc.step(&at_vertex(&robot, 0, 0.0));
+    assert_eq!(mpc.last_problem().u0, Vector2::new(1.0, 0.25));
 }

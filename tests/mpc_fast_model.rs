@@ -233,3 +233,23 @@ fn euler_and_tustin_models_satisfy_their_step_definitions() {
         );
     }
 }
+
+/// The same for the condensed matrices of eq. (17): `rebuild` from another horizon equals a
+/// fresh `build` for the new steps.
+#[test]
+fn condensed_rebuild_resizes_to_the_new_horizon() {
+    let dt = 1.0 / 15.0;
+    let lpv = inner(-0.04, PiGains::D2);
+    let steps: Vec<StepModel> = (0..5)
+        .map(|k| StepModel::linearize(&lpv, 0.1 * k as f64, 1.0, 0.5, dt))
+        .collect();
+    let fresh = Condensed::build(&steps);
+    for start in [3usize, 8] {
+        let mut c = Condensed::build(&steps[..start.min(5)]);
+        if start > 5 {
+            c = Condensed::zeros(start);
+        }
+        c.rebuild(&steps);
+        assert_eq!(c, fresh, "from H {start}");
+    }
+}

@@ -303,7 +303,9 @@ impl RacingMpc {
             // from rest, (v, omega) for a start in motion, where the inner loop was preloaded to
             // hold exactly that. Otherwise the dU weight R would hold the first command near
             // zero and brake a robot that starts at speed, and the PI-state reconstruction would
-            // see a 2 m/s error that is not there.
+            // see a 2 m/s error that is not there. (cargo-mutants: `&&` -> `||` is an
+            // equivalent mutant: a plan exists exactly when a tick has run, since every tick
+            // that counts itself keeps a plan and one that diverges ends the controller.)
             self.cache.last_command = Vector2::new(m.v, m.omega);
         }
         let x0 = self.estimate_state(m);
