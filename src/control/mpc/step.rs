@@ -510,3 +510,72 @@ mod inset_tests {
         assert_eq!(mpc.stats.inset_crossings, before + 2);
     }
 }
+
+#[cfg(test)]
+mod rollout_tests {
+    use super::super::{MpcConfig, RacingMpc};
+    use super::State;
+    use crate::control::PiGains;
+    use crate::robot::Robot;
+    use crate::scene::load_track;
+    use nalgebra::Vector2;
+
+    /// The first input of the rollout is its steering law at x(0) (`rollout`): v_c = v_max,
+    /// omega_c = v_max kappa + 2 (heading error) - 1 (lateral offset), clamped to (26d), with
+    /// kappa, the tangent and the offset those of x(0)'s projection onto the centre line
+    /// (`Track::project` and `Track::at`, tested in tests/track_*.rs). The case: orca (scale 5)
+    /// near a centre-line vertex 1 m before the sharpest point, the robot 0.3 m to the left and
+    /// turned 0.1 rad to the right of the vertex tangent; omega_c is then well inside the
+    /// +-2.156 rad/s of (26d), so the clamp does not act.
+    #[test]
+    fn the_rollout_starts_with_its_steering_law() {
+        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+        let track = load_track(&root.join("scenes/tracks/orca.ron"), 5.0).unwrap();
+        let robot = Robot::table1().with_cg_offset(-0.04);
+        let cfg = MpcConfig::default();
+        // The vertex 1 m of arc before the sharpest point (as measured along the centre line).
+        let kap = track.curvature();
+        let sharpest = (0..kap.len())
+            .max_by(|&a, &b| kap[a].abs().total_cmp(&kap[b].abs()))
+            .unwrap();
+        let s_apex = track.arc_lengths()[sharpest];
+        let i = (0..kap.len())
+            .min_by(|&a, &b| {
+                let da = (track.arc_lengths()[a] - (s_apex - 1.0)).abs();
+                let db = (track.arc_lengths()[b] - (s_apex - 1.0)).abs();
+                da.total_cmp(&db)
+            })
+            .unwrap();
+        let (p, f, kappa) = track.at(track.arc_lengths()[i]);
+        assert!((0.1..0.5).contains(&kappa), "kappa {kappa}");
+        let n = Vector2::new(-f.y, f.x);
+        let mut mpc = RacingMpc::new(track.clone(), robot, PiGains::D2, cfg);
+        let (lo, hi) = mpc.omega_bounds;
+        let mut x0 = State::zeros();
+        let q = p + n * 0.3;
+        x0[0] = q.x;
+        x0[1] = q.y;
+        x0[2] = f.y.atan2(f.x) - 0.1;
+        x0[3] = 1.0;
+        x0[4] = kappa;
+        let (xs, us) = mpc.rollout(&x0);
+        assert_eq!((xs.len(), us.len()), (16, 15));
+        assert_eq!(xs[0], x0);
+        let pr = track.project(&q, None);
+        assert!((pr.lateral - 0.3).abs() < 0.01, "{pr:?}");
+        let (_, f_s, kappa_s) = track.at(pr.s);
+        let heading_error = f_s.y.atan2(f_s.x) - x0[2];
+        assert!((heading_error - 0.1).abs() < 0.05, "{heading_error}");
+        let want = cfg.v_max * kappa_s + 2.0 * heading_error - pr.lateral;
+        assert!(want > lo + 1.0 && want < hi - 1.0, "{want}");
+        assert_eq!(us[0].x, cfg.v_max);
+        assert!((us[0].y - want).abs() < 1e-12, "{} vs {want}", us[0].y);
+
+        // A non-finite position steers straight (omega_c = 0) instead of projecting it; the
+        // non-finite states that follow are what the runaway check reports.
+        x0[0] = f64::NAN;
+        let (xs, us) = mpc.rollout(&x0);
+        assert_eq!(us[0], Vector2::new(cfg.v_max, 0.0));
+        assert!(xs[1].iter().any(|v| !v.is_finite()));
+    }
+}
