@@ -230,9 +230,9 @@ fn telemetry_reports_the_controllers_own_counters() {
 
 /// The default inset is half the chassis width (`BorderInset::HalfWidth`): 0.25 / 2 m for the
 /// Table I robot. The axle-centre constraints of (20-21) are the borders pulled in by it: on
-/// the circle the inward normal n gives n . p = -R on the centre line, so n . p <= -R + w / 2
-/// - margin and n . p >= -R - w / 2 + margin. On a track narrower than twice the margin the
-/// two lines would cross; both then sit on the centre line.
+/// the circle the inward normal n gives n . p = -R on the centre line, so
+/// n . p <= -R + w / 2 - margin and n . p >= -R - w / 2 + margin. On a track narrower than
+/// twice the margin the two lines would cross; both then sit on the centre line.
 #[test]
 fn the_border_constraints_are_the_borders_pulled_in_by_the_margin() {
     let robot = Robot::table1().with_cg_offset(-0.04);
