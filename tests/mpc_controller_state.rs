@@ -408,7 +408,8 @@ fn the_run_is_aborted_once_the_robot_is_a_track_width_outside() {
 }
 
 /// The run's totals add up over its solves: every solve takes at least one interior-point
-/// iteration, so total_iterations >= solves and >= the last solve's count; the time spent
+/// iteration and at most `max_iter`, so solves <= total_iterations <= solves x max_iter, and
+/// total_iterations exceeds the last solve's count; the time spent
 /// linearising and solving is positive and within the ticks' total.
 #[test]
 fn the_stats_accumulate_over_the_solves() {
@@ -419,8 +420,12 @@ fn the_stats_accumulate_over_the_solves() {
     drive(&mut mpc, &robot, pose, 8);
     let s = mpc.stats();
     assert!(s.solves >= 8 && s.last_iterations >= 1, "{s:?}");
+    // Each solve also stops by Clarabel's max_iter.
+    let max_iter = u64::from(MpcConfig::default().solver.max_iter);
     assert!(
-        s.total_iterations >= s.solves as u64 && s.total_iterations > s.last_iterations as u64,
+        s.total_iterations >= s.solves as u64
+            && s.total_iterations > s.last_iterations as u64
+            && s.total_iterations <= s.solves as u64 * max_iter,
         "{s:?}"
     );
     assert!(s.total_linearize_s > 0.0 && s.total_solve_s > 0.0, "{s:?}");

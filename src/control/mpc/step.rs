@@ -105,6 +105,7 @@ impl RacingMpc {
             let n = self.track.normals()[j];
             let mut bl = n.dot(&self.track.left_border()[j]) - self.margin;
             let mut br = n.dot(&self.track.right_border()[j]) + self.margin;
+            // (cargo-mutants: `<` -> `<=` is equivalent: for bl == br the midpoint is bl.)
             if bl < br {
                 let mid = 0.5 * (bl + br);
                 bl = mid;
@@ -171,6 +172,7 @@ impl RacingMpc {
                 ));
             }
             let d = (Vector2::new(x[0], x[1]) - p0).norm();
+            // `>` or `>=`: the same but for a distance of exactly d_lim (equivalent, as above).
             if d > d_lim {
                 return Some(format!(
                     "predicted position {:.3e} m away at step {} exceeds {d_lim:.1} m",
@@ -183,6 +185,8 @@ impl RacingMpc {
     }
 
     /// Whether a predicted axle centre of `plan` lies beyond its inset line in the last problem.
+    /// (cargo-mutants: `>` -> `>=` and `<` -> `<=` differ only for a position exactly
+    /// `INSET_TOLERANCE` beyond a line, an f64 tie; equivalent on any real plan.)
     fn crosses_inset(&self, plan: &Plan) -> bool {
         let pr = &self.problem;
         plan.x.iter().enumerate().any(|(k, x)| {
