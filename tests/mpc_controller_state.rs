@@ -435,6 +435,15 @@ fn the_stats_accumulate_over_the_solves() {
     );
 }
 
+/// The default settings with H = 10 (so that H dt = 2/3 s, not 1 s, and the runaway distance
+/// 10 v_max H dt is told apart from sums such as 10 v_max + H dt).
+fn ten_step_horizon() -> MpcConfig {
+    MpcConfig {
+        horizon: 10,
+        ..MpcConfig::default()
+    }
+}
+
 /// The blow-up limits of `RUNAWAY_FACTOR` (10): a speed above 10 v_max = 20 m/s, a position
 /// farther than 10 v_max H dt from x(0) (H = 10, dt = 1/15 s: 13.3 m). A measured robot put
 /// 12.3 m from the plan it was following stays inside the limit; one put 17 m away is
@@ -442,10 +451,7 @@ fn the_stats_accumulate_over_the_solves() {
 #[test]
 fn a_reference_farther_than_the_runaway_distance_is_a_divergence() {
     let robot = Robot::table1().with_cg_offset(-0.04);
-    let cfg = MpcConfig {
-        horizon: 10,
-        ..MpcConfig::default()
-    };
+    let cfg = ten_step_horizon();
     for (jump, diverged) in [(12.3, false), (17.0, true)] {
         let track = circle();
         let pose = track.start_pose();
@@ -487,10 +493,7 @@ impl diffdrive::control::mpc::InnerDiscretizer for SpeedJump {
 #[test]
 fn a_predicted_speed_beyond_ten_times_v_max_is_a_divergence() {
     let robot = Robot::table1().with_cg_offset(-0.04);
-    let cfg = MpcConfig {
-        horizon: 10,
-        ..MpcConfig::default()
-    };
+    let cfg = ten_step_horizon();
     for (v, diverged) in [(15.0, false), (25.0, true)] {
         let track = circle();
         let pose = track.start_pose();
