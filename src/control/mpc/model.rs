@@ -80,9 +80,10 @@ pub fn zoh_by_expm(cl: &InnerClosedLoop, dt: f64) -> DiscreteInner {
 /// ZOH of the inner loop exploiting the augmented matrix's three zero rows: with
 /// M = [X W; 0 0] (X = A dt, W = [B E] dt), e^M = [e^X, S W; 0, I] where
 /// S = sum_{k>=0} X^k / (k+1)!. Scaling and squaring on the pair (Phi, Psi) = (e^X, S W):
-/// X is scaled by 2^-s so that its 1-norm (largest absolute column sum) is at most 1/4, the pair is evaluated by a
-/// degree-16 Taylor series in Horner form (truncation below 0.25^17 / 17! ~ 2e-25 relative), and
-/// squared s times with (Phi, Psi) -> (Phi^2, Phi Psi + Psi). Only 8x8 and 8x3 products.
+/// X is scaled by 2^-s so that its 1-norm (largest absolute column sum) is at most 1/4, the
+/// pair is evaluated by a degree-16 Taylor series in Horner form (truncation below
+/// 0.25^17 / 17! ~ 2e-25 relative), and squared s times with (Phi, Psi) -> (Phi^2, Phi Psi +
+/// Psi). Only 8x8 and 8x3 products.
 pub fn zoh_structured(cl: &InnerClosedLoop, dt: f64) -> DiscreteInner {
     let x = cl.a * dt;
     let mut w = SMatrix::<f64, 8, 3>::zeros();
