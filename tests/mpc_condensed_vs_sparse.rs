@@ -256,3 +256,21 @@ fn reported_objective_is_the_qp_objective_plus_its_constant() {
         );
     }
 }
+
+/// Each form's size from its variables (sparse: x, u, rho; condensed: dU, rho; lifted: u, p,
+/// rho) and rows (sparse: 11 H dynamics equalities; lifted: 2 H position equalities; every form:
+/// 2 border, 4 trust-region and 4 input rows a step and rho >= 0, 10 H + 1 inequalities).
+#[test]
+fn each_form_has_the_size_of_its_variables_and_rows() {
+    let h = 7;
+    for (form, n, m) in [
+        (Formulation::Sparse, 13 * h + 1, 11 * h + 10 * h + 1),
+        (Formulation::Condensed, 2 * h + 1, 10 * h + 1),
+        (Formulation::Lifted, 4 * h + 1, 2 * h + 10 * h + 1),
+    ] {
+        let s = QpSolver::new(form, h);
+        assert_eq!(s.formulation(), form);
+        assert_eq!((s.num_variables(), s.num_constraints()), (n, m), "{form:?}");
+        assert_eq!(form.size(h).0, n, "{form:?}");
+    }
+}

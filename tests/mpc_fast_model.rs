@@ -4,9 +4,9 @@
 //! - the x/y-row sensitivity recursion (`PositionSensitivity`) against the condensed matrices
 //!   of eq. (17) (`Condensed`, the previous implementation): with u_k = u0 + du_1 + .. + du_k,
 //!   G_kj = Z_kj - Z_k,j+1 and g_k = C_xy (T_k x0 + W_k);
-//! and, against closed forms: the structured ZOH of a diagonal loop (the scalar exponential),
-//! the Euler and Tustin models against their one-step definitions, and the in-place rebuilds
-//! across horizons.
+//! and, against closed forms, the structured ZOH of a diagonal loop (the scalar exponential)
+//! and the Euler and Tustin models (their one-step definitions); and the in-place rebuilds
+//! across horizons against fresh builds.
 
 use diffdrive::control::mpc::{
     discretize_inner, zoh_by_expm, zoh_structured, Condensed, InnerMethod, LpvInner,

@@ -154,6 +154,9 @@ impl QpSolver {
             cones,
             solver: None,
             settings,
+            // (cargo-mutants: `==` -> `!=` here and `NX * h` -> `NX + h` in `bconst` are
+            // equivalent: both are re-sized before use, by `Condensed::rebuild` and by the
+            // assignment of the constant term in `forms::build_condensed`.)
             condensed: Condensed::zeros(if form == Formulation::Condensed { h } else { 0 }),
             sensitivity: PositionSensitivity::zeros(if form == Formulation::Lifted {
                 h
