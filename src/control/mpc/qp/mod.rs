@@ -137,6 +137,8 @@ impl QpSolver {
         let (n, m_eq) = form.size(h);
         let rows = RowLayout::new(h, m_eq);
         let mut cones = Vec::new();
+        // (cargo-mutants: `>` -> `>=` survives every solve test of the condensed form: a zero
+        // cone of dimension 0 adds no rows and Clarabel solves the same problem.)
         if m_eq > 0 {
             cones.push(ZeroConeT(m_eq));
         }
@@ -154,9 +156,10 @@ impl QpSolver {
             cones,
             solver: None,
             settings,
-            // (cargo-mutants: `==` -> `!=` here and `NX * h` -> `NX + h` in `bconst` are
-            // equivalent: both are re-sized before use, by `Condensed::rebuild` and by the
-            // assignment of the constant term in `forms::build_condensed`.)
+            // (cargo-mutants: `==` -> `!=` here and in `sensitivity`, and `NX * h` -> `NX + h`
+            // or `NX / h` in `bconst`, are equivalent: each is re-sized before use, by
+            // `Condensed::rebuild`, `PositionSensitivity::rebuild` and the assignment of the
+            // constant term in `forms::build_condensed`.)
             condensed: Condensed::zeros(if form == Formulation::Condensed { h } else { 0 }),
             sensitivity: PositionSensitivity::zeros(if form == Formulation::Lifted {
                 h
