@@ -1,12 +1,13 @@
-//! The fast model code of the lifted MPC against the code it replaces, to 1e-10:
+//! The fast model code of the lifted MPC (the first two against the code they replace, to
+//! 1e-10):
 //! - the structured ZOH (`zoh_structured`, 8x8 and 8x3 products) against the exponential of the
 //!   full 11x11 augmented matrix by `linear::expm` (`zoh_by_expm`, Higham's Padé method);
 //! - the x/y-row sensitivity recursion (`PositionSensitivity`) against the condensed matrices
 //!   of eq. (17) (`Condensed`, the previous implementation): with u_k = u0 + du_1 + .. + du_k,
 //!   G_kj = Z_kj - Z_k,j+1 and g_k = C_xy (T_k x0 + W_k);
-//! and, against closed forms, the structured ZOH of a diagonal loop (the scalar exponential)
-//! and the Euler and Tustin models (their one-step definitions); and the in-place rebuilds
-//! across horizons against fresh builds.
+//! - against closed forms, the structured ZOH of a diagonal loop (the scalar exponential) and
+//!   the Euler and Tustin models (their one-step definitions);
+//! - the in-place rebuilds across horizons against fresh builds.
 
 use diffdrive::control::mpc::{
     discretize_inner, zoh_by_expm, zoh_structured, Condensed, InnerMethod, LpvInner,
