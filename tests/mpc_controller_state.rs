@@ -138,14 +138,7 @@ fn progress_is_the_arc_length_along_the_centre_line() {
     let mut mpc = RacingMpc::new(circle(), robot.clone(), PiGains::D2, MpcConfig::default());
     let chord = 2.0 * r * (std::f64::consts::PI / n as f64).sin();
     for k in 0..=12 {
-        let a = std::f64::consts::TAU * k as f64 / n as f64;
-        let pose = Pose {
-            x: r * a.cos(),
-            y: r * a.sin(),
-            theta: a + std::f64::consts::FRAC_PI_2,
-        };
-        let m = Measurement::from_motion(&robot, k as f64 / 15.0, pose, (1.0, 0.25), (0.0, 0.0));
-        mpc.step(&m);
+        mpc.step(&at_vertex(&robot, k, k as f64 / 15.0));
         let want = k as f64 * chord;
         assert!(
             (mpc.progress() - want).abs() < 1e-9,
