@@ -7,11 +7,8 @@ use clarabel::solver::{DefaultSolver, IPSolver, SolverJSONReadWrite};
 use diffdrive::control::mpc::{
     BorderInset, Formulation, MpcConfig, QpOutcome, QpProblem, QpSolver, RacingMpc, SolverSettings,
 };
-use diffdrive::control::{Discretization, PiController, PiGains};
-use diffdrive::plant::{LpvModelPlant, Plant};
-use diffdrive::robot::Robot;
-use diffdrive::scene::load_track;
-use std::path::Path;
+
+mod common;
 
 /// QPs of an MPC run at a few instants (straights and corners), with the default settings.
 fn problems(horizon: usize) -> (Vec<QpProblem>, RacingMpc) {
@@ -36,27 +33,7 @@ fn problems_before_issue_12(horizon: usize) -> (Vec<QpProblem>, RacingMpc) {
 }
 
 fn problems_with(cfg: MpcConfig) -> (Vec<QpProblem>, RacingMpc) {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let robot = Robot::table1().with_cg_offset(-0.04);
-    let track = load_track(&root.join("scenes/tracks/orca.ron"), 5.0).unwrap();
-    let pose = track.start_pose();
-    let mut mpc = RacingMpc::new(track, robot.clone(), PiGains::D2, cfg);
-    let mut plant = LpvModelPlant::new(robot.clone(), pose, 1.0 / 15.0);
-    let mut inner = PiController::new(&robot, PiGains::D2, 1e-3, Discretization::Tustin);
-    let mut out = Vec::new();
-    for tick in 0..150 {
-        let m = plant.measurement();
-        let c = mpc.step(&m);
-        if tick % 30 == 10 {
-            out.push(mpc.last_problem().clone());
-        }
-        for _ in 0..67 {
-            let m = plant.measurement();
-            let (er, el) = inner.voltages(m.v, m.omega, c.v_c, c.omega_c);
-            plant.step(er, el, 1e-3);
-        }
-    }
-    (out, mpc)
+    common::orca_problems(cfg, 150, |tick| tick % 30 == 10)
 }
 
 fn tight() -> clarabel::solver::DefaultSettings<f64> {

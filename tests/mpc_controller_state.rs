@@ -4,12 +4,14 @@
 //! progress it reads along a circle, the plan it keeps and the Clarabel solver it builds once.
 
 use diffdrive::control::mpc::{LpvInner, MpcConfig, RacingMpc, StepModel, NX};
-use diffdrive::control::{Discretization, PiController, PiGains};
+use diffdrive::control::PiGains;
 use diffdrive::model::Pose;
-use diffdrive::plant::{LpvModelPlant, Measurement, Plant};
+use diffdrive::plant::{Measurement, Plant};
 use diffdrive::robot::Robot;
 use diffdrive::track::Track;
 use nalgebra::Vector2;
+
+mod common;
 
 /// A counter-clockwise circle of radius 4 m, 200 points, 1.5 m wide: its centre line's Menger
 /// curvature is exactly 1/R at every point (three points of a circle span that circle).
@@ -94,24 +96,18 @@ fn reconstruct_inverts_the_armature_equation_and_the_pi_law() {
 
 /// Drives the MPC on the LPV plant for `ticks` ticks (inner loop at 1 kHz, 67 steps a tick).
 fn drive(mpc: &mut RacingMpc, robot: &Robot, pose: Pose, ticks: usize) -> Vec<(f64, f64)> {
-    let mut plant = LpvModelPlant::new(robot.clone(), pose, 1.0 / 15.0);
-    let mut inner = PiController::new(robot, PiGains::D2, 1e-3, Discretization::Tustin);
-    let mut commands = Vec::new();
-    for _ in 0..ticks {
-        let c = mpc.step(&plant.measurement());
-        commands.push((c.v_c, c.omega_c));
-        assert_eq!(
-            mpc.plan().map(|p| (p.u[0].x, p.u[0].y)),
-            Some((c.v_c, c.omega_c)),
-            "the command sent is the kept plan's first input"
-        );
-        for _ in 0..67 {
-            let m = plant.measurement();
-            let (er, el) = inner.voltages(m.v, m.omega, c.v_c, c.omega_c);
-            plant.step(er, el, 1e-3);
-        }
-    }
-    commands
+    let mut rig = common::Rig::new(robot, pose);
+    (0..ticks)
+        .map(|_| {
+            let c = rig.tick(mpc);
+            assert_eq!(
+                mpc.plan().map(|p| (p.u[0].x, p.u[0].y)),
+                Some((c.v_c, c.omega_c)),
+                "the command sent is the kept plan's first input"
+            );
+            (c.v_c, c.omega_c)
+        })
+        .collect()
 }
 
 /// The QP's structure is fixed by the horizon and presolve is off, so Clarabel is built on the
@@ -294,14 +290,9 @@ fn the_second_tick_linearises_along_the_shifted_plan() {
     let cfg = MpcConfig::default();
     let (h, dt) = (cfg.horizon, 1.0 / cfg.rate_hz);
     let mut mpc = RacingMpc::new(track, robot.clone(), PiGains::D2, cfg);
-    let mut plant = LpvModelPlant::new(robot.clone(), pose, 1.0 / 15.0);
-    let mut inner = PiController::new(&robot, PiGains::D2, 1e-3, Discretization::Tustin);
-    let c = mpc.step(&plant.measurement());
-    for _ in 0..67 {
-        let m = plant.measurement();
-        let (er, el) = inner.voltages(m.v, m.omega, c.v_c, c.omega_c);
-        plant.step(er, el, 1e-3);
-    }
+    let mut rig = common::Rig::new(&robot, pose);
+    rig.tick(&mut mpc);
+    let plant = &rig.plant;
     let plan1 = mpc.plan().unwrap().clone();
     let steps1 = mpc.last_problem().steps.clone();
     let solves1 = mpc.stats().solves;

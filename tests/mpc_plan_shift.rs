@@ -45,3 +45,18 @@ fn shifted_one_step_plan_keeps_its_state() {
     assert_eq!(s.u, vec![Vector2::new(1.0, -0.5)]);
     assert_eq!(Plan::default().shifted(), Plan::default());
 }
+
+/// Five steps: the extrapolation reads the last two states x_5 and x_4 (2 x_5 - x_4). (With
+/// three or four steps the index h - 2 of the second-to-last state equals h / 2, so those plans
+/// cannot tell a wrong index of that kind.)
+#[test]
+fn shifted_five_step_plan_extrapolates_from_its_last_two_states() {
+    let plan = Plan {
+        x: [0.0, 1.0, 3.0, 6.0, 10.0].map(state).to_vec(),
+        u: vec![Vector2::new(1.0, 0.5); 5],
+        rho: 0.0,
+    };
+    let s = plan.shifted();
+    assert_eq!(s.x, [1.0, 3.0, 6.0, 10.0, 14.0].map(state).to_vec());
+    assert_eq!(s.u, vec![Vector2::new(1.0, 0.5); 5]);
+}

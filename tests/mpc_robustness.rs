@@ -5,21 +5,12 @@
 use diffdrive::control::mpc::{
     DiscreteInner, Formulation, InnerDiscretizer, MpcConfig, RacingMpc, SolverSettings,
 };
-use diffdrive::control::{Discretization, PiController, PiGains};
-use diffdrive::model::Pose;
+use diffdrive::control::PiGains;
 use diffdrive::plant::{LpvModelPlant, Plant};
 use diffdrive::robot::Robot;
-use diffdrive::scene::load_track;
-use diffdrive::track::Track;
 use nalgebra::{SMatrix, SVector};
-use std::path::Path;
 
-fn orca() -> (Track, Pose) {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let track = load_track(&root.join("scenes/tracks/orca.ron"), 5.0).unwrap();
-    let pose = track.start_pose();
-    (track, pose)
-}
+mod common;
 
 #[test]
 fn invalid_settings_are_refused_by_name() {
@@ -92,7 +83,7 @@ fn invalid_settings_are_refused_by_name() {
             "solver.tolerance",
         ),
     ];
-    let (track, _) = orca();
+    let (track, _) = common::orca();
     for (cfg, field) in bad {
         let e = cfg.validate().expect_err(field);
         assert_eq!(e.field, field);
@@ -128,7 +119,7 @@ impl InnerDiscretizer for Exploding {
 
 #[test]
 fn a_blown_up_prediction_is_reported_as_diverged() {
-    let (track, pose) = orca();
+    let (track, pose) = common::orca();
     let robot = Robot::table1().with_cg_offset(0.04);
     let cfg = MpcConfig {
         horizon: 25,
@@ -156,7 +147,7 @@ fn a_blown_up_prediction_is_reported_as_diverged() {
 
 #[test]
 fn a_non_finite_measurement_is_reported_as_diverged() {
-    let (track, pose) = orca();
+    let (track, pose) = common::orca();
     let robot = Robot::table1();
     let mut mpc = RacingMpc::new(track, robot.clone(), PiGains::D1, MpcConfig::default());
     let mut m = LpvModelPlant::new(robot, pose, 1.0 / 15.0).measurement();
@@ -170,7 +161,7 @@ fn a_non_finite_measurement_is_reported_as_diverged() {
 
 #[test]
 fn a_failed_qp_costs_at_most_two_solves_on_the_next_tick() {
-    let (track, pose) = orca();
+    let (track, pose) = common::orca();
     let robot = Robot::table1().with_cg_offset(-0.04);
     let cfg = MpcConfig {
         horizon: 15,
@@ -178,19 +169,9 @@ fn a_failed_qp_costs_at_most_two_solves_on_the_next_tick() {
         ..MpcConfig::default()
     };
     let mut mpc = RacingMpc::new(track, robot.clone(), PiGains::D2, cfg);
-    let mut plant = LpvModelPlant::new(robot.clone(), pose, 1.0 / 15.0);
-    let mut inner = PiController::new(&robot, PiGains::D2, 1e-3, Discretization::Tustin);
-    let mut drive = |mpc: &mut RacingMpc, plant: &mut LpvModelPlant, ticks: usize| {
-        for _ in 0..ticks {
-            let c = mpc.step(&plant.measurement());
-            for _ in 0..67 {
-                let m = plant.measurement();
-                let (er, el) = inner.voltages(m.v, m.omega, c.v_c, c.omega_c);
-                plant.step(er, el, 1e-3);
-            }
-        }
-    };
-    drive(&mut mpc, &mut plant, 30);
+    let mut rig = common::Rig::new(&robot, pose);
+    rig.run(&mut mpc, 30);
+    let plant = &rig.plant;
     assert_eq!((mpc.stats().qp_failures, mpc.qp_failures()), (0, 0));
     assert!(mpc.failures().is_empty());
     // Teleport the measured robot 4 m sideways: the shifted plan's trust region (L = 1.5 m,

@@ -5,34 +5,22 @@
 //! re-uses; a new operating point computes). And the lap counter reads no lap after 4 s.
 
 use diffdrive::control::mpc::{MpcConfig, RacingMpc};
-use diffdrive::control::{Discretization, PiController, PiGains};
-use diffdrive::plant::{LpvModelPlant, Plant};
+use diffdrive::control::PiGains;
 use diffdrive::robot::Robot;
-use diffdrive::scene::load_track;
-use std::path::Path;
+
+mod common;
 
 #[test]
 fn discretisations_and_reuses_add_up_to_horizon_times_solves() {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let robot = Robot::table1().with_cg_offset(-0.04);
-    let track = load_track(&root.join("scenes/tracks/orca.ron"), 5.0).unwrap();
-    let pose = track.start_pose();
+    let (track, pose) = common::orca();
     let h = 10;
     let cfg = MpcConfig {
         horizon: h,
         ..MpcConfig::default()
     };
     let mut mpc = RacingMpc::new(track, robot.clone(), PiGains::D2, cfg);
-    let mut plant = LpvModelPlant::new(robot.clone(), pose, 1.0 / 15.0);
-    let mut inner = PiController::new(&robot, PiGains::D2, 1e-3, Discretization::Tustin);
-    for _ in 0..60 {
-        let c = mpc.step(&plant.measurement());
-        for _ in 0..67 {
-            let m = plant.measurement();
-            let (er, el) = inner.voltages(m.v, m.omega, c.v_c, c.omega_c);
-            plant.step(er, el, 1e-3);
-        }
-    }
+    common::Rig::new(&robot, pose).run(&mut mpc, 60);
     let s = mpc.stats();
     assert_eq!(s.ticks, 60, "{s:?}");
     assert_eq!(

@@ -149,3 +149,51 @@ impl Patterned {
         self.csc.as_ref()
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The 3 x 2 matrix [[1, 0], [0, 5], [2, -1]] pushed out of column order, with (2, 1) pushed
+    /// as -3 + 2: CSC by columns, rows ascending, a position pushed twice holding the sum.
+    fn push_example(p: &mut Patterned, scale: f64) {
+        p.begin();
+        p.push(2, 1, -3.0 * scale);
+        p.push(0, 0, 1.0 * scale);
+        p.push(1, 1, 5.0 * scale);
+        p.push(2, 0, 2.0 * scale);
+        p.push(2, 1, 2.0 * scale);
+    }
+
+    #[test]
+    fn triplets_become_csc_with_duplicates_summed() {
+        let mut p = Patterned::new(3, 2);
+        assert!(p.csc().is_none());
+        push_example(&mut p, 1.0);
+        let c = p.finish().clone();
+        assert_eq!((c.m, c.n), (3, 2));
+        assert_eq!(c.colptr, [0, 2, 4]);
+        assert_eq!(c.rowval, [0, 2, 1, 2]);
+        assert_eq!(c.nzval, [1.0, 2.0, 5.0, -1.0]);
+        // A refill with other values keeps the pattern and replaces (not adds to) the values.
+        push_example(&mut p, 3.0);
+        let again = p.finish();
+        assert_eq!((&again.colptr, &again.rowval), (&c.colptr, &c.rowval));
+        assert_eq!(again.nzval, [3.0, 6.0, 15.0, -3.0]);
+        assert_eq!(p.csc().map(|c| c.nzval.len()), Some(4));
+    }
+
+    #[test]
+    fn rows_follow_the_documented_order() {
+        // Horizon 3 with 5 equality rows: border rows 5..11, trust 11..23, inputs 23..35, the
+        // slack row 35, 36 rows in all.
+        let l = RowLayout::new(3, 5);
+        assert_eq!((l.inequalities(), l.rows()), (31, 36));
+        assert_eq!((l.border(0, 0), l.border(0, 1), l.border(2, 1)), (5, 6, 10));
+        assert_eq!((l.trust(0, 0, false), l.trust(0, 0, true)), (11, 12));
+        assert_eq!((l.trust(0, 1, false), l.trust(2, 1, true)), (13, 22));
+        assert_eq!((l.input(0, 0, false), l.input(0, 0, true)), (23, 24));
+        assert_eq!((l.input(0, 1, false), l.input(2, 1, true)), (25, 34));
+        assert_eq!(l.slack(), 35);
+    }
+}
