@@ -13,7 +13,7 @@
 //! - the result is the best start (the earliest on a tie), or the first start's own gains when
 //!   no start beats them; a plant no start stabilises is an error.
 
-use diffdrive::control::hinf_tuning::{MAX_DRAWS, RANDOM_SPREAD};
+use diffdrive::control::hinf_tuning::{minimise, MAX_DRAWS, RANDOM_SPREAD};
 use diffdrive::control::{tune, PiGains, TuneError, TuneOptions, TuningProblem, Weights};
 use diffdrive::linear::StateSpace;
 use diffdrive::model::LpvPlant;
@@ -90,6 +90,23 @@ fn tune_reports_every_start_and_keeps_the_best() {
             s.evaluations
         );
     }
+    // The first start is the minimiser run from the logarithms of D2's gains on gamma (as a
+    // function of those logarithms, the roll-off held): the same point, value and evaluations
+    // (plus its one draw).
+    let d2 = PiGains::D2;
+    let gains_of = |x: &[f64]| PiGains {
+        g1: x[0].exp(),
+        z1: x[1].exp(),
+        g2: x[2].exp(),
+        z2: x[3].exp(),
+        rolloff: d2.rolloff,
+    };
+    let ln_d2 = [d2.g1.ln(), d2.z1.ln(), d2.g2.ln(), d2.z2.ln()];
+    let (x, fx, used) = minimise(&mut |x: &[f64]| prob.gamma(&gains_of(x)), &ln_d2, BUDGET);
+    assert_eq!(
+        (first.gains, first.gamma, first.evaluations),
+        (gains_of(&x), fx, used + 1)
+    );
     // On this budget the first start improves on D2 (it is not the optimum of the weights).
     assert!(first.gamma < first.initial_gamma);
     // The result: the earliest start with the lowest gamma.

@@ -78,6 +78,10 @@ impl TuningProblem {
         let mut d = DMatrix::zeros(6, 4);
         // Outputs of g: e = rows 0..2, u = 2..4, y = 4..6. Row blocks of (4): e, u, y for r;
         // -e, -u, y for d.
+        // (cargo-mutants: `* sign_d` -> `/ sign_d` is equivalent, sign_d being +1 or -1; and
+        // `2 * blk` -> `2 + blk` in the d-column's D block (destination or source) is
+        // equivalent: that block of g.d is zero, the disturbance entering through the strictly
+        // proper plant, and the copy lands in d's zero d-columns either way.)
         for (blk, sign_d) in [(0usize, -1.0), (1, -1.0), (2, 1.0)] {
             let rows = g.c.rows(2 * blk, 2);
             c.view_mut((2 * blk, 0), (2, n)).copy_from(&rows);
@@ -106,12 +110,17 @@ impl TuningProblem {
         let Ok((stack, a_cl)) = self.stack(gains) else {
             return f64::INFINITY;
         };
+        // (cargo-mutants: `<` -> `<=` is equivalent: a pole with real part exactly 0.0 would
+        // pass here and be refused by `hinf_norm` below, giving +inf all the same.)
         let stable = crate::linear::eigenvalues(&a_cl)
             .map(|p| p.iter().all(|z| z.re < 0.0))
             .unwrap_or(false);
         if !stable {
             return f64::INFINITY;
         }
+        // (cargo-mutants: the guard -> `true` survives: it differs only if `hinf_norm` returned
+        // Ok with a NaN peak (for +inf both arms give +inf), which no test reaches; the guard
+        // keeps such a value from ranking as a gamma.)
         match series(&stack, &self.weights).and_then(|z| hinf_norm(&z)) {
             Ok(h) if h.gamma.is_finite() => h.gamma,
             _ => f64::INFINITY,
@@ -259,6 +268,9 @@ pub fn nelder_mead(
                 .map(|(c, w)| c + t * (c - w))
                 .collect()
         };
+        // (cargo-mutants: each `<` of the comparisons below -> `<=` survives: they differ only
+        // on an exact f64 tie between two trial values, where either choice is a valid
+        // Nelder-Mead step.)
         let xr = along(alpha);
         let fr = eval(&xr, &mut evals);
         if fr < simplex[0].1 {
@@ -300,8 +312,13 @@ pub fn nelder_mead(
 }
 
 /// Nelder–Mead with restarts from the best vertex (step 0.3, then 0.1) until a restart
-/// improves by less than a relative 1e-6 or the budget is spent.
-fn minimise(f: &mut dyn FnMut(&[f64]) -> f64, x0: &[f64], budget: usize) -> (Vec<f64>, f64, usize) {
+/// improves by less than a relative 1e-6 or the budget is spent; each pass stops at ftol 1e-7
+/// and xtol 1e-5 (see [`nelder_mead`]). Returns (x, f(x), evaluations).
+pub fn minimise(
+    f: &mut dyn FnMut(&[f64]) -> f64,
+    x0: &[f64],
+    budget: usize,
+) -> (Vec<f64>, f64, usize) {
     let (mut x, mut fx, mut used) = nelder_mead(f, x0, 0.3, budget, 1e-7, 1e-5);
     while used < budget {
         let (x2, f2, e2) = nelder_mead(f, &x, 0.1, budget - used, 1e-7, 1e-5);
@@ -333,6 +350,9 @@ fn random_start(
     let spread = RANDOM_SPREAD.ln();
     let mut last = x_first.to_vec();
     for draw in 1..=MAX_DRAWS {
+        // (cargo-mutants: `c + draw` -> `c - draw` survives: the draw is uniform on a
+        // symmetric interval, so the mirrored start has the same distribution; only which
+        // starts a given seed yields changes, and no rule fixes that.)
         let x: Vec<f64> = x_first
             .iter()
             .map(|&c| c + rng.random_range(-spread..=spread))
@@ -398,6 +418,7 @@ pub fn tune(
         .iter()
         .filter(|s| s.gamma.is_finite())
         .fold(None::<&StartResult>, |b, s| match b {
+            // (cargo-mutants: `<=` -> `<` differs only on an exact tie of two starts' gamma.)
             Some(b) if b.gamma <= s.gamma => Some(b),
             _ => Some(s),
         })
