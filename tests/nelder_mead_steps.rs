@@ -71,16 +71,21 @@ fn stops_only_when_the_simplex_is_small() {
     );
 }
 
-/// The first `k` points at which Nelder–Mead evaluates `f` from the origin of R^3, step 1.
-fn first_points_3d(f: impl Fn(&[f64]) -> f64, k: usize) -> Vec<[f64; 3]> {
+/// The first `k` points at which Nelder–Mead evaluates `f` from `x0` in R^3, step 1.
+fn first_points_from(f: impl Fn(&[f64]) -> f64, x0: [f64; 3], k: usize) -> Vec<[f64; 3]> {
     let mut seen = Vec::new();
     let mut g = |x: &[f64]| {
         seen.push([x[0], x[1], x[2]]);
         f(x)
     };
-    nelder_mead(&mut g, &[0.0; 3], 1.0, k, 0.0, 0.0);
+    nelder_mead(&mut g, &x0, 1.0, k, 0.0, 0.0);
     seen.truncate(k);
     seen
+}
+
+/// The same from the origin.
+fn first_points_3d(f: impl Fn(&[f64]) -> f64, k: usize) -> Vec<[f64; 3]> {
+    first_points_from(f, [0.0; 3], k)
 }
 
 /// Close to 1e-15 in every coordinate.
@@ -134,13 +139,14 @@ fn inside_contraction_is_seven_twelfths_in_three_dimensions() {
     );
 }
 
-/// |x|^2 at the four starting vertices and 1000 + |x|^2 anywhere else: the reflection and the
-/// contraction both fail (worse than every vertex), so the simplex shrinks towards the best
-/// vertex, the origin, by 2/3: the points after the contraction are (2/3) e1, (2/3) e2,
-/// (2/3) e3.
+/// From (1, 1, 1): |x|^2 at the four starting vertices and 1000 + |x|^2 anywhere else. The
+/// reflection and the contraction both fail (worse than every vertex), so the simplex shrinks
+/// towards the best vertex x0 = (1, 1, 1) (f = 3 against 6) by 2/3: the points after the
+/// contraction are x0 + (2/3) e1, x0 + (2/3) e2, x0 + (2/3) e3.
 #[test]
 fn shrink_is_two_thirds_in_three_dimensions() {
-    let start = [[0.0; 3], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
+    let x0 = [1.0; 3];
+    let start = [x0, [2.0, 1.0, 1.0], [1.0, 2.0, 1.0], [1.0, 1.0, 2.0]];
     let f = |x: &[f64]| {
         let r2 = x.iter().map(|xi| xi * xi).sum::<f64>();
         if start.iter().any(|v| v[..] == x[..]) {
@@ -149,10 +155,10 @@ fn shrink_is_two_thirds_in_three_dimensions() {
             1000.0 + r2
         }
     };
-    let p = first_points_3d(f, 9);
+    let p = first_points_from(f, x0, 9);
     for (i, q) in p[6..9].iter().enumerate() {
-        let mut want = [0.0; 3];
-        want[i] = 2.0 / 3.0;
+        let mut want = x0;
+        want[i] += 2.0 / 3.0;
         assert!(near(q, want), "shrunk vertex {i}: {q:?}");
     }
 }
@@ -236,16 +242,22 @@ fn max_of_kinks(x: &[f64]) -> f64 {
 type Case<'a> = (&'a dyn Fn(&[f64]) -> f64, Vec<f64>, usize, &'a str);
 
 /// `minimise` follows that rule to the bit, and counts every evaluation it makes: on the max of
-/// kinks from (1, 1, 1, 1) the simplex stalls and the rule restarts more than once; on a smooth
-/// bowl one restart finds nothing; given exactly the first pass's evaluations as its budget, it
-/// does not restart.
+/// kinks from (1, 1, 1, 1) the simplex stalls and the rule restarts more than once (and, on half
+/// the budget, a restart runs out of it); on a smooth bowl one restart finds nothing; given
+/// exactly the first pass's evaluations as its budget, it does not restart.
 #[test]
 fn minimise_restarts_by_the_documented_rule() {
     use diffdrive::control::hinf_tuning::minimise;
     let bowl = |x: &[f64]| (x[0] - 0.3).powi(2) + (x[1] + 0.2).powi(2) + 1.0;
     let first_pass = nelder_mead(&mut |x: &[f64]| bowl(x), &[2.0, 1.5], 0.3, 2000, 1e-7, 1e-5).2;
-    let cases: [Case; 3] = [
+    let cases: [Case; 4] = [
         (&max_of_kinks, vec![1.0; 4], 3000, "max of kinks"),
+        (
+            &max_of_kinks,
+            vec![1.0; 4],
+            1500,
+            "max of kinks, budget spent in a restart",
+        ),
         (&bowl, vec![2.0, 1.5], 2000, "bowl"),
         (
             &bowl,
@@ -254,7 +266,7 @@ fn minimise_restarts_by_the_documented_rule() {
             "bowl, budget of one pass",
         ),
     ];
-    let mut restarts_seen = Vec::new();
+    let (mut restarts_seen, mut spent) = (Vec::new(), Vec::new());
     for (f, x0, budget, name) in cases {
         let mut calls = 0;
         let mut counted = |x: &[f64]| {
@@ -266,7 +278,12 @@ fn minimise_restarts_by_the_documented_rule() {
         let (xr, fr, ur, restarts) = restarts_by_the_rule(&mut |x: &[f64]| f(x), &x0, budget);
         assert_eq!((x, fx, used), (xr, fr, ur), "{name}");
         restarts_seen.push(restarts);
+        spent.push(used >= budget);
     }
     assert!(restarts_seen[0] >= 2, "{restarts_seen:?}");
-    assert_eq!(restarts_seen[1..], [1, 0], "{restarts_seen:?}");
+    assert!(
+        restarts_seen[1] >= 1 && spent[1],
+        "{restarts_seen:?} {spent:?}"
+    );
+    assert_eq!(restarts_seen[2..], [1, 0], "{restarts_seen:?}");
 }

@@ -45,7 +45,7 @@ fn tune_reports_every_start_and_keeps_the_best() {
     let prob = TuningProblem::new(&p, &Weights::default()).unwrap();
     let opts = TuneOptions {
         random_starts: 2,
-        seed: 3,
+        seed: 7,
         tune_rolloff: false,
         max_evals_per_start: BUDGET,
     };
@@ -109,7 +109,9 @@ fn tune_reports_every_start_and_keeps_the_best() {
     );
     // On this budget the first start improves on D2 (it is not the optimum of the weights).
     assert!(first.gamma < first.initial_gamma);
-    // The result: the earliest start with the lowest gamma.
+    // The result: the earliest start with the lowest gamma, here a random one (with seed 7 the
+    // last start ends lowest, below the first start's end and its start).
+    assert!(res.gamma < first.gamma && res.gamma < res.starts[1].gamma);
     let best = res
         .starts
         .iter()
@@ -119,7 +121,7 @@ fn tune_reports_every_start_and_keeps_the_best() {
     // The random starts were drawn from the seed: the same seed repeats them, another does not.
     let again = tune(&prob, &PiGains::D2, &opts).unwrap();
     assert_eq!(again, res);
-    let other = tune(&prob, &PiGains::D2, &TuneOptions { seed: 4, ..opts }).unwrap();
+    let other = tune(&prob, &PiGains::D2, &TuneOptions { seed: 8, ..opts }).unwrap();
     assert_ne!(other.starts[1].initial, res.starts[1].initial);
     assert_eq!(other.starts[0], res.starts[0]);
 }
