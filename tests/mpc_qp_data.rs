@@ -197,6 +197,26 @@ fn built(solver: &mut QpSolver, before: &QpProblem, prob: &QpProblem) -> QpExpor
     solver.export().expect("built")
 }
 
+/// The constant u0' R u0 that the forms with absolute inputs drop from (26a).
+fn rate_constant(prob: &QpProblem) -> f64 {
+    let r = prob.weights.r;
+    r.x * prob.u0.x * prob.u0.x + r.y * prob.u0.y * prob.u0.y
+}
+
+/// At `z`: every row's residual A z - b is `expected`, and 1/2 z'Pz + q'z plus the constant the
+/// form drops is (26a)'s value `j`.
+fn assert_is_26(qp: &QpExport, z: &[f64], expected: &[f64], j: f64, dropped: f64, what: &str) {
+    assert_eq!(z.len(), qp.n, "{what}: variables");
+    let err = worst(&residual(qp, z), expected);
+    eprintln!("{what}: rows off by {err:.1e}");
+    assert!(err < TOL, "{what}: rows off by {err:e}");
+    let got = qp_objective(qp, z) + dropped;
+    assert!(
+        (got - j).abs() < TOL * (1.0 + j.abs()),
+        "{what}: objective {got} against (26a) {j}"
+    );
+}
+
 /// Tolerance: every quantity is a sum of at most a few hundred products of numbers of order 1-10
 /// (positions of order 10 m on ORCA x5), evaluated in two orders; 1e-11 relative is ~10^5 ulp.
 const TOL: f64 = 1e-11;
@@ -221,7 +241,6 @@ fn sparse_form_is_problem_26_at_any_point() {
             let mut z: Vec<f64> = x.iter().flat_map(|xk| xk.iter().copied()).collect();
             z.extend(pt.u.iter().flat_map(|u| [u.x, u.y]));
             z.push(pt.rho);
-            assert_eq!(z.len(), qp.n);
             // Equality rows: x_k - A_k x_{k-1} - B_k u_k - E_k (x_0 the current state).
             let mut expected = Vec::new();
             for k in 0..H {
@@ -232,17 +251,9 @@ fn sparse_form_is_problem_26_at_any_point() {
             }
             let p: Vec<Vector2<f64>> = x.iter().map(|xk| Vector2::new(xk[0], xk[1])).collect();
             expected.extend(inequality_residuals(prob, &pt.u, &p, pt.rho));
-            let err = worst(&residual(&qp, &z), &expected);
-            eprintln!("problem {i} seed {seed}: rows off by {err:.1e}");
-            assert!(err < TOL, "problem {i} seed {seed}: rows off by {err:e}");
-            let r = prob.weights.r;
-            let constant = r.x * prob.u0.x * prob.u0.x + r.y * prob.u0.y * prob.u0.y;
             let j = objective_26a(prob, &pt.u, p[H - 1], pt.rho);
-            let got = qp_objective(&qp, &z) + constant;
-            assert!(
-                (got - j).abs() < TOL * (1.0 + j.abs()),
-                "problem {i} seed {seed}: objective {got} against (26a) {j}"
-            );
+            let what = format!("problem {i} seed {seed}");
+            assert_is_26(&qp, &z, &expected, j, rate_constant(prob), &what);
             // The objective a solve reports, `QpProblem::objective`, is (26a) too.
             let plan = Plan {
                 x,
@@ -275,23 +286,14 @@ fn lifted_form_is_problem_26_at_any_point() {
             let mut z: Vec<f64> = pt.u.iter().flat_map(|u| [u.x, u.y]).collect();
             z.extend(p.iter().flat_map(|pk| [pk.x, pk.y]));
             z.push(pt.rho);
-            assert_eq!(z.len(), qp.n);
             // Equality rows: p_k minus the position eq. (16) predicts from the inputs.
             let mut expected: Vec<f64> = (0..H).flat_map(|k| [delta(k, 0), delta(k, 1)]).collect();
             expected.extend(inequality_residuals(prob, &pt.u, &p, pt.rho));
-            let err = worst(&residual(&qp, &z), &expected);
-            eprintln!("problem {i} seed {seed}: rows off by {err:.1e}");
-            // The equality rows' coefficients come from the sensitivities (products of up to H
-            // step matrices), the expectation from the step recursion: a few more roundings.
-            assert!(err < TOL, "problem {i} seed {seed}: rows off by {err:e}");
-            let r = prob.weights.r;
-            let constant = r.x * prob.u0.x * prob.u0.x + r.y * prob.u0.y * prob.u0.y;
+            // (The equality rows' coefficients come from the sensitivities, products of up to H
+            // step matrices, the expectation from the step recursion: a few more roundings.)
             let j = objective_26a(prob, &pt.u, p[H - 1], pt.rho);
-            let got = qp_objective(&qp, &z) + constant;
-            assert!(
-                (got - j).abs() < TOL * (1.0 + j.abs()),
-                "problem {i} seed {seed}: objective {got} against (26a) {j}"
-            );
+            let what = format!("problem {i} seed {seed}");
+            assert_is_26(&qp, &z, &expected, j, rate_constant(prob), &what);
         }
     }
 }
@@ -317,19 +319,12 @@ fn condensed_form_is_problem_26_at_any_point() {
                 prev = *u;
             }
             z.push(pt.rho);
-            assert_eq!(z.len(), qp.n);
             // No equality rows; the positions are those eq. (16) predicts.
             let p: Vec<Vector2<f64>> = pt.x.iter().map(|x| Vector2::new(x[0], x[1])).collect();
             let expected = inequality_residuals(prob, &pt.u, &p, pt.rho);
-            let err = worst(&residual(&qp, &z), &expected);
-            eprintln!("problem {i} seed {seed}: rows off by {err:.1e}");
-            assert!(err < TOL, "problem {i} seed {seed}: rows off by {err:e}");
             let j = objective_26a(prob, &pt.u, p[H - 1], pt.rho);
-            let got = qp_objective(&qp, &z) - free_progress;
-            assert!(
-                (got - j).abs() < TOL * (1.0 + j.abs()),
-                "problem {i} seed {seed}: objective {got} against (26a) {j}"
-            );
+            let what = format!("problem {i} seed {seed}");
+            assert_is_26(&qp, &z, &expected, j, -free_progress, &what);
         }
     }
 }
