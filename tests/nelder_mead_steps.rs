@@ -163,10 +163,10 @@ fn shrink_is_two_thirds_in_three_dimensions() {
     }
 }
 
-/// ftol is relative to the best value: on 1e6 + 1e4 |x - 0.3| a simplex of diameter 1e-6 still
-/// spreads its values by up to 1e-2, within ftol = 1e-7 of 1e6 (0.1), so the rule stops there.
-/// (Read as an absolute 1e-7, or as 1e-7 / 1e6, the spread could only be met by a simplex
-/// narrower than the f64 spacing near 0.3, and the run would end on its budget.)
+/// ftol is relative to the best value. On 1e6 + 1e4 |x - 0.3| a simplex of diameter 1e-6 still
+/// spreads its values by up to 1e-2, within ftol = 1e-7 of 1e6 (0.1): the rule stops there,
+/// near the minimiser, well before the budget. The two cases after it tell the relative rule
+/// from others: where the best value is 1 or 1e-3 the spread rule binds after the diameter.
 #[test]
 fn the_value_spread_is_measured_relative_to_the_best_value() {
     let mut f = |x: &[f64]| 1e6 + 1e4 * (x[0] - 0.3).abs();
@@ -184,6 +184,16 @@ fn the_value_spread_is_measured_relative_to_the_best_value() {
     let (x, _, evals) = nelder_mead(&mut g, &[0.0], 1.0, 10_000, 1e-7, 1e-6);
     assert!(evals < 10_000, "stopped by its rule: {evals}");
     assert!((x[0] - 0.3).abs() < 1e-9, "x {}", x[0]);
+    // With a best value of 1e-3 (1e-3 + 10 |x - 0.3|) the rule asks for a spread of 1e-10, so
+    // the run goes on past the point where the diameter alone stops it (ftol = 1e300 makes the
+    // spread rule always met); a spread measured against 1/|best| or 1 + |best| would not.
+    let mut h = |x: &[f64]| 1e-3 + 10.0 * (x[0] - 0.3).abs();
+    let (_, _, by_spread) = nelder_mead(&mut h, &[0.0], 1.0, 10_000, 1e-7, 1e-6);
+    let (_, _, by_diameter) = nelder_mead(&mut h, &[0.0], 1.0, 10_000, 1e300, 1e-6);
+    assert!(
+        by_diameter < by_spread && by_spread < 10_000,
+        "{by_diameter} {by_spread}"
+    );
 }
 
 /// The budget is checked before each iteration: with a budget of 2 in one dimension the two

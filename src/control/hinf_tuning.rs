@@ -326,7 +326,9 @@ pub fn minimise(
         // (cargo-mutants: `1e-6 * |fx|` -> `1e-6 / |fx|` survives: it changes only when the
         // restarts stop, by a factor |fx|^2 in the threshold, and gamma is of order 1 here; the
         // tuned result is checked against an independent sweep (tests/tune_hinf.rs), which
-        // both thresholds meet.)
+        // both thresholds meet. `f2 < fx` -> `f2 <= fx` is equivalent: at f2 == fx the gain 0
+        // fails the threshold anyway; the threshold's `>` -> `>=` and the update's `<` -> `<=`
+        // below differ only on exact ties.)
         let improved = f2 < fx && (fx - f2) > 1e-6 * fx.abs();
         if f2 < fx {
             x = x2;
