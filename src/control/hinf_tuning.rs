@@ -352,9 +352,9 @@ fn random_start(
     let spread = RANDOM_SPREAD.ln();
     let mut last = x_first.to_vec();
     for draw in 1..=MAX_DRAWS {
-        // (cargo-mutants: `c + draw` -> `c - draw` survives: the draw is uniform on a
-        // symmetric interval, so the mirrored start has the same distribution; only which
-        // starts a given seed yields changes, and no rule fixes that.)
+        // (The draw is uniform on a symmetric interval: cargo-mutants' `c + draw` ->
+        // `c - draw` has the same distribution, and tests/tune_starts.rs catches it only
+        // because it relies on which start seed 7 makes win.)
         let x: Vec<f64> = x_first
             .iter()
             .map(|&c| c + rng.random_range(-spread..=spread))
@@ -420,7 +420,6 @@ pub fn tune(
         .iter()
         .filter(|s| s.gamma.is_finite())
         .fold(None::<&StartResult>, |b, s| match b {
-            // (cargo-mutants: `<=` -> `<` differs only on an exact tie of two starts' gamma.)
             Some(b) if b.gamma <= s.gamma => Some(b),
             _ => Some(s),
         })
