@@ -5,19 +5,10 @@ use diffdrive::control::{
     closed_loop_system, InnerClosedLoop, LoopAnalysis, LoopTransfers, PiGains,
 };
 use diffdrive::linear::{expm, logspace, sigma_max, C2dMethod, LinearError, StateSpace};
-use diffdrive::model::LpvPlant;
-use diffdrive::robot::Robot;
-use diffdrive::scene::load_robot;
 use nalgebra::{Complex, DMatrix};
-use std::path::Path;
 
-fn robot(name: &str) -> Robot {
-    load_robot(Path::new(&format!(
-        "{}/scenes/robots/{name}.ron",
-        env!("CARGO_MANIFEST_DIR")
-    )))
-    .unwrap()
-}
+mod bundled;
+use bundled::{lpv, plant, robot, OMEGA_EQ, V_EQ};
 
 fn cases() -> Vec<(&'static str, PiGains)> {
     vec![
@@ -73,7 +64,7 @@ fn loop_transfers_match_the_frequency_domain_formulas() {
         [(name, k), (name, kd)]
     });
     for (name, k) in cases {
-        let p = LpvPlant::new(&robot(name), 2.0, 1.2).to_state_space();
+        let p = plant(name);
         let t = LoopTransfers::new(&p, &k).unwrap();
         for w in logspace(-1.0, 3.0, 25) {
             let pj = p.freq_response(w);
@@ -149,7 +140,7 @@ fn a_siso_loop_has_the_hand_computed_transfers() {
 /// time; each case below breaks exactly one of these.
 #[test]
 fn closed_loop_system_refuses_what_it_cannot_close() {
-    let p = LpvPlant::new(&robot("p2"), 2.0, 1.2).to_state_space();
+    let p = plant("p2");
     let k = PiGains::D2.to_state_space();
     assert!(closed_loop_system(&p, &k).is_ok());
     let gain = |rows: usize, cols: usize| {
@@ -192,7 +183,7 @@ fn closed_loop_system_refuses_what_it_cannot_close() {
 fn t_e_equals_the_inner_closed_loop() {
     // InnerClosedLoop::new assembles A_cl entry by entry (a separate implementation).
     for (name, g) in cases() {
-        let lpv = LpvPlant::new(&robot(name), 2.0, 1.2);
+        let lpv = lpv(name);
         let inner = InnerClosedLoop::new(&lpv, &g);
         let cl = inner.to_state_space();
         let t = LoopTransfers::new(&lpv.to_state_space(), &g.to_state_space()).unwrap();
@@ -259,7 +250,7 @@ fn eq5_zoh_equals_the_continuous_response_at_the_samples_and_tustin_does_not() {
     // Independent value: the closed form y(t) = C A^-1 (e^{At} - I) B at t = k dt.
     let tustin = C2dMethod::Tustin { prewarp: None };
     for (name, g) in cases() {
-        let lpv = LpvPlant::new(&robot(name), 2.0, 1.2);
+        let lpv = lpv(name);
         let cl = InnerClosedLoop::new(&lpv, &g);
         // ZOH is exact for a held step, at the paper's 15 Hz and at 1 kHz.
         for dt in [1.0 / 15.0, 1e-3] {
@@ -282,7 +273,7 @@ fn peaks_match_a_dense_frequency_sweep() {
     // Second computation: sigma_max on a dense log grid (a lower bound that must come within
     // 0.5 % of the level-set norm).
     for (name, g) in cases() {
-        let a = LoopAnalysis::for_robot(&robot(name), 2.0, 1.2, &g).unwrap();
+        let a = LoopAnalysis::for_robot(&robot(name), V_EQ, OMEGA_EQ, &g).unwrap();
         assert!(a.stable);
         let w = logspace(-3.0, 4.0, 4000);
         let t = &a.transfers;
@@ -312,7 +303,7 @@ fn peaks_match_a_dense_frequency_sweep() {
 fn bandwidth_is_the_minus_3_db_point_of_each_diagonal_channel() {
     // Definition check: |T_kk(j B)| = 10^(-3/20) |T_kk(0)|, and the gain is above it just before.
     for (name, g) in cases() {
-        let a = LoopAnalysis::for_robot(&robot(name), 2.0, 1.2, &g).unwrap();
+        let a = LoopAnalysis::for_robot(&robot(name), V_EQ, OMEGA_EQ, &g).unwrap();
         let ch = a.channels.unwrap();
         for (k, c) in ch.iter().enumerate() {
             let b = c.bandwidth.unwrap();
@@ -337,7 +328,7 @@ fn bandwidth_is_the_minus_3_db_point_of_each_diagonal_channel() {
 fn table1_p2_is_stable_under_d2_and_no_backemf_p2_is_open_loop_unstable() {
     // docs/paper-notes.md: with Table I's back-EMF P2 is stable at (2, 1.2); without it the d < 0
     // robot has a right-half-plane pole (about 1.39).
-    let open = |name: &str| LpvPlant::new(&robot(name), 2.0, 1.2).to_state_space();
+    let open = |name: &str| plant(name);
     assert!(open("p2").is_stable());
     let p2n = open("p2-no-backemf");
     let rhp: Vec<_> = p2n.poles().into_iter().filter(|p| p.re > 0.0).collect();
@@ -352,7 +343,7 @@ fn table1_p2_is_stable_under_d2_and_no_backemf_p2_is_open_loop_unstable() {
 fn a_weak_controller_leaves_the_unstable_plant_unstable() {
     // A tiny omega gain cannot move the RHP pole at ~1.39: the loop is reported unstable with
     // infinite peaks and no step metrics.
-    let p = LpvPlant::new(&robot("p2-no-backemf"), 2.0, 1.2).to_state_space();
+    let p = plant("p2-no-backemf");
     let weak = PiGains {
         g2: 1e-3,
         z2: 1e-3,
@@ -360,7 +351,7 @@ fn a_weak_controller_leaves_the_unstable_plant_unstable() {
     };
     let a = LoopAnalysis::new(&p, &weak).unwrap();
     assert!(!a.stable);
-    let lpv = LpvPlant::new(&robot("p2-no-backemf"), 2.0, 1.2);
+    let lpv = lpv("p2-no-backemf");
     assert!(!InnerClosedLoop::new(&lpv, &weak).is_stable());
     assert!(InnerClosedLoop::new(&lpv, &PiGains::D2).is_stable());
     assert!(a.poles.iter().any(|p| p.re > 0.0));

@@ -6,19 +6,15 @@ use diffdrive::control::{
     tune, LoopAnalysis, PiGains, TuneOptions, TuningProblem, Weight, Weights,
 };
 use diffdrive::linear::{hinf_norm, logspace, sigma_max};
-use diffdrive::model::LpvPlant;
-use diffdrive::scene::load_robot;
 use diffdrive::scene::load_weights;
 use nalgebra::{Complex, DMatrix};
 use std::path::{Path, PathBuf};
 
+mod bundled;
+use bundled::plant;
+
 fn root(rel: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join(rel)
-}
-
-fn plant(name: &str) -> diffdrive::linear::StateSpace {
-    let r = load_robot(&root(&format!("scenes/robots/{name}.ron"))).unwrap();
-    LpvPlant::new(&r, 2.0, 1.2).to_state_space()
 }
 
 #[test]

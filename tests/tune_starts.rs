@@ -16,15 +16,9 @@
 use diffdrive::control::hinf_tuning::{minimise, MAX_DRAWS, RANDOM_SPREAD};
 use diffdrive::control::{tune, PiGains, TuneError, TuneOptions, TuningProblem, Weights};
 use diffdrive::linear::StateSpace;
-use diffdrive::model::LpvPlant;
-use diffdrive::scene::load_robot;
-use std::path::Path;
 
-fn plant(name: &str) -> StateSpace {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let r = load_robot(&root.join(format!("scenes/robots/{name}.ron"))).unwrap();
-    LpvPlant::new(&r, 2.0, 1.2).to_state_space()
-}
+mod bundled;
+use bundled::plant;
 
 /// The log-distance of each tuned parameter (g1, z1, g2, z2, roll-off) from `b`'s.
 fn log_distances(a: &PiGains, b: &PiGains) -> [f64; 5] {
