@@ -96,6 +96,8 @@ impl OuterClock {
 }
 
 /// Samples [`simulate`] reserves in its record before the run starts.
+// (cargo-mutants: `1 << 14` -> `1 >> 14` reserves nothing, equivalent in every result for the
+// reason given at `Record::with_capacity`.)
 pub const RESERVED_SAMPLES: usize = 1 << 14;
 
 /// Limits past which a state is called a runaway: |v| (m/s), |omega| (rad/s), |i| (A).
