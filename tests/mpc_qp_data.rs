@@ -61,6 +61,11 @@ struct Point {
     rho: f64,
 }
 
+/// The position (x, y) of a state: its first two entries (eq. 16's state order).
+fn position(x: &State) -> Vector2<f64> {
+    Vector2::new(x[0], x[1])
+}
+
 /// Eq. (16) iterated by hand from x0.
 fn states(prob: &QpProblem, u: &[Vector2<f64>]) -> Vec<State> {
     let mut x = prob.x0;
@@ -249,7 +254,7 @@ fn sparse_form_is_problem_26_at_any_point() {
                 let r = x[k] - (m.a * prev + m.b * pt.u[k] + m.e);
                 expected.extend(r.iter().copied());
             }
-            let p: Vec<Vector2<f64>> = x.iter().map(|xk| Vector2::new(xk[0], xk[1])).collect();
+            let p: Vec<Vector2<f64>> = x.iter().map(position).collect();
             expected.extend(inequality_residuals(prob, &pt.u, &p, pt.rho));
             let j = objective_26a(prob, &pt.u, p[H - 1], pt.rho);
             let what = format!("problem {i} seed {seed}");
@@ -281,7 +286,7 @@ fn lifted_form_is_problem_26_at_any_point() {
             // The positions are variables: move them off the prediction by a known amount.
             let delta = |k: usize, c: usize| Vector2::new(0.02, -0.03)[c] * (k as f64 + 1.0);
             let p: Vec<Vector2<f64>> = (0..H)
-                .map(|k| Vector2::new(pt.x[k][0] + delta(k, 0), pt.x[k][1] + delta(k, 1)))
+                .map(|k| position(&pt.x[k]) + Vector2::new(delta(k, 0), delta(k, 1)))
                 .collect();
             let mut z: Vec<f64> = pt.u.iter().flat_map(|u| [u.x, u.y]).collect();
             z.extend(p.iter().flat_map(|pk| [pk.x, pk.y]));
@@ -307,9 +312,7 @@ fn condensed_form_is_problem_26_at_any_point() {
         check_cones(&qp, 0);
         // The free response (dU = 0: every input u0), whose progress the QP drops.
         let free = states(prob, &[prob.u0; H]);
-        let free_progress = prob
-            .progress_dir
-            .dot(&Vector2::new(free[H - 1][0], free[H - 1][1]));
+        let free_progress = prob.progress_dir.dot(&position(&free[H - 1]));
         for seed in [0.0, 1.7] {
             let pt = point(prob, seed);
             let mut z = Vec::new();
@@ -320,7 +323,7 @@ fn condensed_form_is_problem_26_at_any_point() {
             }
             z.push(pt.rho);
             // No equality rows; the positions are those eq. (16) predicts.
-            let p: Vec<Vector2<f64>> = pt.x.iter().map(|x| Vector2::new(x[0], x[1])).collect();
+            let p: Vec<Vector2<f64>> = pt.x.iter().map(position).collect();
             let expected = inequality_residuals(prob, &pt.u, &p, pt.rho);
             let j = objective_26a(prob, &pt.u, p[H - 1], pt.rho);
             let what = format!("problem {i} seed {seed}");

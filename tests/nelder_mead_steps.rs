@@ -88,6 +88,11 @@ fn first_points_3d(f: impl Fn(&[f64]) -> f64, k: usize) -> Vec<[f64; 3]> {
     first_points_from(f, [0.0; 3], k)
 }
 
+/// |x - (c, c, c)|^2.
+fn squared_distance_to(c: f64) -> impl Fn(&[f64]) -> f64 {
+    move |x| x.iter().map(|xi| (xi - c).powi(2)).sum()
+}
+
 /// Close to 1e-15 in every coordinate.
 fn near(a: &[f64; 3], b: [f64; 3]) -> bool {
     a.iter().zip(&b).all(|(x, y)| (x - y).abs() < 1e-15)
@@ -109,7 +114,7 @@ fn near(a: &[f64; 3], b: [f64; 3]) -> bool {
 /// the reflection 2 (a + r + e1)/3 - e2 = (170/81, 35/81, 26/81).
 #[test]
 fn expansion_is_five_thirds_in_three_dimensions() {
-    let p = first_points_3d(|x| x.iter().map(|xi| (xi - 10.0).powi(2)).sum::<f64>(), 8);
+    let p = first_points_3d(squared_distance_to(10.0), 8);
     assert!(near(&p[4], [2.0 / 3.0; 3]), "reflection {:?}", p[4]);
     assert!(near(&p[5], [8.0 / 9.0; 3]), "expansion {:?}", p[5]);
     let r = [34.0 / 27.0, 34.0 / 27.0, -11.0 / 27.0];
@@ -126,7 +131,7 @@ fn expansion_is_five_thirds_in_three_dimensions() {
 /// so the inside contraction c - (7/12)(c - w) = (5/36, 5/36, 7/12) is the sixth point.
 #[test]
 fn inside_contraction_is_seven_twelfths_in_three_dimensions() {
-    let p = first_points_3d(|x| x.iter().map(|xi| (xi - 0.1).powi(2)).sum::<f64>(), 6);
+    let p = first_points_3d(squared_distance_to(0.1), 6);
     assert!(
         near(&p[4], [2.0 / 3.0, 2.0 / 3.0, -1.0]),
         "reflection {:?}",
