@@ -19,6 +19,7 @@ fn shifted_drops_the_first_step_and_extrapolates_the_last() {
             Vector2::new(3.0, 0.3),
         ],
         rho: 0.25,
+        ..Plan::default()
     };
     let s = plan.shifted();
     assert_eq!(s.x, vec![state(1.0), state(3.0), state(5.0)]);
@@ -39,6 +40,7 @@ fn shifted_one_step_plan_keeps_its_state() {
         x: vec![state(2.0)],
         u: vec![Vector2::new(1.0, -0.5)],
         rho: 0.0,
+        ..Plan::default()
     };
     let s = plan.shifted();
     assert_eq!(s.x, vec![state(2.0)]);
@@ -55,6 +57,7 @@ fn shifted_five_step_plan_extrapolates_from_its_last_two_states() {
         x: [0.0, 1.0, 3.0, 6.0, 10.0].map(state).to_vec(),
         u: vec![Vector2::new(1.0, 0.5); 5],
         rho: 0.0,
+        ..Plan::default()
     };
     let s = plan.shifted();
     assert_eq!(s.x, [1.0, 3.0, 6.0, 10.0, 14.0].map(state).to_vec());

@@ -264,6 +264,7 @@ fn sparse_form_is_problem_26_at_any_point() {
                 x,
                 u: pt.u.clone(),
                 rho: pt.rho,
+                ..Plan::default()
             };
             let reported = prob.objective(&plan);
             assert!(

@@ -37,6 +37,7 @@ fn row(robot: &'static str, horizon: usize, lap: f64, delta_e: f64, done: bool) 
             borders: Vec::new(),
             mpc_horizon: Some(horizon),
             horizons: Vec::new(),
+            settings: None,
         },
     }
 }

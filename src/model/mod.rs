@@ -15,7 +15,7 @@ pub use contact::{
     ContactForces, NormalLoads, SlipTelemetry, SteadyTurnForces, GRAVITY,
 };
 pub use dynamics::{accelerations, mechanical_eigenvalues, LinearDynamics};
-pub use kinematics::{unicycle_rhs, LpvKinematics, Pose};
+pub use kinematics::{unicycle_rhs, KinematicsMethod, LpvKinematics, Pose};
 pub use lpv_plant::{input_map, LpvPlant};
 pub use motor::{
     aggregate_force_torque, average_difference_from_voltages, voltages_from_average_difference,

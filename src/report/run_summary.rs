@@ -20,6 +20,8 @@ struct RunJson<'a> {
     outer_ticks: usize,
     notes: &'a [String],
     metrics: serde_json::Map<String, serde_json::Value>,
+    /// A race's settings (`null` for other tasks).
+    settings: &'a Option<serde_json::Value>,
     files: Vec<String>,
 }
 
@@ -36,6 +38,7 @@ pub fn run_json(r: &RunResult, files: &[PathBuf]) -> serde_json::Value {
         outer_ticks: r.record.outer_tick.iter().filter(|&&b| b).count(),
         notes: &r.notes,
         metrics: r.metrics.to_json(),
+        settings: &r.settings,
         files: files.iter().map(|f| f.display().to_string()).collect(),
     };
     serde_json::to_value(&obj).unwrap_or(serde_json::Value::Null)

@@ -2,8 +2,8 @@
 //! and where that default comes from, converted to [`MpcConfig`] by [`MpcSpec::config`].
 
 use crate::control::mpc::{
-    BorderInset, ControllerStateEstimate, Formulation, InnerMethod, MpcConfig, MpcConfigError,
-    SolverSettings,
+    BorderInset, BorderSlack, ControllerStateEstimate, Formulation, GripLimit, InnerMethod,
+    KinematicsMethod, MpcConfig, MpcConfigError, Recovery, SolverSettings,
 };
 use serde::{Deserialize, Serialize};
 
@@ -51,6 +51,23 @@ pub struct MpcSpec {
     pub warmup_iterations: usize,
     /// Most solves on a tick that restarts after a failed QP (default 2).
     pub reinit_solves: usize,
+    /// Discretisation of the kinematics in the prediction: `Euler` (default, the paper's
+    /// eq. 1), `Midpoint` or `Exact` (the arc at constant v, omega).
+    pub kinematics: KinematicsMethod,
+    /// Border slacks: `Shared` (default, the paper's one rho) or `PerStage`.
+    pub border_slack: BorderSlack,
+    /// A soft friction circle per stage, written `grip: Grip(fraction: 0.7, weight: 10000.0)`
+    /// (scene files take an option's value without `Some`); default `None` (the paper has
+    /// none). Needs `formulation: Lifted`.
+    pub grip: Option<GripLimit>,
+    /// A terminal speed bound from braking at this deceleration, m/s^2 (`terminal_decel: 1.5`);
+    /// default `None` (the paper has none). Needs `formulation: Lifted`.
+    pub terminal_decel: Option<f64>,
+    /// After a failed QP: `Rollout` (default) or `Brake(deceleration in m/s^2)`.
+    pub recovery: Recovery,
+    /// Restart from a rollout when the whole plan is slower than this, m/s
+    /// (`restart_below: 0.3`; default `None`).
+    pub restart_below: Option<f64>,
 }
 
 impl Default for MpcSpec {
@@ -73,6 +90,12 @@ impl Default for MpcSpec {
             reuse_tolerance: c.reuse_tolerance,
             warmup_iterations: c.warmup_iterations,
             reinit_solves: c.reinit_solves,
+            kinematics: c.kinematics,
+            border_slack: c.border_slack,
+            grip: c.grip,
+            terminal_decel: c.terminal_decel,
+            recovery: c.recovery,
+            restart_below: c.restart_below,
         }
     }
 }
@@ -105,6 +128,12 @@ impl MpcSpec {
             reuse_tolerance: self.reuse_tolerance,
             warmup_iterations: self.warmup_iterations,
             reinit_solves: self.reinit_solves,
+            kinematics: self.kinematics,
+            border_slack: self.border_slack,
+            grip: self.grip,
+            terminal_decel: self.terminal_decel,
+            recovery: self.recovery,
+            restart_below: self.restart_below,
         }
     }
 }

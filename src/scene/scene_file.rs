@@ -58,6 +58,8 @@ pub enum SceneTask {
         mpc: MpcConfig,
         /// Longest run, s.
         max_time: f64,
+        /// What a violation of the track limits does.
+        track_limits: crate::sim::TrackLimitMode,
     },
 }
 

@@ -154,6 +154,11 @@ pub enum Task {
         /// The MPC's settings (defaults: the paper's).
         #[serde(default)]
         mpc: MpcSpec,
+        /// What a chassis corner beyond a border does: `Stop` (default) ends the race as
+        /// off_track there, on every plant (on the physics plant a wall stops it first); `Count`
+        /// counts the violations and lets the race go on.
+        #[serde(default)]
+        track_limits: crate::sim::TrackLimitMode,
     },
 }
 

@@ -34,6 +34,7 @@ pub(crate) fn validate_task(
             laps,
             max_time,
             mpc,
+            track_limits,
         } => {
             check_race(*scale, *laps, *max_time, at)?;
             check_mpc(mpc, inner_rate, at)?;
@@ -43,6 +44,7 @@ pub(crate) fn validate_task(
                 track: Box::new(track),
                 mpc: cfg,
                 max_time: *max_time,
+                track_limits: *track_limits,
             })
         }
     }

@@ -6,10 +6,12 @@
 mod observer;
 mod outcome;
 mod record;
+mod track_limit;
 
 pub use observer::{Observer, OnOuterTick};
 pub use outcome::Outcome;
 pub use record::Record;
+pub use track_limit::{TrackLimitMode, TrackLimits, Violation};
 
 use crate::control::{Command, OuterLoop, PiController};
 use crate::plant::{Feedback, Measurement, Plant, PlantEvent};
@@ -173,6 +175,24 @@ where
     O: OuterLoop + ?Sized,
     V: Observer<O> + ?Sized,
 {
+    simulate_on_track(plant, inner, outer, cfg, observer, None)
+}
+
+/// [`simulate`] with the track-limit rule `limits` checked at every inner sample (after the
+/// sample is recorded): in [`TrackLimitMode::Stop`] the first violation ends the run as
+/// [`Outcome::OffTrack`]; either way the first one is kept in `limits.first`.
+pub fn simulate_on_track<O, V>(
+    plant: &mut dyn Plant,
+    inner: &mut PiController,
+    outer: &mut O,
+    cfg: &SimConfig,
+    observer: &mut V,
+    mut limits: Option<&mut TrackLimits>,
+) -> Record
+where
+    O: OuterLoop + ?Sized,
+    V: Observer<O> + ?Sized,
+{
     let dt_inner = 1.0 / cfg.inner_rate_hz;
     let substeps = cfg.plant_substeps.max(1);
     let dt_plant = dt_inner / substeps as f64;
@@ -221,6 +241,18 @@ where
         rec.push_contact((v_meas, omega_meas), plant.slip_telemetry());
         rec.outer_tick.push(tick);
         rec.push_telemetry(&telemetry);
+        if let Some(lim) = limits.as_deref_mut() {
+            if let Some(v) = lim.check(m.t, &m.pose) {
+                if lim.mode == TrackLimitMode::Stop {
+                    outcome = Some(Outcome::OffTrack {
+                        t: v.t,
+                        s: v.s,
+                        depth: v.depth,
+                    });
+                    break;
+                }
+            }
+        }
         for _ in 0..substeps {
             plant.step(e_r, e_l, dt_plant);
         }

@@ -123,7 +123,9 @@ pub fn racing_metrics(
         common: common_metrics(r),
         lap_time_s: rep.lap_times.first().copied().unwrap_or(f64::NAN),
         laps_completed: rep.lap_times.len(),
-        track_violations: rep.violations.violating,
+        // A wall contact is a violation too (the chassis is at the border, within the contact
+        // distance): each counts as one violating sample.
+        track_violations: rep.violations.violating + wall_collisions,
         max_violation_m: rep.violations.max_depth,
         qp_failures: stats.qp_failures,
         mpc_reinitializations: stats.reinitializations,

@@ -5,49 +5,98 @@ use super::evaluate::SLIP_THRESHOLD;
 use crate::sim::Record;
 use serde::Serialize;
 
-/// When each flagged event first happened, s (`None`: it never did).
+/// The first occurrence of a flagged event: when, where along the centre line (races only),
+/// and whether the run ended because of it.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct FlagEvent {
+    /// Time, s.
+    pub t: f64,
+    /// Arc length of the axle centre's projection on the track's centre line, m (`None`
+    /// without a track).
+    pub s: Option<f64>,
+    /// True when this event is the cause of the run's end.
+    pub ended_run: bool,
+}
+
+/// The first occurrence of each flagged event (`None`: it never happened).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
 pub struct Flags {
     /// The supply clamped the inner loop's output.
-    pub saturation: Option<f64>,
+    pub saturation: Option<FlagEvent>,
     /// The physics plant's wheels actually slid (a wheel's force on its friction cone).
-    pub slip: Option<f64>,
+    pub slip: Option<FlagEvent>,
     /// A wheel's friction demand |F| / (mu N) exceeded 1 on a plant that holds its wheels
     /// whatever the force (lpv, nonlinear, physics with NoSlip): a real robot would slip there.
-    pub grip_exceeded: Option<f64>,
+    pub grip_exceeded: Option<FlagEvent>,
     /// A driven wheel would have lifted (its load balance went negative).
-    pub wheel_lift: Option<f64>,
+    pub wheel_lift: Option<FlagEvent>,
+    /// A chassis corner went beyond a track border (the track-limit rule).
+    pub off_track: Option<FlagEvent>,
+    /// The chassis hit a track wall (physics plant).
+    pub wall: Option<FlagEvent>,
 }
 
 impl Flags {
-    /// The flags of a record.
-    pub fn of(r: &Record) -> Flags {
-        let first = |hit: &dyn Fn(usize) -> bool| (0..r.len()).find(|&i| hit(i)).map(|i| r.t[i]);
+    /// The flags of a record; `s_of` gives the centre-line arc length of a position (races),
+    /// `first_violation` the track-limit rule's first violation, if any.
+    pub fn of(
+        r: &Record,
+        mut s_of: Option<&mut dyn FnMut(f64, f64) -> f64>,
+        first_violation: Option<crate::sim::Violation>,
+    ) -> Flags {
+        let outcome = r.outcome.clone().unwrap_or(crate::sim::Outcome::Completed);
+        let mut at = |i: usize, ended_run: bool| FlagEvent {
+            t: r.t[i],
+            s: s_of.as_mut().map(|f| f(r.x[i], r.y[i])),
+            ended_run,
+        };
+        let first = |hit: &dyn Fn(usize) -> bool| (0..r.len()).find(|&i| hit(i));
+        let saturation = first(&|i| r.saturated[i]).map(|i| at(i, false));
+        let slip = first(&|i| r.sliding[i]).map(|i| at(i, false));
+        // A Coulomb wheel on its cone sits at a friction use of 1 to rounding: only a demand
+        // beyond 1 by more than rounding counts.
+        let grip_exceeded = first(&|i| r.friction_use[i].abs() > SLIP_THRESHOLD * (1.0 + 1e-9))
+            .map(|i| at(i, false));
+        let wheel_lift = first(&|i| r.wheel_lift[i]).map(|i| at(i, false));
+        let off_track = first_violation.map(|v| FlagEvent {
+            t: v.t,
+            s: Some(v.s),
+            ended_run: matches!(outcome, crate::sim::Outcome::OffTrack { .. }),
+        });
+        let wall = r.events.iter().find_map(|e| match e {
+            crate::plant::PlantEvent::Collision { t, x, y } => Some(FlagEvent {
+                t: *t,
+                s: s_of.as_mut().map(|f| f(*x, *y)),
+                ended_run: matches!(&outcome, crate::sim::Outcome::Aborted { t: te, why }
+                    if te == t && why.contains("wall")),
+            }),
+        });
         Flags {
-            saturation: first(&|i| r.saturated[i]),
-            slip: first(&|i| r.sliding[i]),
-            // A Coulomb wheel on its cone sits at a friction use of 1 to rounding: only a
-            // demand beyond 1 by more than rounding counts.
-            grip_exceeded: first(&|i| r.friction_use[i].abs() > SLIP_THRESHOLD * (1.0 + 1e-9)),
-            wheel_lift: first(&|i| r.wheel_lift[i]),
+            saturation,
+            slip,
+            grip_exceeded,
+            wheel_lift,
+            off_track,
+            wall,
         }
     }
 
-    /// `+saturation`, `+slip`, `+grip_exceeded`, `+wheel_lift`, in that order, for the flags
-    /// that are set.
+    /// `+saturation`, `+slip`, `+grip_exceeded`, `+wheel_lift`, `+off_track`, `+wall`, in that
+    /// order, for the flags that are set.
     pub fn suffix(&self) -> String {
         let mut s = String::new();
-        if self.saturation.is_some() {
-            s.push_str("+saturation");
-        }
-        if self.slip.is_some() {
-            s.push_str("+slip");
-        }
-        if self.grip_exceeded.is_some() {
-            s.push_str("+grip_exceeded");
-        }
-        if self.wheel_lift.is_some() {
-            s.push_str("+wheel_lift");
+        for (name, f) in [
+            ("saturation", self.saturation),
+            ("slip", self.slip),
+            ("grip_exceeded", self.grip_exceeded),
+            ("wheel_lift", self.wheel_lift),
+            ("off_track", self.off_track),
+            ("wall", self.wall),
+        ] {
+            if f.is_some() {
+                s.push('+');
+                s.push_str(name);
+            }
         }
         s
     }

@@ -12,7 +12,10 @@ use crate::model::{LpvPlant, Pose};
 use crate::plant::{build_plant, Plant, PlantKind};
 use crate::scene::schema::{sequence_at, CommandPiece};
 use crate::scene::{Scene, SceneTask};
-use crate::sim::{simulate, Observer, OnOuterTick, Outcome, Record, SimConfig};
+use crate::sim::{
+    simulate, simulate_on_track, Observer, OnOuterTick, Outcome, Record, SimConfig, TrackLimitMode,
+    TrackLimits,
+};
 use std::path::PathBuf;
 
 /// The result of one run.
@@ -41,12 +44,54 @@ pub struct RunResult {
     /// MPC predicted horizons (x, y), one every [`super::observers::HORIZON_EVERY`] steps; empty
     /// without an MPC.
     pub horizons: Vec<Vec<(f64, f64)>>,
+    /// A race's settings as run (horizon, contact, mu, v_max, border inset, track limits and
+    /// the MPC's options); `None` for other tasks.
+    pub settings: Option<serde_json::Value>,
+}
+
+/// The settings a race ran with, for its JSON: every option that changes the lap.
+fn race_settings(scene: &Scene, case: usize, plant: PlantKind) -> Option<serde_json::Value> {
+    let SceneTask::Racing {
+        mpc, track_limits, ..
+    } = &scene.task
+    else {
+        return None;
+    };
+    let (_, robot) = &scene.robots[case];
+    let footprint = crate::track::Footprint {
+        length: robot.chassis_length,
+        width: robot.chassis_width,
+    };
+    let contact = match plant {
+        PlantKind::Physics => format!("{:?}", scene.plant.wheel_contact),
+        _ => "model (wheels always grip)".to_string(),
+    };
+    Some(serde_json::json!({
+        "horizon": mpc.horizon,
+        "rate_hz": mpc.rate_hz,
+        "contact": contact,
+        "mu": robot.contact.friction_coefficient,
+        "v_max": mpc.v_max,
+        "border_inset": mpc.border_inset.metres(&footprint),
+        "track_limits": track_limits.name(),
+        "kinematics": format!("{:?}", mpc.kinematics),
+        "border_slack": format!("{:?}", mpc.border_slack),
+        "grip": mpc.grip.map(|g| serde_json::json!({"fraction": g.fraction, "weight": g.weight})),
+        "terminal_decel": mpc.terminal_decel,
+        "recovery": format!("{:?}", mpc.recovery),
+        "restart_below": mpc.restart_below,
+        "q_rho": mpc.q_rho,
+        "r": mpc.r.0,
+        "trust_region": mpc.trust_region,
+        "formulation": mpc.formulation.name(),
+    }))
 }
 
 impl RunResult {
-    /// The outcome and its flags as one label: `completed`, `aborted+saturation`, ...
+    /// The outcome's name, the cause of the run's end (`completed`, `off_track`, `aborted`,
+    /// ...); the flags raised on the way are in `flags`, each with its time.
     pub fn label(&self) -> String {
-        format!("{}{}", self.outcome.name(), self.flags.suffix())
+        self.outcome.name().to_string()
     }
 }
 
@@ -210,6 +255,7 @@ pub fn run_case_with(
 ) -> RunResult {
     let mut s = build(scene, case, plant);
     let mut progress = OnOuterTick(on_tick);
+    let mut limits: Option<TrackLimits> = None;
     let (record, metrics, horizons) = match &mut s.outer {
         Outer::Commands(c) => {
             let rec = run(&mut s.plant, &mut s.inner, c, &s.sim, &mut progress);
@@ -229,12 +275,23 @@ pub fn run_case_with(
         }
         Outer::Racing(mpc) => {
             let mut capture = RacingCapture::new(opts.dump_qp.clone());
-            let rec = run(
-                &mut s.plant,
+            let (_, robot) = &scene.robots[case];
+            let mode = match &scene.task {
+                SceneTask::Racing { track_limits, .. } => *track_limits,
+                _ => TrackLimitMode::Stop,
+            };
+            let footprint = crate::track::Footprint {
+                length: robot.chassis_length,
+                width: robot.chassis_width,
+            };
+            let mut lim = TrackLimits::new(mpc.track().clone(), footprint, mode);
+            let rec = simulate_on_track(
+                s.plant.as_mut(),
                 &mut s.inner,
                 mpc.as_mut(),
                 &s.sim,
                 &mut (&mut progress, &mut capture),
+                Some(&mut lim),
             );
             if capture.dump_errors > 0 {
                 s.notes.push(format!(
@@ -246,6 +303,7 @@ pub fn run_case_with(
             let track = mpc.track();
             let stats = mpc.stats();
             let m = Metrics::Racing(racing_metrics(&rec, track, robot, &stats, &capture.step_ms));
+            limits = Some(lim);
             (rec, m, capture.horizons)
         }
     };
@@ -253,11 +311,26 @@ pub fn run_case_with(
     if let Some(why) = outcome.describe() {
         s.notes.push(why);
     }
+    let first_violation = limits.as_ref().and_then(|l| l.first);
+    let flags = match limits.as_mut() {
+        Some(l) => Flags::of(&record, Some(&mut |x, y| l.s_of(x, y)), first_violation),
+        None => Flags::of(&record, None, None),
+    };
+    if let (Some(v), Some(l)) = (first_violation, &limits) {
+        if l.mode == TrackLimitMode::Count {
+            s.notes.push(format!(
+                "track limits (Count): first violation at t = {:.3} s, s = {:.2} m, {:.3} m \
+                 beyond the border; the race went on",
+                v.t, v.s, v.depth
+            ));
+        }
+    }
     RunResult {
         scene: scene.name.clone(),
         robot: scene.robots[case].0.name.clone(),
         plant,
-        flags: Flags::of(&record),
+        flags,
+        settings: race_settings(scene, case, plant),
         record,
         metrics,
         outcome,

@@ -2,6 +2,7 @@
 
 use super::model::InnerMethod;
 use super::qp::Formulation;
+pub use crate::model::KinematicsMethod;
 use crate::track::Footprint;
 use clarabel::solver::{DefaultSettings, DefaultSettingsBuilder};
 use serde::{Deserialize, Serialize};
@@ -30,6 +31,54 @@ impl BorderInset {
         }
     }
 }
+
+/// How the border constraints (20-21) are softened.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub enum BorderSlack {
+    /// One slack rho >= 0 for the whole horizon, as in (26): every stage's border rows share
+    /// it, so a violation forced at one stage is allowed at all of them.
+    #[default]
+    Shared,
+    /// One slack rho_k >= 0 per stage, each with the weights q_rho (quadratic) and the linear
+    /// slack weight: a violation forced at one stage is paid for, and allowed, only there.
+    PerStage,
+}
+
+/// A soft friction circle on the predicted acceleration of the centre of mass, stage by stage:
+/// ||(a_x, a_y)|| <= fraction mu g w + sigma_k, sigma_k >= 0, where w is the share of the weight
+/// the wheels carry at rest (the caster carries no horizontal force) and the accelerations,
+/// in the body frame,
+/// a_x = dv/dt - d omega^2, a_y = v omega + d domega/dt, are linearised about the previous
+/// plan (v omega ~ v~ omega + omega~ v - v~ omega~, omega^2 ~ 2 omega~ omega - omega~^2) with the
+/// derivatives as differences over one step. A second-order cone per stage in Clarabel.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, rename = "Grip")]
+pub struct GripLimit {
+    /// The fraction epsilon of the friction limit the plan may use, in (0, 1]: below 1 leaves
+    /// room for the load transfer between the wheels, the model error and the linearisation.
+    pub fraction: f64,
+    /// Linear weight on each stage's excess sigma_k, per m/s^2 (a quadratic weight of the same
+    /// value is added): large enough that the plan slows down rather than exceed the circle.
+    pub weight: f64,
+}
+
+/// What the MPC does after a failed or non-converged QP.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub enum Recovery {
+    /// The shifted previous plan's first input, then a re-initialisation from a rollout at
+    /// v_max that steers onto the centre line.
+    #[default]
+    Rollout,
+    /// The shifted previous plan's first input while it lasts (one failure); after two
+    /// failures in a row, a plan that brakes at the given deceleration (m/s^2) and steers onto
+    /// the centre line (its yaw rate the centre line's curvature times the planned speed plus
+    /// a heading and offset correction), never at full yaw rate.
+    Brake(f64),
+}
+
+/// Largest accepted v_max, m/s: beyond any robot of this kind (Table I's 42 mm wheels would turn
+/// at 1,190 rad/s, 57,000 rad/s at the motor through the 50:1 gear).
+pub const MAX_SPEED: f64 = 50.0;
 
 /// Largest accepted horizon (a QP of ~13 x 200 variables; beyond this a step takes seconds).
 pub const MAX_HORIZON: usize = 200;
@@ -157,6 +206,24 @@ pub struct MpcConfig {
     /// Most solves on a tick that restarts from a rollout after a failed QP (the rollout's
     /// solve, then re-linearised ones); 1 or 2 (the default: 2).
     pub reinit_solves: usize,
+    /// Discretisation of the kinematics in the prediction (default the paper's Euler).
+    pub kinematics: KinematicsMethod,
+    /// One border slack for the horizon (the paper's) or one per stage.
+    pub border_slack: BorderSlack,
+    /// A soft friction circle on the predicted accelerations (default none, as the paper).
+    pub grip: Option<GripLimit>,
+    /// A bound on the predicted speed at the end of the horizon: the speed from which the
+    /// robot can still brake, at this deceleration (m/s^2), to the speed the centre line's
+    /// curvature allows beyond the horizon (default none, as the paper).
+    pub terminal_decel: Option<f64>,
+    /// What follows a failed QP.
+    pub recovery: Recovery,
+    /// Re-linearise along a fresh rollout at v_max when every predicted speed of the accepted
+    /// plan is below this, m/s (default none). About a plan at standstill the linearised
+    /// kinematics lose the effect of the heading on the position (it scales with the planned
+    /// speed), so the QP sees no gain in turning and a stopped robot facing a border stays
+    /// stopped; a moving rollout restores it.
+    pub restart_below: Option<f64>,
 }
 
 impl Default for MpcConfig {
@@ -179,6 +246,12 @@ impl Default for MpcConfig {
             reuse_tolerance: (0.02, 0.02),
             warmup_iterations: 3,
             reinit_solves: 2,
+            kinematics: KinematicsMethod::Euler,
+            border_slack: BorderSlack::Shared,
+            grip: None,
+            terminal_decel: None,
+            recovery: Recovery::Rollout,
+            restart_below: None,
         }
     }
 }
@@ -261,6 +334,50 @@ impl MpcConfig {
             (1..=2).contains(&self.reinit_solves),
             "reinit_solves",
             format!("must be 1 or 2, is {}", self.reinit_solves),
+        )?;
+        check(
+            self.v_max.is_finite() && self.v_max <= MAX_SPEED,
+            "v_max",
+            format!("must be at most {MAX_SPEED} m/s, is {}", self.v_max),
+        )?;
+        if let Some(g) = self.grip {
+            check(
+                g.fraction.is_finite() && g.fraction > 0.0 && g.fraction <= 1.0,
+                "grip.fraction",
+                format!("must be in (0, 1], is {}", g.fraction),
+            )?;
+            check(
+                g.weight.is_finite() && (1e-3..=1e9).contains(&g.weight),
+                "grip.weight",
+                format!("must be in [1e-3, 1e9], is {}", g.weight),
+            )?;
+        }
+        if let Some(a) = self.terminal_decel {
+            check(
+                a.is_finite() && (0.05..=50.0).contains(&a),
+                "terminal_decel",
+                format!("must be in [0.05, 50] m/s^2, is {a}"),
+            )?;
+        }
+        if let Recovery::Brake(a) = self.recovery {
+            check(
+                a.is_finite() && (0.05..=50.0).contains(&a),
+                "recovery",
+                format!("Brake's deceleration must be in [0.05, 50] m/s^2, is {a}"),
+            )?;
+        }
+        if let Some(v) = self.restart_below {
+            check(
+                v.is_finite() && v > 0.0 && v < self.v_max,
+                "restart_below",
+                format!("must be in (0, v_max = {}) m/s, is {v}", self.v_max),
+            )?;
+        }
+        let lifted_only = self.grip.is_some() || self.terminal_decel.is_some();
+        check(
+            !lifted_only || self.formulation == Formulation::Lifted,
+            "formulation",
+            "must be Lifted with `grip` or `terminal_decel` (the other forms do not build them)",
         )
     }
 }

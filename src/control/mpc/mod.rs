@@ -44,13 +44,17 @@ mod step;
 
 pub use cache::MpcCache;
 pub use config::{
-    BorderInset, ControllerStateEstimate, MpcConfig, MpcConfigError, SolverSettings, MAX_HORIZON,
+    BorderInset, BorderSlack, ControllerStateEstimate, GripLimit, KinematicsMethod, MpcConfig,
+    MpcConfigError, Recovery, SolverSettings, MAX_HORIZON, MAX_SPEED,
 };
 pub use model::{
     discretize_inner, simulate, zoh_by_expm, zoh_structured, Condensed, DiscreteInner,
     InnerDiscretizer, InnerMethod, LpvInner, State, StepModel, NU, NX,
 };
-pub use qp::{Formulation, Plan, QpExport, QpOutcome, QpProblem, QpSolver, QpWeights, RowLayout};
+pub use qp::{
+    Formulation, GripData, Plan, QpExport, QpOutcome, QpProblem, QpShape, QpSolver, QpWeights,
+    RowLayout,
+};
 pub use sensitivity::PositionSensitivity;
 pub use stats::MpcStats;
 
@@ -86,6 +90,66 @@ pub struct RacingMpc {
     last_outside: f64,
     failure_log: Vec<(f64, SolverStatus)>,
     diverged: Option<String>,
+    /// The friction-circle limit fraction mu g (wheel share), m/s^2, with `grip` on.
+    a_grip: f64,
+    /// Per centre-line point: the highest speed at it from which the robot can still brake to
+    /// what the curvature ahead allows (`terminal_decel`), m/s; empty without it.
+    terminal_table: Vec<f64>,
+    /// Failed ticks in a row.
+    failures_in_row: usize,
+}
+
+/// The lateral acceleration the MPC plans with on a curve, m/s^2: the friction circle's limit
+/// with `grip` on, else mu g (wheel share).
+fn lateral_limit(cfg: &MpcConfig, robot: &Robot) -> f64 {
+    let share = wheel_share(robot);
+    let mu = robot.contact.friction_coefficient;
+    cfg.grip.map_or(1.0, |g| g.fraction) * mu * crate::model::GRAVITY * share
+}
+
+/// The share of the weight the driven wheels carry at rest (the caster carries the rest and no
+/// horizontal force): (N_r + N_l) / (m g) of [`crate::model::normal_loads`] at zero acceleration.
+pub fn wheel_share(robot: &Robot) -> f64 {
+    let loads = crate::model::normal_loads(robot, 0.0, 0.0);
+    (loads.right + loads.left) / (robot.total_mass() * crate::model::GRAVITY)
+}
+
+/// For each centre-line point i: min over the points j up to v_max^2 / (2 a) ahead of
+/// sqrt(v_lim(j)^2 + 2 a (s_j - s_i)), capped at v_max, where v_lim(j) = sqrt(a_lat / |kappa_j|)
+/// is the speed at which the centre line's curvature there uses the lateral limit `a_lat`.
+/// A speed above it at point i cannot be braked, at `decel`, to what the curve ahead allows.
+pub fn terminal_speeds(track: &Track, v_max: f64, a_lat: f64, decel: f64) -> Vec<f64> {
+    let n = track.len();
+    let s = track.arc_lengths();
+    let kap = track.curvature();
+    let total = track.length();
+    let reach = v_max * v_max / (2.0 * decel);
+    (0..n)
+        .map(|i| {
+            let mut best = v_max;
+            let mut j = i;
+            loop {
+                let mut ds = s[j] - s[i];
+                if ds < 0.0 {
+                    ds += total;
+                }
+                if ds > reach {
+                    break;
+                }
+                let v_lim = if kap[j].abs() > 0.0 {
+                    (a_lat / kap[j].abs()).sqrt()
+                } else {
+                    f64::INFINITY
+                };
+                best = best.min((v_lim * v_lim + 2.0 * decel * ds).sqrt());
+                j = (j + 1) % n;
+                if j == i {
+                    break;
+                }
+            }
+            best
+        })
+        .collect()
 }
 
 impl RacingMpc {
@@ -139,6 +203,15 @@ impl RacingMpc {
             omega_min: omega_bounds.0,
             omega_max: omega_bounds.1,
         };
+        let a_grip = lateral_limit(&cfg, &robot);
+        let terminal_table = cfg.terminal_decel.map_or_else(Vec::new, |a| {
+            terminal_speeds(&track, cfg.v_max, lateral_limit(&cfg, &robot), a)
+        });
+        let shape = QpShape {
+            per_stage_slack: cfg.border_slack == BorderSlack::PerStage,
+            grip: cfg.grip.is_some(),
+            terminal: cfg.terminal_decel.is_some(),
+        };
         let problem = QpProblem {
             x0: State::zeros(),
             u0: Vector2::zeros(),
@@ -149,6 +222,16 @@ impl RacingMpc {
             right_bound: Vec::with_capacity(h),
             progress_dir: Vector2::zeros(),
             weights,
+            per_stage_slack: shape.per_stage_slack,
+            grip: cfg.grip.map(|g| GripData {
+                a_max: a_grip,
+                weight: g.weight,
+                d: robot.com_offset(),
+                dt: 1.0 / cfg.rate_hz,
+                v_ref: Vec::with_capacity(h),
+                omega_ref: Vec::with_capacity(h),
+            }),
+            terminal_speed: cfg.terminal_decel.map(|_| cfg.v_max),
         };
         Ok(RacingMpc {
             track,
@@ -158,7 +241,7 @@ impl RacingMpc {
             dt: 1.0 / cfg.rate_hz,
             margin,
             omega_bounds,
-            solver: QpSolver::with_settings(cfg.formulation, h, cfg.solver.clarabel()),
+            solver: QpSolver::with_shape(cfg.formulation, h, shape, cfg.solver.clarabel()),
             problem,
             cache: MpcCache::new(h),
             laps: LapCounter::new(),
@@ -168,6 +251,9 @@ impl RacingMpc {
             last_outside: 0.0,
             failure_log: Vec::new(),
             diverged: None,
+            a_grip,
+            terminal_table,
+            failures_in_row: 0,
             cfg,
         })
     }
@@ -194,6 +280,11 @@ impl RacingMpc {
     /// (omega_min, omega_max) of (26d), rad/s.
     pub fn omega_bounds(&self) -> (f64, f64) {
         self.omega_bounds
+    }
+    /// The lateral acceleration limit the MPC plans with, m/s^2: epsilon mu g (wheel share)
+    /// with the friction circle on, mu g (wheel share) without.
+    pub fn grip_limit(&self) -> f64 {
+        self.a_grip
     }
     /// The border margin in use, m.
     pub fn border_margin(&self) -> f64 {

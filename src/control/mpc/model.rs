@@ -208,7 +208,23 @@ impl StepModel {
         StepModel { a, b, e }
     }
 
-    /// Linearises about heading `theta`, speed `v` (kinematics) and (v, omega) (inner loop).
+    /// [`StepModel::linearize`] with the kinematics discretised by `method`.
+    pub fn linearize_with(
+        disc: &dyn InnerDiscretizer,
+        theta: f64,
+        v: f64,
+        omega: f64,
+        dt: f64,
+        method: crate::model::KinematicsMethod,
+    ) -> StepModel {
+        StepModel::assemble(
+            &LpvKinematics::with_method(theta, v, omega, dt, method),
+            &disc.discrete(v, omega, dt),
+        )
+    }
+
+    /// Linearises about heading `theta`, speed `v` (kinematics, the paper's Euler step) and
+    /// (v, omega) (inner loop).
     pub fn linearize(
         disc: &dyn InnerDiscretizer,
         theta: f64,

@@ -1,4 +1,5 @@
-//! The x/y rows of the prediction as a function of the absolute inputs, for the lifted QP:
+//! The x/y (and v/omega) rows of the prediction as a function of the absolute inputs, for the
+//! lifted QP:
 //! p_k = g_k + sum_{j <= k} G_kj u_j (k, j = 1..H), with G_kj = C_xy A_k ... A_{j+1} B_j and
 //! g_k = C_xy (A_k ... A_1 x0 + the E terms).
 //!
@@ -18,6 +19,11 @@ pub struct PositionSensitivity {
     blocks: Vec<Matrix2<f64>>,
     /// g_k.
     constants: Vec<Vector2<f64>>,
+    /// The (v, omega) rows of M_kj at k * H + j (j <= k), for the friction circle and the
+    /// terminal speed.
+    speed_blocks: Vec<Matrix2<f64>>,
+    /// (v, omega) of the constant x_k.
+    speed_constants: Vec<Vector2<f64>>,
     /// Work space: M_kj for the current k.
     work: Vec<InputMatrix>,
 }
@@ -52,6 +58,8 @@ impl PositionSensitivity {
             horizon: h,
             blocks: vec![Matrix2::zeros(); h * h],
             constants: vec![Vector2::zeros(); h],
+            speed_blocks: vec![Matrix2::zeros(); h * h],
+            speed_constants: vec![Vector2::zeros(); h],
             work: vec![InputMatrix::zeros(); h],
         }
     }
@@ -73,12 +81,14 @@ impl PositionSensitivity {
         for (k, m) in steps.iter().enumerate() {
             x = m.a * x + m.e;
             self.constants[k] = Vector2::new(x[0], x[1]);
+            self.speed_constants[k] = Vector2::new(x[3], x[4]);
             for j in 0..k {
                 self.work[j] = a_times(&m.a, &self.work[j]);
             }
             self.work[k] = m.b;
             for j in 0..=k {
                 self.blocks[k * h + j] = self.work[j].fixed_view::<2, 2>(0, 0).into();
+                self.speed_blocks[k * h + j] = self.work[j].fixed_view::<2, 2>(3, 0).into();
             }
         }
     }
@@ -92,6 +102,17 @@ impl PositionSensitivity {
     pub fn block(&self, k: usize, j: usize) -> Matrix2<f64> {
         debug_assert!(j <= k);
         self.blocks[k * self.horizon + j]
+    }
+
+    /// The 2x2 map from u_j to (v_k, omega_k) (0-based steps, j <= k).
+    pub fn speed_block(&self, k: usize, j: usize) -> Matrix2<f64> {
+        debug_assert!(j <= k);
+        self.speed_blocks[k * self.horizon + j]
+    }
+
+    /// (v_k, omega_k) for zero inputs (0-based).
+    pub fn speed_constant(&self, k: usize) -> Vector2<f64> {
+        self.speed_constants[k]
     }
 
     /// g_k (0-based), the position p_k for zero inputs.

@@ -2,6 +2,7 @@
 //! linearisation and track data, the solves, the fallback, and the blow-up checks.
 
 use super::config::ControllerStateEstimate;
+use super::config::Recovery;
 use super::model::{State, StepModel, NX};
 use super::qp::Plan;
 use super::{RacingMpc, RUNAWAY_FACTOR};
@@ -76,6 +77,14 @@ impl RacingMpc {
         pr.normals.clear();
         pr.left_bound.clear();
         pr.right_bound.clear();
+        if let Some(g) = pr.grip.as_mut() {
+            g.v_ref.clear();
+            g.omega_ref.clear();
+            for x in &reference[1..=h] {
+                g.v_ref.push(x[3]);
+                g.omega_ref.push(x[4]);
+            }
+        }
         for k in 0..h {
             let op = reference[k];
             let (theta, v, w) = (op[2], op[3], op[4]);
@@ -95,7 +104,7 @@ impl RacingMpc {
                 w,
                 &mut self.stats,
             );
-            let kin = LpvKinematics::new(theta, v, dt);
+            let kin = LpvKinematics::with_method(theta, v, w, dt, self.cfg.kinematics);
             let pr = &mut self.problem;
             pr.steps.push(StepModel::assemble(&kin, &inner));
             let p = Vector2::new(reference[k + 1][0], reference[k + 1][1]);
@@ -116,34 +125,67 @@ impl RacingMpc {
             pr.right_bound.push(br);
             if k + 1 == h {
                 pr.progress_dir = self.track.tangents()[j];
+                if pr.terminal_speed.is_some() {
+                    pr.terminal_speed = Some(self.terminal_table[j]);
+                }
             }
         }
         self.cache.commit_inner();
         true
     }
 
-    /// A first reference: roll the model forward following the centre line's curvature.
+    /// A first reference: roll the model forward following the centre line's curvature at
+    /// v_max.
     fn rollout(&mut self, x0: &State) -> (Vec<State>, Vec<Vector2<f64>>) {
+        let v_max = self.cfg.v_max;
+        self.rollout_at(x0, move |_| v_max)
+    }
+
+    /// A braking plan: the speed command falls from x(0)'s speed by `decel` dt a step to zero,
+    /// the yaw rate follows the centre line's curvature at that speed with the rollout's
+    /// heading and offset correction scaled by the speed (so a standing robot does not turn).
+    fn braking_rollout(&mut self, x0: &State, decel: f64) -> (Vec<State>, Vec<Vector2<f64>>) {
+        let (v0, dt) = (x0[3].max(0.0), self.dt);
+        self.rollout_at(x0, move |k| (v0 - decel * dt * (k + 1) as f64).max(0.0))
+    }
+
+    /// Rolls the model forward with v_c = `speed(k)` at step k and the steering law of
+    /// [`RacingMpc::rollout`] at that speed.
+    fn rollout_at(
+        &mut self,
+        x0: &State,
+        speed: impl Fn(usize) -> f64,
+    ) -> (Vec<State>, Vec<Vector2<f64>>) {
         let h = self.cfg.horizon;
         let mut xs = Vec::with_capacity(h + 1);
         let mut us = Vec::with_capacity(h);
         let mut x = *x0;
         xs.push(x);
         let mut hint = None;
-        for _ in 0..h {
+        for k in 0..h {
             let p = Vector2::new(x[0], x[1]);
+            let vc = speed(k);
+            // The correction gains are the rollout's at v_max, scaled by vc / v_max.
+            let scale = vc / self.cfg.v_max;
             let wc = if p.x.is_finite() && p.y.is_finite() {
                 let pr = self.track.project(&p, hint);
                 hint = Some(pr.segment);
                 let (_, f, kappa) = self.track.at(pr.s);
                 let heading_err = wrap_angle(f.y.atan2(f.x) - x[2]);
-                (self.cfg.v_max * kappa + 2.0 * heading_err - 1.0 * pr.lateral)
+                (vc * kappa + scale * (2.0 * heading_err - 1.0 * pr.lateral))
                     .clamp(self.omega_bounds.0, self.omega_bounds.1)
             } else {
                 0.0
             };
-            let u = Vector2::new(self.cfg.v_max, wc);
-            let m = StepModel::linearize(self.disc.as_ref(), x[2], x[3], x[4], self.dt);
+            let u = Vector2::new(vc, wc);
+            let m = StepModel::linearize_with(
+                self.disc.as_ref(),
+                x[2],
+                x[3],
+                x[4],
+                self.dt,
+                self.cfg.kinematics,
+            );
             x = m.step(&x, &u);
             xs.push(x);
             us.push(u);
@@ -253,6 +295,9 @@ impl RacingMpc {
             reference.push(*x0);
             reference.extend_from_slice(&out.plan.x);
             self.stats.last_rho = out.plan.rho;
+            self.stats.max_rho = self.stats.max_rho.max(out.plan.rho);
+            let excess = out.plan.grip_excess.iter().copied().fold(0.0, f64::max);
+            self.stats.max_grip_excess = self.stats.max_grip_excess.max(excess);
             self.cache.plan = Some(out.plan);
             accepted = true;
             shifted = false;
@@ -260,37 +305,55 @@ impl RacingMpc {
         accepted
     }
 
-    /// After the solves: count an accepted plan's inset crossing, or fall back to the shifted
-    /// previous plan (the rollout `fallback_x`, `rollout_u` on the first tick) and ask for a
-    /// re-initialisation next tick.
+    /// After the solves: count an accepted plan's inset crossing, or fall back and ask for a
+    /// re-initialisation next tick. The fallback is the shifted previous plan (the rollout
+    /// `fallback_x`, `rollout_u` on the first tick); with [`Recovery::Brake`], from the second
+    /// failed tick in a row on, a braking plan from `x0` along the centre line instead.
     fn settle_plan(
         &mut self,
         accepted: bool,
         rollout_u: Option<Vec<Vector2<f64>>>,
         fallback_x: Vec<State>,
+        x0: &State,
     ) {
         if accepted {
+            self.failures_in_row = 0;
             let crossed = self
                 .cache
                 .plan
                 .as_ref()
                 .is_some_and(|p| self.crosses_inset(p));
             self.stats.inset_crossings += usize::from(crossed);
-        } else {
-            // Fall back to the shifted previous plan (or the rollout on the first tick).
-            let fallback = match (&self.cache.plan, rollout_u) {
-                (Some(p), _) => p.shifted(),
-                (None, u) => Plan {
-                    x: fallback_x,
-                    u: u.unwrap_or_default(),
-                    rho: 0.0,
-                },
-            };
-            self.cache.plan = Some(fallback);
-            // Next tick: linearise along a fresh rollout instead of the shifted fallback, which
-            // would otherwise keep the trust region where the robot can no longer go.
-            self.cache.reinit = true;
+            if let (Some(v_low), Some(p)) = (self.cfg.restart_below, &self.cache.plan) {
+                if p.x.iter().all(|x| x[3] < v_low) {
+                    self.stats.stall_restarts += 1;
+                    self.cache.reinit = true;
+                }
+            }
+            return;
         }
+        self.failures_in_row += 1;
+        let fallback = match (self.cfg.recovery, &self.cache.plan, rollout_u) {
+            (Recovery::Brake(decel), _, _) if self.failures_in_row >= 2 => {
+                self.stats.braking_plans += 1;
+                let (x, u) = self.braking_rollout(x0, decel);
+                Plan {
+                    x: x[1..].to_vec(),
+                    u,
+                    ..Plan::default()
+                }
+            }
+            (_, Some(p), _) => p.shifted(),
+            (_, None, u) => Plan {
+                x: fallback_x,
+                u: u.unwrap_or_default(),
+                ..Plan::default()
+            },
+        };
+        self.cache.plan = Some(fallback);
+        // Next tick: linearise along a fresh rollout instead of the shifted fallback, which
+        // would otherwise keep the trust region where the robot can no longer go.
+        self.cache.reinit = true;
     }
 
     /// One MPC step from a measurement: returns the command (and keeps the plan).
@@ -357,7 +420,7 @@ impl RacingMpc {
                 omega_c: 0.0,
             };
         }
-        self.settle_plan(accepted, rollout_u, fallback_x);
+        self.settle_plan(accepted, rollout_u, fallback_x, &x0);
         let u = self
             .cache
             .plan
@@ -452,7 +515,7 @@ mod inset_tests {
         Plan {
             x,
             u: vec![Vector2::zeros(); pr.normals.len()],
-            rho: 0.0,
+            ..Plan::default()
         }
     }
 
@@ -505,12 +568,12 @@ mod inset_tests {
         let inside = plan_at(&mpc, |k| 0.5 * (bl[k] + br[k]));
         let crossing = plan_at(&mpc, |k| bl[k] + 0.01);
         mpc.cache.plan = Some(inside);
-        mpc.settle_plan(true, None, Vec::new());
+        mpc.settle_plan(true, None, Vec::new(), &State::zeros());
         assert_eq!(mpc.stats.inset_crossings, before);
         mpc.cache.plan = Some(crossing);
-        mpc.settle_plan(true, None, Vec::new());
+        mpc.settle_plan(true, None, Vec::new(), &State::zeros());
         mpc.cache.plan = Some(plan_at(&mpc, |k| br[k] - 0.01));
-        mpc.settle_plan(true, None, Vec::new());
+        mpc.settle_plan(true, None, Vec::new(), &State::zeros());
         assert_eq!(mpc.stats.inset_crossings, before + 2);
     }
 }

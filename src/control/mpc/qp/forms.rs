@@ -46,13 +46,13 @@ fn absolute_input_rows(
             asm.p.push(ui(k, c), ui(k, c), diag);
         }
     }
-    asm.p.push(rho, rho, 2.0 * w.q_rho);
+    slack_objective(asm, prob, rho);
     asm.p.finish();
     asm.q.iter_mut().for_each(|v| *v = 0.0);
     for c in 0..NU {
         asm.q[ui(0, c)] = -2.0 * w.r[c] * prob.u0[c];
     }
-    asm.q[rho] = w.q_rho_linear;
+    slack_linear_terms(asm, prob, rho);
     let l = asm.rows;
     for k in 0..h {
         let limits = [(w.v_max, -w.v_min), (w.omega_max, -w.omega_min)];
@@ -63,8 +63,46 @@ fn absolute_input_rows(
             asm.b[l.input(k, c, true)] = neg_lo;
         }
     }
-    asm.a.push(l.slack(), rho, -1.0);
-    asm.b[l.slack()] = 0.0;
+    slack_rows(asm, rho);
+}
+
+/// P's entries of the slacks from column `rho` on: 2 q_rho for each border slack, 2 w for each
+/// friction-circle excess (they follow the border slacks).
+fn slack_objective(asm: &mut Assembly, prob: &QpProblem, rho: usize) {
+    let l = asm.rows;
+    for i in 0..l.slacks {
+        asm.p.push(rho + i, rho + i, 2.0 * prob.weights.q_rho);
+    }
+    let w = prob.grip.as_ref().map_or(0.0, |g| g.weight);
+    for k in 0..l.grips {
+        let c = rho + l.slacks + k;
+        asm.p.push(c, c, 2.0 * w);
+    }
+}
+
+/// q's entries of the slacks: q_lin for each border slack, w for each friction-circle excess.
+fn slack_linear_terms(asm: &mut Assembly, prob: &QpProblem, rho: usize) {
+    let l = asm.rows;
+    for i in 0..l.slacks {
+        asm.q[rho + i] = prob.weights.q_rho_linear;
+    }
+    let w = prob.grip.as_ref().map_or(0.0, |g| g.weight);
+    for k in 0..l.grips {
+        asm.q[rho + l.slacks + k] = w;
+    }
+}
+
+/// The rows rho_i >= 0 and sigma_k >= 0.
+fn slack_rows(asm: &mut Assembly, rho: usize) {
+    let l = asm.rows;
+    for i in 0..l.slacks {
+        asm.a.push(l.slack_of(i), rho + i, -1.0);
+        asm.b[l.slack_of(i)] = 0.0;
+    }
+    for k in 0..l.grips {
+        asm.a.push(l.grip_excess(k), rho + l.slacks + k, -1.0);
+        asm.b[l.grip_excess(k)] = 0.0;
+    }
 }
 
 /// Border and trust-region rows on position variables: the x, y of step `k` at columns
@@ -79,13 +117,14 @@ fn position_rows(
     for k in 0..prob.horizon() {
         let n = prob.normals[k];
         let (left, right) = (l.border(k, 0), l.border(k, 1));
+        let rk = rho + l.slack_index(k);
         asm.a.push(left, pi(k, 0), n.x);
         asm.a.push(left, pi(k, 1), n.y);
-        asm.a.push(left, rho, -1.0);
+        asm.a.push(left, rk, -1.0);
         asm.b[left] = prob.left_bound[k];
         asm.a.push(right, pi(k, 0), -n.x);
         asm.a.push(right, pi(k, 1), -n.y);
-        asm.a.push(right, rho, -1.0);
+        asm.a.push(right, rk, -1.0);
         asm.b[right] = -prob.right_bound[k];
         for c in 0..2 {
             let p = prob.p_ref[k][c];
@@ -155,6 +194,8 @@ pub(crate) fn build_lifted(asm: &mut Assembly, prob: &QpProblem, sens: &mut Posi
         }
     }
     position_rows(asm, prob, pi, rho);
+    super::grip::grip_rows(asm, prob, sens, ui, rho + asm.rows.slacks);
+    super::grip::terminal_row(asm, prob, sens, ui);
     asm.a.finish();
 }
 
@@ -177,14 +218,14 @@ pub(crate) fn build_condensed(
             asm.p.push(NU * k + c, NU * k + c, 2.0 * w.r[c]);
         }
     }
-    asm.p.push(rho, rho, 2.0 * w.q_rho);
+    slack_objective(asm, prob, rho);
     asm.p.finish();
     let (xr, yr) = (NX * (h - 1), NX * (h - 1) + 1);
     let f = prob.progress_dir;
     for j in 0..NU * h {
         asm.q[j] = -(f.x * z[(xr, j)] + f.y * z[(yr, j)]);
     }
-    asm.q[rho] = w.q_rho_linear;
+    slack_linear_terms(asm, prob, rho);
     asm.a.begin();
     let l = asm.rows;
     for k in 0..h {
@@ -201,7 +242,7 @@ pub(crate) fn build_condensed(
                 asm.a
                     .push(row, j, sign * (n.x * z[(xr, j)] + n.y * z[(yr, j)]));
             }
-            asm.a.push(row, rho, -1.0);
+            asm.a.push(row, rho + l.slack_index(k), -1.0);
             asm.b[row] = if side == 0 {
                 prob.left_bound[k] - nb
             } else {
@@ -233,8 +274,7 @@ pub(crate) fn build_condensed(
             }
         }
     }
-    asm.a.push(l.slack(), rho, -1.0);
-    asm.b[l.slack()] = 0.0;
+    slack_rows(asm, rho);
     asm.a.finish();
 }
 
@@ -242,8 +282,9 @@ pub(crate) fn build_condensed(
 /// theta: theta, omega); the inner rows touch v..x2_omega.
 fn kin_pattern(i: usize) -> std::ops::Range<usize> {
     match i {
-        0 | 1 => 0..4, // x or y row: x, y, theta, v (the other of x/y is a structural zero)
-        2 => 2..5,     // theta row: theta, v (zero), omega
+        0 | 1 => 0..5, // x or y row: x, y, theta, v, omega (the other of x/y, and omega with
+        // Euler kinematics, are structural zeros)
+        2 => 2..5, // theta row: theta, v (zero), omega
         _ => 3..NX,
     }
 }

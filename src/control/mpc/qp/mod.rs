@@ -24,18 +24,19 @@
 
 pub mod export;
 mod forms;
+mod grip;
 pub mod pattern;
 pub mod problem;
 
 pub use export::{ConeExport, CscExport, QpExport};
-pub use pattern::RowLayout;
-pub use problem::{Plan, QpProblem, QpWeights};
+pub use pattern::{QpShape, RowLayout};
+pub use problem::{GripData, Plan, QpProblem, QpWeights};
 
 use super::model::{simulate, Condensed, State, NU, NX};
 use super::sensitivity::PositionSensitivity;
 use clarabel::solver::{
     DefaultSettings, DefaultSettingsBuilder, DefaultSolver, IPSolver, NonnegativeConeT,
-    SolverJSONReadWrite, SolverStatus, SupportedConeT, ZeroConeT,
+    SecondOrderConeT, SolverJSONReadWrite, SolverStatus, SupportedConeT, ZeroConeT,
 };
 use forms::Assembly;
 use nalgebra::{DVector, Vector2};
@@ -65,12 +66,20 @@ impl Formulation {
         }
     }
 
-    /// (variables, equality rows) at horizon `h`.
+    /// (variables, equality rows) at horizon `h` of the paper's QP (one slack).
     pub fn size(self, h: usize) -> (usize, usize) {
+        self.size_with(h, &QpShape::default())
+    }
+
+    /// (variables, equality rows) at horizon `h` with the optional parts of `shape`: the
+    /// border slacks (1 or H) and the friction-circle excesses (0 or H) follow the form's
+    /// other variables.
+    pub fn size_with(self, h: usize, shape: &QpShape) -> (usize, usize) {
+        let extra = if shape.per_stage_slack { h } else { 1 } + if shape.grip { h } else { 0 };
         match self {
-            Formulation::Sparse => ((NX + NU) * h + 1, NX * h),
-            Formulation::Condensed => (NU * h + 1, 0),
-            Formulation::Lifted => (2 * NU * h + 1, NU * h),
+            Formulation::Sparse => ((NX + NU) * h + extra, NX * h),
+            Formulation::Condensed => (NU * h + extra, 0),
+            Formulation::Lifted => (2 * NU * h + extra, NU * h),
         }
     }
 }
@@ -133,9 +142,20 @@ impl QpSolver {
         horizon: usize,
         settings: DefaultSettings<f64>,
     ) -> QpSolver {
+        QpSolver::with_shape(form, horizon, QpShape::default(), settings)
+    }
+
+    /// A solver for problems with the optional parts `shape` (every problem it solves must
+    /// have that shape).
+    pub fn with_shape(
+        form: Formulation,
+        horizon: usize,
+        shape: QpShape,
+        settings: DefaultSettings<f64>,
+    ) -> QpSolver {
         let h = horizon;
-        let (n, m_eq) = form.size(h);
-        let rows = RowLayout::new(h, m_eq);
+        let (n, m_eq) = form.size_with(h, &shape);
+        let rows = RowLayout::with_shape(h, m_eq, &shape);
         let mut cones = Vec::new();
         // (cargo-mutants: `>` -> `>=` survives every solve test of the condensed form: a zero
         // cone of dimension 0 adds no rows and Clarabel solves the same problem.)
@@ -143,6 +163,9 @@ impl QpSolver {
             cones.push(ZeroConeT(m_eq));
         }
         cones.push(NonnegativeConeT(rows.inequalities()));
+        for _ in 0..rows.grips {
+            cones.push(SecondOrderConeT(pattern::CONE_ROWS));
+        }
         QpSolver {
             form,
             horizon: h,
@@ -197,6 +220,12 @@ impl QpSolver {
     /// Builds the QP data of `prob` (P, q, A, b) without solving.
     pub fn build(&mut self, prob: &QpProblem) {
         assert_eq!(prob.horizon(), self.horizon, "horizon mismatch");
+        let l = self.asm.rows;
+        assert_eq!(
+            RowLayout::with_shape(l.horizon, l.eq, &prob.shape()),
+            l,
+            "problem shape mismatch"
+        );
         match self.form {
             Formulation::Sparse => forms::build_sparse(&mut self.asm, prob),
             Formulation::Condensed => {
@@ -268,6 +297,23 @@ impl QpSolver {
     /// are not variables).
     fn extract(&mut self, prob: &QpProblem) -> Plan {
         let h = self.horizon;
+        let mut plan = self.extract_motion(prob);
+        let l = self.asm.rows;
+        let rho = match self.form {
+            Formulation::Sparse => (NX + NU) * h,
+            Formulation::Condensed => NU * h,
+            Formulation::Lifted => 2 * NU * h,
+        };
+        let z = &self.last_z;
+        plan.slacks = z[rho..rho + l.slacks].to_vec();
+        plan.rho = plan.slacks.iter().copied().fold(0.0, f64::max);
+        plan.grip_excess = z[rho + l.slacks..rho + l.slacks + l.grips].to_vec();
+        plan
+    }
+
+    /// The states and inputs of the last solution (slacks left empty).
+    fn extract_motion(&mut self, prob: &QpProblem) -> Plan {
+        let h = self.horizon;
         let z = &self.last_z;
         match self.form {
             Formulation::Sparse => Plan {
@@ -277,14 +323,14 @@ impl QpSolver {
                 u: (0..h)
                     .map(|k| Vector2::new(z[NX * h + NU * k], z[NX * h + NU * k + 1]))
                     .collect(),
-                rho: z[(NX + NU) * h],
+                ..Plan::default()
             },
             Formulation::Condensed => {
                 self.du.copy_from_slice(&z[..NU * h]);
                 Plan {
                     x: self.condensed.predict(&prob.x0, &prob.u0, &self.du),
                     u: Condensed::inputs(&prob.u0, &self.du),
-                    rho: z[NU * h],
+                    ..Plan::default()
                 }
             }
             Formulation::Lifted => {
@@ -294,7 +340,7 @@ impl QpSolver {
                 Plan {
                     x: simulate(&prob.steps, &prob.x0, &u),
                     u,
-                    rho: z[2 * NU * h],
+                    ..Plan::default()
                 }
             }
         }

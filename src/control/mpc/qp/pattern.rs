@@ -92,13 +92,22 @@ impl Patterned {
 /// in the condensed form), then the inequality rows `A z <= b` (the non-negative cone) in this
 /// order: two border rows per step (left, right: 20-21 softened by rho), four trust-region rows
 /// per step (x upper, x lower, y upper, y lower: 26e), four input rows per step (v_c upper,
-/// v_c lower, omega_c upper, omega_c lower: 26c-d), and the one row rho >= 0.
+/// v_c lower, omega_c upper, omega_c lower: 26c-d), one row rho_i >= 0 per border slack (one,
+/// the paper's, or one per stage), one row sigma_k >= 0 per friction-circle stage, and the
+/// terminal speed row when there is one; last, three rows per friction-circle stage, each
+/// triple a second-order cone.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct RowLayout {
     /// Horizon H_p.
     pub horizon: usize,
     /// Equality rows before the inequalities.
     pub eq: usize,
+    /// Border slacks: 1 (shared) or H (per stage).
+    pub slacks: usize,
+    /// Stages with a friction circle: 0 or H.
+    pub grips: usize,
+    /// Terminal speed rows: 0 or 1.
+    pub terminal: usize,
 }
 
 /// Border rows per step.
@@ -107,19 +116,42 @@ pub const BORDER_ROWS: usize = 2;
 pub const TRUST_ROWS: usize = 4;
 /// Input-limit rows per step.
 pub const INPUT_ROWS: usize = 4;
+/// Rows of one friction-circle cone.
+pub const CONE_ROWS: usize = 3;
 
 impl RowLayout {
-    /// The layout for horizon `horizon` with `eq` equality rows.
+    /// The layout of the paper's QP for horizon `horizon` with `eq` equality rows: one
+    /// shared slack, no friction circle, no terminal row.
     pub fn new(horizon: usize, eq: usize) -> RowLayout {
-        RowLayout { horizon, eq }
+        RowLayout {
+            horizon,
+            eq,
+            slacks: 1,
+            grips: 0,
+            terminal: 0,
+        }
     }
-    /// Inequality rows: (2 + 4 + 4) per step plus rho >= 0.
+    /// The layout with `shape`'s slacks, friction circles and terminal row.
+    pub fn with_shape(horizon: usize, eq: usize, shape: &QpShape) -> RowLayout {
+        RowLayout {
+            horizon,
+            eq,
+            slacks: if shape.per_stage_slack { horizon } else { 1 },
+            grips: if shape.grip { horizon } else { 0 },
+            terminal: usize::from(shape.terminal),
+        }
+    }
+    /// Rows of the non-negative cone: (2 + 4 + 4) per step, the slack, friction-excess and
+    /// terminal rows.
     pub fn inequalities(&self) -> usize {
-        (BORDER_ROWS + TRUST_ROWS + INPUT_ROWS) * self.horizon + 1
+        (BORDER_ROWS + TRUST_ROWS + INPUT_ROWS) * self.horizon
+            + self.slacks
+            + self.grips
+            + self.terminal
     }
     /// All rows.
     pub fn rows(&self) -> usize {
-        self.eq + self.inequalities()
+        self.eq + self.inequalities() + CONE_ROWS * self.grips
     }
     /// Border row of step `k`: `side` 0 is the left border, 1 the right.
     pub fn border(&self, k: usize, side: usize) -> usize {
@@ -137,10 +169,45 @@ impl RowLayout {
             + 2 * c
             + usize::from(lower)
     }
-    /// The row rho >= 0 (written -rho <= 0).
+    /// The row rho >= 0 of the first (or only) slack (written -rho <= 0).
     pub fn slack(&self) -> usize {
-        self.eq + (BORDER_ROWS + TRUST_ROWS + INPUT_ROWS) * self.horizon
+        self.slack_of(0)
     }
+    /// The row rho_i >= 0 of slack `i`.
+    pub fn slack_of(&self, i: usize) -> usize {
+        self.eq + (BORDER_ROWS + TRUST_ROWS + INPUT_ROWS) * self.horizon + i
+    }
+    /// The row sigma_k >= 0 of stage `k`'s friction-circle excess.
+    pub fn grip_excess(&self, k: usize) -> usize {
+        self.slack_of(self.slacks) + k
+    }
+    /// The terminal speed row (when `terminal` is 1).
+    pub fn terminal_row(&self) -> usize {
+        self.slack_of(self.slacks) + self.grips
+    }
+    /// The first of stage `k`'s three cone rows.
+    pub fn cone(&self, k: usize) -> usize {
+        self.eq + self.inequalities() + CONE_ROWS * k
+    }
+    /// The slack whose column border rows of step `k` use.
+    pub fn slack_index(&self, k: usize) -> usize {
+        if self.slacks == 1 {
+            0
+        } else {
+            k
+        }
+    }
+}
+
+/// The optional parts of the QP beyond the paper's (26).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct QpShape {
+    /// One border slack per stage instead of one for the horizon.
+    pub per_stage_slack: bool,
+    /// A soft friction circle (second-order cone) per stage.
+    pub grip: bool,
+    /// A bound on the predicted speed at the end of the horizon.
+    pub terminal: bool,
 }
 
 impl Patterned {

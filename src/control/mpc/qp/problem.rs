@@ -46,6 +46,32 @@ pub struct QpProblem {
     pub progress_dir: Vector2<f64>,
     /// Weights and limits.
     pub weights: QpWeights,
+    /// One border slack per stage (else one for the horizon, the paper's).
+    pub per_stage_slack: bool,
+    /// The friction circle per stage, when it is on.
+    pub grip: Option<GripData>,
+    /// Upper bound on the predicted speed at the last stage, m/s, when one is set.
+    pub terminal_speed: Option<f64>,
+}
+
+/// The data of the friction circle ||(a_x, a_y)|| <= a_max + sigma_k (see
+/// [`crate::control::mpc::GripLimit`]): the limit, the weight of the excess, the c.g. offset and
+/// step, and the previous plan's (v, omega) at each stage, about which v omega and omega^2 are
+/// linearised.
+#[derive(Clone, Debug, PartialEq)]
+pub struct GripData {
+    /// fraction mu g (wheel share of the weight), m/s^2.
+    pub a_max: f64,
+    /// Weight of each stage's excess sigma_k (linear and quadratic).
+    pub weight: f64,
+    /// c.g. offset d ahead of the axle, m.
+    pub d: f64,
+    /// Step, s.
+    pub dt: f64,
+    /// v~ at stages 1..H, m/s.
+    pub v_ref: Vec<f64>,
+    /// omega~ at stages 1..H, rad/s.
+    pub omega_ref: Vec<f64>,
 }
 
 impl QpProblem {
@@ -54,7 +80,18 @@ impl QpProblem {
         self.steps.len()
     }
 
-    /// The common objective (26a, unhalved): sum du'R du + q_rho rho^2 + q_lin rho - f'p_H.
+    /// The optional parts of this problem.
+    pub fn shape(&self) -> super::pattern::QpShape {
+        super::pattern::QpShape {
+            per_stage_slack: self.per_stage_slack,
+            grip: self.grip.is_some(),
+            terminal: self.terminal_speed.is_some(),
+        }
+    }
+
+    /// The common objective (26a, unhalved): sum du'R du + q_rho rho^2 + q_lin rho - f'p_H,
+    /// summed over the border slacks (one, or one per stage), plus w (sigma^2 + sigma) for each
+    /// friction-circle excess.
     pub fn objective(&self, plan: &Plan) -> f64 {
         let mut j = 0.0;
         let mut prev = self.u0;
@@ -63,21 +100,40 @@ impl QpProblem {
             j += d.x * d.x * self.weights.r.x + d.y * d.y * self.weights.r.y;
             prev = *u;
         }
-        j += self.weights.q_rho * plan.rho * plan.rho + self.weights.q_rho_linear * plan.rho;
+        let single = [plan.rho];
+        let slacks: &[f64] = if plan.slacks.is_empty() {
+            &single
+        } else {
+            &plan.slacks
+        };
+        for r in slacks {
+            j += self.weights.q_rho * r * r + self.weights.q_rho_linear * r;
+        }
+        if let Some(g) = &self.grip {
+            j += plan
+                .grip_excess
+                .iter()
+                .map(|s| g.weight * (s * s + s))
+                .sum::<f64>();
+        }
         let last = plan.x[plan.x.len() - 1];
         j - self.progress_dir.dot(&Vector2::new(last[0], last[1]))
     }
 }
 
-/// A predicted plan: states x_1..x_H, inputs u_1..u_H, slack.
+/// A predicted plan: states x_1..x_H, inputs u_1..u_H, slacks.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Plan {
     /// Predicted states.
     pub x: Vec<State>,
     /// Inputs.
     pub u: Vec<Vector2<f64>>,
-    /// Slack rho.
+    /// The largest border slack rho (the only one with a shared slack).
     pub rho: f64,
+    /// Every border slack (one, or one per stage); empty for a plan not from a solve.
+    pub slacks: Vec<f64>,
+    /// Each stage's friction-circle excess sigma_k, m/s^2; empty without the circle.
+    pub grip_excess: Vec<f64>,
 }
 
 impl Plan {
@@ -99,6 +155,8 @@ impl Plan {
             x,
             u,
             rho: self.rho,
+            slacks: self.slacks.clone(),
+            grip_excess: self.grip_excess.clone(),
         }
     }
 }
