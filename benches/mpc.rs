@@ -1,6 +1,8 @@
 //! One racing-MPC step (linearise along the shifted plan, build the QP, solve it with Clarabel)
-//! at H_p = 10, 15, 20, 25, on ORCA x5 with P2 / D-II, in the lifted, condensed and sparse forms
-//! (each with the MPC's default Clarabel settings). Each
+//! at H_p = 10, 15, 20, 25, on ORCA x5 with P2 / D-II: the paper's QP in the lifted, condensed
+//! and sparse forms (each with the MPC's default Clarabel settings), and beside it the
+//! recommended options ([`MpcConfig::recommended`]: exact kinematics, per-stage slacks, the
+//! friction cones), lifted. Each
 //! sample advances the LPV plant by one outer period first (not timed), so the steps are the
 //! real sequence of a lap.
 
@@ -20,16 +22,15 @@ struct Rig {
 }
 
 impl Rig {
-    fn new(horizon: usize, formulation: Formulation) -> Rig {
+    fn new(horizon: usize, base: MpcConfig) -> Rig {
         let root = Path::new(env!("CARGO_MANIFEST_DIR"));
         let robot = Robot::table1().with_cg_offset(-0.04);
         let track = load_track(&root.join("scenes/tracks/orca.ron"), 5.0).unwrap();
         let pose = track.start_pose();
         let cfg = MpcConfig {
             horizon,
-            formulation,
             laps: usize::MAX,
-            ..MpcConfig::default()
+            ..base
         };
         let mut rig = Rig {
             mpc: RacingMpc::new(track, robot.clone(), PiGains::D2, cfg),
@@ -58,14 +59,19 @@ fn bench_step(c: &mut Criterion) {
     let mut g = c.benchmark_group("mpc_step");
     g.sample_size(50);
     g.measurement_time(Duration::from_secs(4));
-    for form in [
-        Formulation::Lifted,
-        Formulation::Condensed,
-        Formulation::Sparse,
+    let paper = |formulation| MpcConfig {
+        formulation,
+        ..MpcConfig::default()
+    };
+    for (form, base) in [
+        ("Lifted", paper(Formulation::Lifted)),
+        ("Recommended", MpcConfig::recommended()),
+        ("Condensed", paper(Formulation::Condensed)),
+        ("Sparse", paper(Formulation::Sparse)),
     ] {
         for h in [10usize, 15, 20, 25] {
-            let mut rig = Rig::new(h, form);
-            g.bench_with_input(BenchmarkId::new(format!("{form:?}"), h), &h, |b, _| {
+            let mut rig = Rig::new(h, base);
+            g.bench_with_input(BenchmarkId::new(form, h), &h, |b, _| {
                 b.iter_custom(|iters| {
                     let mut total = Duration::ZERO;
                     for _ in 0..iters {
@@ -80,7 +86,7 @@ fn bench_step(c: &mut Criterion) {
             });
             let st = rig.mpc.stats();
             eprintln!(
-                "{form:?} H_p={h}: {} ticks, {:.1} Clarabel iterations per solve, {} QP failures \
+                "{form} H_p={h}: {} ticks, {:.1} Clarabel iterations per solve, {} QP failures \
                  ({} re-initialisations, {} solves), \
                  discretisations {} computed / {} reused, solver built {} times, \
                  linearise {:.3} ms + solve {:.3} ms per tick",

@@ -49,7 +49,9 @@ fn a_slippery_robot_slides_on_the_physics_plant_only() {
     assert!(r.flags.slip.is_some(), "{}", r.label());
     // Its forces never leave the cones, so its friction demand never exceeds the grip.
     assert!(r.flags.grip_exceeded.is_none(), "{}", r.label());
-    assert!(r.label().contains("+slip"));
+    // The slide is a flag with its time; the label names only the end (the sequence ran out).
+    assert_eq!(r.label(), "completed");
+    assert!(r.flags.slip.is_some_and(|f| !f.ended_run && f.t < 3.0));
     assert!(
         c.sliding_fraction > 0.1 && c.max_lateral_slip > 0.01,
         "{c:?}"

@@ -330,6 +330,7 @@ fn racing_part(
         horizons,
         plants,
         variant != "table1",
+        crate::study::racing::RaceFormulation::Recommended,
         || pb.inc(1),
     )?;
     pb.finish_and_clear();

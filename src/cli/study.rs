@@ -51,6 +51,10 @@ pub struct StudyArgs {
     /// paper's stability numbers hold.
     #[arg(long)]
     pub no_back_emf: bool,
+    /// The racing study's MPC: `recommended` (the bundled race scenes) or `paper` (their
+    /// `-paper` copies, the paper's QP).
+    #[arg(long, value_enum, default_value = "recommended")]
+    pub mpc: crate::study::racing::RaceFormulation,
 }
 
 /// The bundled scene folder `sub` (relative to the working directory, else the crate's).
@@ -249,7 +253,7 @@ fn tracking_figure(
     Ok(())
 }
 
-/// "6 runs: 4 completed+slip, 2 completed" (labels in first-seen order).
+/// "6 runs: 4 completed, 2 off_track" (labels in first-seen order).
 fn outcome_counts(labels: impl Iterator<Item = String>) -> String {
     let mut counts: Vec<(String, usize)> = Vec::new();
     for l in labels {
@@ -273,7 +277,9 @@ fn racing(a: StudyArgs) -> Result<(), CliError> {
         .unwrap_or_else(|| PathBuf::from("out/study-racing"));
     let pb = super::runs_bar(2 * horizons.len() * plants.len(), "racing study", a.json);
     let dir = a.scenes.clone().unwrap_or_else(|| bundled("racing"));
-    let results = run_racing_study(&dir, &horizons, &plants, a.no_back_emf, || pb.inc(1))?;
+    let results = run_racing_study(&dir, &horizons, &plants, a.no_back_emf, a.mpc, || {
+        pb.inc(1)
+    })?;
     pb.finish_and_clear();
     create_dir(&out)?;
     let mut text = String::new();
@@ -312,21 +318,26 @@ fn racing(a: StudyArgs) -> Result<(), CliError> {
 /// The racing rows as a text table, each column with its unit.
 fn racing_table_text(sorted: &[crate::study::racing::RacingRow]) -> String {
     let mut text = String::from(
-        "robot  H_p  lap_time_s  violations  max_violation_m  qp_failures  max|delta_e|_V  mpc_ms_median  outcome\n",
+        "robot  H_p  lap_time_s  violations  max_violation_m  qp_failures  max|delta_e|_V  mpc_ms_median  outcome (t_s, s_m where it ended)\n",
     );
     for r in sorted {
         let rm = r.result.metrics.racing().copied().unwrap_or_default();
+        let lap = if rm.lap_time_s.is_finite() {
+            format!("{:.2}", rm.lap_time_s)
+        } else {
+            "no lap".to_string()
+        };
         text.push_str(&format!(
-            "{:<6} {:>3} {:>11.2} {:>11} {:>16.3} {:>12} {:>15.2} {:>14.3}  {}\n",
+            "{:<6} {:>3} {:>11} {:>11} {:>16.3} {:>12} {:>15.2} {:>14.3}  {}\n",
             r.robot,
             r.horizon,
-            rm.lap_time_s,
+            lap,
             rm.track_violations,
             rm.max_violation_m,
             rm.qp_failures,
             rm.common.max_abs_delta_voltage,
             rm.mpc_step_ms_median,
-            r.result.label()
+            crate::study::racing::end_text(&r.result)
         ));
     }
     text

@@ -23,7 +23,7 @@ pub struct RunView<'a> {
     pub mpc_horizon: Option<usize>,
     /// Predicted horizons (polylines, m) to draw on the path, empty without an MPC.
     pub horizons: &'a [Vec<(f64, f64)>],
-    /// How the run ended (`completed`, `aborted+slip`, ...), shown in the titles.
+    /// How the run ended (`completed`, `off_track`, `aborted`, ...), shown in the titles.
     pub outcome: String,
     /// True when the task was done; otherwise the path marks where the run ended.
     pub completed: bool,

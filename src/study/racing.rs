@@ -12,6 +12,27 @@ use std::path::Path;
 /// The scenes compared: (robot label, file).
 pub const RACE_SCENES: [(&str, &str); 2] = [("P1", "p1-d1-orca.ron"), ("P2", "p2-d2-orca.ron")];
 
+/// Which MPC formulation a racing study runs: the bundled scenes' recommended options, or their
+/// `-paper` copies with the paper's QP (26).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, clap::ValueEnum)]
+pub enum RaceFormulation {
+    /// `p1-d1-orca.ron`, `p2-d2-orca.ron`: the recommended options.
+    #[default]
+    Recommended,
+    /// `p1-d1-orca-paper.ron`, `p2-d2-orca-paper.ron`: the paper's formulation.
+    Paper,
+}
+
+impl RaceFormulation {
+    /// The scene file of a bundled race scene `file` (`p1-d1-orca.ron`) for this formulation.
+    pub fn file(self, file: &str) -> String {
+        match self {
+            RaceFormulation::Recommended => file.to_string(),
+            RaceFormulation::Paper => file.replace(".ron", "-paper.ron"),
+        }
+    }
+}
+
 /// One run of the study.
 #[derive(Clone, Debug)]
 pub struct RacingRow {
@@ -30,11 +51,12 @@ pub fn run_racing_study(
     horizons: &[usize],
     plants: &[PlantKind],
     no_back_emf: bool,
+    formulation: RaceFormulation,
     on_done: impl Fn() + Sync,
 ) -> Result<Vec<(PlantKind, Vec<RacingRow>)>, SceneError> {
     let mut jobs = Vec::new();
     for &(robot, file) in &RACE_SCENES {
-        let mut scene = load_scene(&dir.join(file))?;
+        let mut scene = load_scene(&dir.join(formulation.file(file)))?;
         if no_back_emf {
             for (_, r) in &mut scene.robots {
                 r.motor.back_emf_constant = 0.0;
@@ -193,4 +215,24 @@ pub fn racing_verdicts(
             )],
         ),
     ]
+}
+
+/// A race's end for tables: `completed`, or the outcome with when and where along the centre
+/// line it ended (`off_track (t 7.73 s, s 12.37 m)`).
+pub fn end_text(r: &super::RunResult) -> String {
+    let Some(t) = r.outcome.time() else {
+        return r.label();
+    };
+    let s = match &r.outcome {
+        crate::sim::Outcome::OffTrack { s, .. } => Some(*s),
+        _ => [r.flags.wall, r.flags.off_track]
+            .into_iter()
+            .flatten()
+            .find(|f| f.ended_run)
+            .and_then(|f| f.s),
+    };
+    match s {
+        Some(s) => format!("{} (t {t:.2} s, s {s:.2} m)", r.label()),
+        None => format!("{} (t {t:.2} s)", r.label()),
+    }
 }

@@ -14,7 +14,7 @@ pub struct CaseOutcome {
     pub outcome: Value,
     /// The typed [`crate::study::flags::Flags`]: when saturation and slip first happened, s.
     pub flags: Value,
-    /// The outcome and flags as one label (`completed+slip`).
+    /// The outcome's name (`completed`, `off_track`, ...).
     pub label: String,
     /// The run's notes (guideline warnings, how a bad end happened).
     pub notes: Vec<String>,

@@ -21,7 +21,7 @@ pub struct CaseResult {
     pub plant: String,
     /// The swept fields' values, by field path.
     pub params: BTreeMap<String, serde_json::Value>,
-    /// The outcome and flags as one label (`completed+slip`, `timed_out`, ...).
+    /// The outcome's name (`completed`, `timed_out`, `off_track`, ...).
     pub label: String,
     /// How the run ended (the typed outcome: `{"kind": "completed"}`, `{"kind": "diverged",
     /// "t": .., "why": ..}`, ...).

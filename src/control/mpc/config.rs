@@ -256,6 +256,31 @@ impl Default for MpcConfig {
     }
 }
 
+impl MpcConfig {
+    /// The project's recommended options on top of the paper's settings (the bundled race
+    /// scenes use them; `docs/racing.md` has the measurements behind each): the axle centre
+    /// kept half the chassis diagonal inside the borders, the exact (arc) kinematics, one
+    /// border slack per stage, a friction circle at 70 % of the grip with weight 1e4, braking
+    /// after two failed QPs in a row at 2 m/s^2, a restart from a moving rollout when the plan
+    /// falls below 0.3 m/s, and R = 0.3 I (the paper's 1.5 I makes a 10-step horizon brake to
+    /// a stop at the hairpin exit of ORCA x5 rather than pay for reversing omega).
+    pub fn recommended() -> MpcConfig {
+        MpcConfig {
+            r: (0.3, 0.3),
+            border_inset: BorderInset::HalfDiagonal,
+            kinematics: KinematicsMethod::Exact,
+            border_slack: BorderSlack::PerStage,
+            grip: Some(GripLimit {
+                fraction: 0.7,
+                weight: 1e4,
+            }),
+            recovery: Recovery::Brake(2.0),
+            restart_below: Some(0.3),
+            ..MpcConfig::default()
+        }
+    }
+}
+
 /// A setting of [`MpcConfig`] out of its range.
 #[derive(Clone, Debug, PartialEq, Error)]
 #[error("MPC setting `{field}` {why}")]

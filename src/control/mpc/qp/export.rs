@@ -1,7 +1,9 @@
 //! The documented JSON export of one step's QP.
 
 use clarabel::algebra::CscMatrix;
-use clarabel::solver::{NonnegativeConeT, SolverStatus, SupportedConeT, ZeroConeT};
+use clarabel::solver::{
+    NonnegativeConeT, SecondOrderConeT, SolverStatus, SupportedConeT, ZeroConeT,
+};
 use serde::Serialize;
 
 /// A CSC matrix in the export.
@@ -34,7 +36,7 @@ impl From<&CscMatrix<f64>> for CscExport {
 /// A cone in the export.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct ConeExport {
-    /// `zero` or `nonnegative`.
+    /// `zero`, `nonnegative` or `second_order`.
     #[serde(rename = "type")]
     pub kind: &'static str,
     /// Dimension.
@@ -99,6 +101,10 @@ impl QpExport {
                     kind: "nonnegative",
                     dim: *n,
                 },
+                SecondOrderConeT(n) => ConeExport {
+                    kind: "second_order",
+                    dim: *n,
+                },
                 _ => ConeExport {
                     kind: "other",
                     dim: 0,
@@ -108,7 +114,8 @@ impl QpExport {
         QpExport {
             format: "diffdrive-mpc-qp/1",
             convention: "minimise 1/2 x'Px + q'x subject to A x + s = b, s in the cones in order \
-                         (zero cone: equalities, nonnegative cone: A x <= b); P is the upper \
+                         (zero cone: equalities, nonnegative cone: A x <= b, second-order cone: \
+                         s_0 >= ||s_1..||); P is the upper \
                          triangle, CSC with 0-based indices",
             form,
             horizon,
