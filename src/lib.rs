@@ -25,10 +25,13 @@
 //!     and mergeable, with the model's stability facts and Pareto fronts.
 //! 11. [`report`]: figures, CSV and JSON (from records, not from study results; the sweep figures
 //!     from sweep results).
-//! 12. [`cli`]: the command line.
+//! 12. [`bound`]: a certified lower bound on a race's lap time and an offline minimum-time
+//!     reference lap (SOCPs on Clarabel), cached per (track, robot, settings).
+//! 13. [`cli`]: the command line.
 
 #![deny(missing_docs)]
 
+pub mod bound;
 pub mod cli;
 pub mod control;
 pub mod linear;

@@ -5,6 +5,7 @@ use clap::{Parser, Subcommand};
 use std::process::ExitCode;
 
 mod analyze;
+mod bound;
 mod flags;
 pub mod inner;
 mod reproduce;
@@ -53,6 +54,9 @@ pub enum Command {
     /// Poles, stability, DC gain and singular values of the LPV plant (printed); or the
     /// paper's maps (`--map`, written to `--out`).
     Analyze(analyze::AnalyzeArgs),
+    /// A certified lower bound on every robot's lap time in a race scene, and an offline
+    /// minimum-time reference lap (`--out` writes its CSV and figure).
+    Bound(bound::BoundArgs),
     /// Every figure, table and claim of the paper, for Table I and its back-EMF-free variant.
     Reproduce(reproduce::ReproduceArgs),
     /// Run a scene on one or all plants; write CSV and figures.
@@ -76,6 +80,7 @@ impl Command {
     pub fn out(&self) -> Option<&std::path::Path> {
         match self {
             Command::Analyze(a) => a.out.as_deref(),
+            Command::Bound(a) => a.out.as_deref(),
             Command::Reproduce(a) => a.out.as_deref(),
             Command::Run(a) => a.out.as_deref(),
             Command::Study(a) => a.out.as_deref(),
@@ -118,6 +123,7 @@ pub fn main() -> ExitCode {
     }
     let result = match cli.command {
         Command::Analyze(a) => analyze::run(a),
+        Command::Bound(a) => bound::run(a),
         Command::Reproduce(a) => reproduce::run(a),
         Command::Run(a) => run::run(a),
         Command::Study(a) => study::run(a),
