@@ -5,15 +5,18 @@
 //! 1. Start: the minimum-curvature path, the QP min sum_i ||p_(i+1) - 2 p_i + p_(i-1)||^2 over
 //!    lo_i <= alpha_i <= hi_i (exactly convex: the second differences are linear in alpha).
 //!    It trades length for speed in the bends, as racing lines do.
-//! 2. Step (linearised time): with the current speed profile v held fixed, the time is about
-//!    sum_i |p_(i+1) - p_i| / v_i, convex in alpha (an SOCP with one cone per segment). The
-//!    step minimises it within a trust region |alpha - alpha_k| <= r and with each node's
-//!    curvature, linearised about the current path, inside what the current speed allows (the
-//!    yaw-rate, wheel and friction limits at v_j), so that the current speeds stay nearly
-//!    feasible on the new path and the new profile is nearly as fast on a shorter path.
+//! 2. Step (linearised time): with target speeds u_j held fixed, the time is about
+//!    sum_i |p_(i+1) - p_i| / u_i, convex in alpha (an SOCP with one cone per segment). The
+//!    step minimises it within a trust region |alpha - alpha_k| <= r, with each node's
+//!    curvature, linearised about the current path, inside what u_j allows (the yaw-rate,
+//!    wheel and friction limits at u_j; soft, at [`SLACK_WEIGHT`] seconds per 1/m, so the step
+//!    is always feasible). The targets are u = v + reach (v_max - v) from the current profile
+//!    v, with reach from [`REACH`]: first half-way to v_max (a step that straightens the bends
+//!    where the speed is limited, so the speed can rise), then the current speeds (a step that
+//!    shortens the path where the speeds allow).
 //! 3. The speed profile is solved again on the new path. A step that lowers the lap time is
-//!    accepted; one that does not halves the trust region and is tried again from the same
-//!    path. The iteration stops when an accepted step changes the time by less than
+//!    accepted; when no reach does, the trust region is halved and the step tried again from
+//!    the same path. The iteration stops when an accepted step changes the time by less than
 //!    `tolerance` (relative), when the trust region falls below [`MIN_TRUST_REGION`], or after
 //!    `max_iterations` steps.
 //!
@@ -33,6 +36,15 @@ pub const FIRST_TRUST_REGION: f64 = 0.5;
 
 /// Smallest trust region tried, m: below it the path is taken as converged.
 pub const MIN_TRUST_REGION: f64 = 1e-4;
+
+/// The fractions of the way from the current speed to v_max at which a step's curvature
+/// limits and time weights are set, tried in this order: first a step that makes room for
+/// higher speeds, then one that keeps the current speeds.
+pub const REACH: [f64; 2] = [0.5, 0.0];
+
+/// Cost of a unit (1/m) of curvature beyond a node's limit in a step, s: the limits are soft
+/// so that a step is always feasible; the speed profile then decides what the excess costs.
+pub const SLACK_WEIGHT: f64 = 10.0;
 
 /// Settings of the iteration.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -172,18 +184,26 @@ fn time_step(
     prof: &Profile,
     limits: &Limits,
     radius: f64,
+    reach: f64,
 ) -> Result<Vec<f64>, BoundError> {
     let s = &corridor.sections;
     let n = s.len();
     let pts = corridor.points(alpha);
-    let (ds, kappa) = polygon_geometry(&pts);
-    let t = |i: usize| n + i;
-    let mut prog = Socp::new(2 * n);
-    let mut lin = Vec::with_capacity(6 * n);
+    let (_, kappa) = polygon_geometry(&pts);
+    let target: Vec<f64> = prof
+        .v
+        .iter()
+        .map(|&v| v + reach * (limits.v_max - v).max(0.0))
+        .collect();
+    let (t, slack) = (|i: usize| n + i, |j: usize| 2 * n + j);
+    let mut prog = Socp::new(3 * n);
+    let mut lin = Vec::with_capacity(7 * n);
     for i in 0..n {
         let j = (i + 1) % n;
-        // Seconds per metre on segment i at the current speeds.
-        prog.linear_cost(t(i), prof.dt[i] / ds[i]);
+        // Seconds per metre on segment i at the target speeds.
+        prog.linear_cost(t(i), 2.0 / (target[i] + target[j]));
+        prog.linear_cost(slack(i), SLACK_WEIGHT);
+        lin.push(Affine::var(slack(i), 1.0));
         let d = s[j].centre - s[i].centre;
         let coord = |k: usize| {
             Affine::constant(d[k])
@@ -214,16 +234,20 @@ fn time_step(
             kappa_lin = kappa_lin.plus(col, c).plus_constant(-c * alpha[col]);
         }
         let a_near = prof.a[jm].abs().max(prof.a[jn].abs());
-        let (left, right) = curvature_caps(limits, prof.v[jn], a_near);
-        let (left, right) = (left.max(kappa[jn]), right.max(-kappa[jn]));
+        let (mut left, mut right) = curvature_caps(limits, target[jn], a_near);
+        if reach == 0.0 {
+            // At the current speeds the current curvature is allowed (up to the solver's
+            // tolerance): keep it so.
+            (left, right) = (left.max(kappa[jn]), right.max(-kappa[jn]));
+        }
         if left.is_finite() {
-            let mut e = kappa_lin.clone();
+            let mut e = kappa_lin.clone().plus(slack(jn), -1.0);
             e.terms.iter_mut().for_each(|t| t.1 = -t.1);
             e.constant = left - e.constant;
             lin.push(e);
         }
         if right.is_finite() {
-            lin.push(kappa_lin.plus_constant(right));
+            lin.push(kappa_lin.plus_constant(right).plus(slack(jn), 1.0));
         }
     }
     prog.nonnegative(&lin);
@@ -247,17 +271,22 @@ pub fn reference_lap(
     let mut final_change = 0.0;
     while iterations < settings.max_iterations && radius >= MIN_TRUST_REGION {
         iterations += 1;
-        let trial = time_step(corridor, &alpha, &prof, limits, radius)?;
-        let trial_prof = profile_of(corridor, &trial, limits)?;
-        final_change = (trial_prof.time - prof.time) / prof.time;
-        if trial_prof.time < prof.time {
-            alpha = trial;
-            prof = trial_prof;
-            if -final_change < settings.tolerance {
+        let mut accepted = false;
+        for reach in REACH {
+            let trial = time_step(corridor, &alpha, &prof, limits, radius, reach)?;
+            let trial_prof = profile_of(corridor, &trial, limits)?;
+            final_change = (trial_prof.time - prof.time) / prof.time;
+            if trial_prof.time < prof.time {
+                alpha = trial;
+                prof = trial_prof;
+                accepted = true;
                 break;
             }
-        } else {
+        }
+        if !accepted {
             radius *= 0.5;
+        } else if -final_change < settings.tolerance {
+            break;
         }
     }
     Ok(samples(
