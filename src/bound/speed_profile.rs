@@ -151,7 +151,13 @@ pub fn speed_profile(
         }
     }
     let sol = prog.solve("speed profile")?;
-    let v: Vec<f64> = (0..m).map(|j| sol.x[b + j].max(0.0).sqrt()).collect();
+    let mut v: Vec<f64> = (0..m).map(|j| sol.x[b + j].max(0.0).sqrt()).collect();
+    if let Ends::Open { v_start, v_end } = ends {
+        // The ends are given: take them as given rather than through the square root of the
+        // solver's b, which turns a residual of 1e-11 at rest into a speed of 3e-6.
+        v[0] = v_start;
+        v[n] = v_end;
+    }
     let acc: Vec<f64> = (0..n).map(|i| sol.x[a + i]).collect();
     let dt: Vec<f64> = (0..n).map(|i| 2.0 * ds[i] / (v[i] + v[next(i)])).collect();
     let time: f64 = dt.iter().sum();
