@@ -14,11 +14,12 @@
 //!    v, with reach from [`REACH`]: first half-way to v_max (a step that straightens the bends
 //!    where the speed is limited, so the speed can rise), then the current speeds (a step that
 //!    shortens the path where the speeds allow).
-//! 3. The speed profile is solved again on the new path. A step that lowers the lap time is
-//!    accepted; when no reach does, the trust region is halved and the step tried again from
-//!    the same path. The iteration stops when an accepted step changes the time by less than
-//!    `tolerance` (relative), when the trust region falls below [`MIN_TRUST_REGION`], or after
-//!    `max_iterations` steps.
+//! 3. The speed profile is solved again on the new path. The first reach whose step lowers
+//!    the lap time is accepted; when none does, the trust region is halved and the step tried
+//!    again from the same path. The iteration stops when two accepted steps in a row
+//!    change the time by less than `tolerance` (relative; one small step can be followed by a
+//!    large one, since the speeds it frees are only used by the next step), when the trust
+//!    region falls below [`MIN_TRUST_REGION`], or after `max_iterations` steps.
 //!
 //! Every path is feasible by construction (offsets within the sections), and every time is
 //! the exact optimum of the speed SOCP on that path, so the lap reported is a real lap of the
@@ -269,24 +270,37 @@ pub fn reference_lap(
     let mut radius = FIRST_TRUST_REGION;
     let mut iterations = 0;
     let mut final_change = 0.0;
+    // Accepted steps in a row that changed the time by less than the tolerance.
+    let mut small = 0;
     while iterations < settings.max_iterations && radius >= MIN_TRUST_REGION {
         iterations += 1;
-        let mut accepted = false;
+        let mut best: Option<(Vec<f64>, Profile)> = None;
         for reach in REACH {
             let trial = time_step(corridor, &alpha, &prof, limits, radius, reach)?;
             let trial_prof = profile_of(corridor, &trial, limits)?;
-            final_change = (trial_prof.time - prof.time) / prof.time;
-            if trial_prof.time < prof.time {
-                alpha = trial;
-                prof = trial_prof;
-                accepted = true;
+            let improves = trial_prof.time < prof.time;
+            if best.as_ref().is_none_or(|(_, p)| trial_prof.time < p.time) {
+                best = Some((trial, trial_prof));
+            }
+            if improves {
                 break;
             }
         }
-        if !accepted {
+        let (trial, trial_prof) = best.expect("REACH is not empty");
+        final_change = (trial_prof.time - prof.time) / prof.time;
+        if trial_prof.time < prof.time {
+            alpha = trial;
+            prof = trial_prof;
+            if -final_change < settings.tolerance {
+                small += 1;
+                if small == 2 {
+                    break;
+                }
+            } else {
+                small = 0;
+            }
+        } else {
             radius *= 0.5;
-        } else if -final_change < settings.tolerance {
-            break;
         }
     }
     Ok(samples(
