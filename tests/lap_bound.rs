@@ -279,11 +279,9 @@ fn reference_lap_csv_keeps_v_max_and_the_friction_circle() {
     assert!(r["lower_bound_s"].as_f64().unwrap() <= lap);
 }
 
-/// Both bundled race scenes: the bound lies below the reference lap, and the shortest path
-/// is shorter than the centre line (89 m at scale 5) but longer than the inner border
-/// pulled in by the inset could make it (it is at least the track's length minus half its
-/// width times the total turning, 2 pi, of a closed curve, by Steiner's formula for the
-/// parallel curve).
+/// Both bundled race scenes: the bound lies below the reference lap, the bound is the
+/// shortest path over v_max = 2 m/s, the shortest path is shorter than the centre line (89 m
+/// at scale 5), and the reference iteration ends on a change below 0.1 % (or its step limit).
 #[test]
 fn bundled_scenes_bound_below_reference() {
     for scene in [
