@@ -20,7 +20,7 @@ use nalgebra::{DMatrix, DVector};
 #[test]
 fn qp_optimum_satisfies_kkt_at_default_settings() {
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
-    let scene = load_scene(&root.join("scenes/racing/p1-d1-orca.ron")).unwrap();
+    let scene = load_scene(&root.join("scenes/racing/p1-d1-orca-paper.ron")).unwrap();
     let mut s = build(&scene, 0, PlantKind::Lpv);
     let Outer::Racing(mpc) = &mut s.outer else {
         panic!("not a racing scene")

@@ -331,6 +331,7 @@ fn racing_part(
         plants,
         variant != "table1",
         crate::study::racing::RaceFormulation::Recommended,
+        Some(out),
         || pb.inc(1),
     )?;
     pb.finish_and_clear();

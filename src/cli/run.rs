@@ -34,6 +34,10 @@ pub struct RunArgs {
     /// limits).
     #[arg(long, default_value_t = crate::scene::run_size::DEFAULT_MAX_SAMPLES)]
     pub max_samples: f64,
+    /// Skip the lap-time bounds of a race (`diffdrive bound`; about 3 s per robot the first
+    /// time, cached in the output folder): the race JSON's gaps are then null.
+    #[arg(long)]
+    pub no_bound: bool,
 }
 
 /// Runs the command.
@@ -71,6 +75,18 @@ pub fn run(a: RunArgs) -> Result<(), CliError> {
         .collect();
     let multi = indicatif::MultiProgress::new();
     let duration = scene.duration();
+    // The lap-time bounds of each race robot (cached in the output folder), unless --no-bound.
+    let bounds: Vec<Option<crate::bound::LapBounds>> = (0..scene.robots.len())
+        .map(|i| {
+            if a.no_bound {
+                return None;
+            }
+            crate::study::lap_gap::bounds_for(&scene, i, &out).unwrap_or_else(|why| {
+                eprintln!("note: no lap-time bounds for robot {i}: {why}");
+                None
+            })
+        })
+        .collect();
     let results: Vec<RunResult> = jobs
         .par_iter()
         .map(|&(i, p)| {
@@ -78,9 +94,12 @@ pub fn run(a: RunArgs) -> Result<(), CliError> {
             let pb = multi.add(progress_bar(duration, &label, a.json));
             let dump_qp = dump_dirs.get(&(i, p)).cloned();
             let opts = RunOptions { dump_qp };
-            let r = run_case_with(&scene, i, p, &opts, |t| {
+            let mut r = run_case_with(&scene, i, p, &opts, |t| {
                 pb.set_position((t * 1000.0) as u64)
             });
+            if let Some(b) = &bounds[i] {
+                crate::study::lap_gap::attach(&mut r, b);
+            }
             pb.finish_and_clear();
             r
         })

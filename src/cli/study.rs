@@ -277,9 +277,15 @@ fn racing(a: StudyArgs) -> Result<(), CliError> {
         .unwrap_or_else(|| PathBuf::from("out/study-racing"));
     let pb = super::runs_bar(2 * horizons.len() * plants.len(), "racing study", a.json);
     let dir = a.scenes.clone().unwrap_or_else(|| bundled("racing"));
-    let results = run_racing_study(&dir, &horizons, &plants, a.no_back_emf, a.mpc, || {
-        pb.inc(1)
-    })?;
+    let results = run_racing_study(
+        &dir,
+        &horizons,
+        &plants,
+        a.no_back_emf,
+        a.mpc,
+        Some(&out),
+        || pb.inc(1),
+    )?;
     pb.finish_and_clear();
     create_dir(&out)?;
     let mut text = String::new();
@@ -318,7 +324,7 @@ fn racing(a: StudyArgs) -> Result<(), CliError> {
 /// The racing rows as a text table, each column with its unit.
 fn racing_table_text(sorted: &[crate::study::racing::RacingRow]) -> String {
     let mut text = String::from(
-        "robot  H_p  lap_time_s  violations  max_violation_m  qp_failures  max|delta_e|_V  mpc_ms_median  outcome (t_s, s_m where it ended)\n",
+        "robot  H_p  lap_time_s  gap_to_ref  violations  max_violation_m  qp_failures  max|delta_e|_V  mpc_ms_median  outcome (t_s, s_m where it ended)\n",
     );
     for r in sorted {
         let rm = r.result.metrics.racing().copied().unwrap_or_default();
@@ -327,11 +333,17 @@ fn racing_table_text(sorted: &[crate::study::racing::RacingRow]) -> String {
         } else {
             "no lap".to_string()
         };
+        let gap = if rm.gap_to_reference.is_finite() {
+            format!("{:+.1} %", 100.0 * rm.gap_to_reference)
+        } else {
+            "-".to_string()
+        };
         text.push_str(&format!(
-            "{:<6} {:>3} {:>11} {:>11} {:>16.3} {:>12} {:>15.2} {:>14.3}  {}\n",
+            "{:<6} {:>3} {:>11} {:>11} {:>11} {:>16.3} {:>12} {:>15.2} {:>14.3}  {}\n",
             r.robot,
             r.horizon,
             lap,
+            gap,
             rm.track_violations,
             rm.max_violation_m,
             rm.qp_failures,

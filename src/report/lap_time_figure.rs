@@ -48,7 +48,10 @@ pub fn lap_time_panel(plant: PlantKind, rows: &[RacingRow], horizons: &[usize]) 
         .iter()
         .any(|r| horizons.iter().any(|&h| lap(r, h).is_none()));
     if any_missing {
-        panel = panel.hline(divide, "no lap: the runs below this line ended without a lap");
+        panel = panel.hline(
+            divide,
+            "no lap: the runs below this line ended without a lap",
+        );
     }
     for robot in robots {
         let (x, y): (Vec<f64>, Vec<f64>) = horizons
@@ -82,7 +85,14 @@ pub fn lap_time_panel(plant: PlantKind, rows: &[RacingRow], horizons: &[usize]) 
                 format!("{robot} no lap: {}", list.join("; ")),
                 missing.iter().map(|&h| h as f64).collect::<Vec<f64>>(),
                 // P2's markers half a step lower, so that the two robots' do not overlap.
-                vec![if robot == "P2" { band - 0.5 * gap } else { band }; missing.len()],
+                vec![
+                    if robot == "P2" {
+                        band - 0.5 * gap
+                    } else {
+                        band
+                    };
+                    missing.len()
+                ],
             );
         }
     }

@@ -73,7 +73,8 @@ impl TrackLimits {
             .project(&nalgebra::Vector2::new(pose.x, pose.y), self.hint);
         self.hint = Some(centre.segment);
         let depth = self.footprint.violation_at(&self.track, pose, &centre);
-        if !(depth > 0.0) {
+        // A NaN depth (a non-finite pose) is not a violation: the runaway check reports it.
+        if depth.is_nan() || depth <= 0.0 {
             return None;
         }
         let v = Violation {

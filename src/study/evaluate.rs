@@ -135,5 +135,9 @@ pub fn racing_metrics(
         mpc_step_ms_median: q(0.5),
         mpc_step_ms_p99: q(0.99),
         mpc_step_ms_max: q(1.0),
+        reference_lap_s: f64::NAN,
+        lower_bound_s: f64::NAN,
+        gap_to_reference: f64::NAN,
+        ratio_to_bound: f64::NAN,
     }
 }

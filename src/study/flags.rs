@@ -63,13 +63,13 @@ impl Flags {
             s: Some(v.s),
             ended_run: matches!(outcome, crate::sim::Outcome::OffTrack { .. }),
         });
-        let wall = r.events.iter().find_map(|e| match e {
-            crate::plant::PlantEvent::Collision { t, x, y } => Some(FlagEvent {
+        let wall = r.events.first().map(|e| match e {
+            crate::plant::PlantEvent::Collision { t, x, y } => FlagEvent {
                 t: *t,
                 s: s_of.as_mut().map(|f| f(*x, *y)),
                 ended_run: matches!(&outcome, crate::sim::Outcome::Aborted { t: te, why }
                     if te == t && why.contains("wall")),
-            }),
+            },
         });
         Flags {
             saturation,

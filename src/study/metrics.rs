@@ -87,6 +87,15 @@ pub struct RacingMetrics {
     pub mpc_step_ms_p99: f64,
     /// Longest MPC step, ms.
     pub mpc_step_ms_max: f64,
+    /// The offline minimum-time reference lap of this robot and track, s (NaN, null, when not
+    /// computed: `crate::bound`).
+    pub reference_lap_s: f64,
+    /// The certified lower bound on any lap, s (NaN, null, when not computed).
+    pub lower_bound_s: f64,
+    /// lap / reference - 1 (NaN, null, without a lap or a reference).
+    pub gap_to_reference: f64,
+    /// lap / lower bound (NaN, null, without a lap or a bound).
+    pub ratio_to_bound: f64,
 }
 
 /// The metrics of a run, by task.
@@ -163,6 +172,7 @@ pub fn unit(key: &str) -> &'static str {
         "max_abs_delta_voltage" | "max_abs_voltage" => "V",
         "max_abs_x_error" | "max_abs_y_error" | "rms_y_error" | "max_violation_m" => "m",
         "max_abs_heading_error" => "rad",
+        "gap_to_reference" | "ratio_to_bound" => "1",
         "max_lateral_slip" | "max_wheel_slip" => "m/s",
         "omega_overshoot" => "%",
         "max_friction_use" | "saturated_fraction" | "sliding_fraction" => "1",

@@ -5,6 +5,7 @@ pub mod claims;
 pub mod evaluate;
 pub mod flags;
 pub mod grip_map;
+pub mod lap_gap;
 pub mod maps;
 pub mod metrics;
 pub mod observers;

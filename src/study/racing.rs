@@ -52,14 +52,22 @@ pub fn run_racing_study(
     plants: &[PlantKind],
     no_back_emf: bool,
     formulation: RaceFormulation,
+    bounds_cache: Option<&Path>,
     on_done: impl Fn() + Sync,
 ) -> Result<Vec<(PlantKind, Vec<RacingRow>)>, SceneError> {
     let mut jobs = Vec::new();
+    let mut bounds = Vec::new();
     for &(robot, file) in &RACE_SCENES {
         let mut scene = load_scene(&dir.join(formulation.file(file)))?;
         if no_back_emf {
             for (_, r) in &mut scene.robots {
                 r.motor.back_emf_constant = 0.0;
+            }
+        }
+        // The bounds depend on the track, the robot and v_max, not on the horizon.
+        if let Some(cache) = bounds_cache {
+            if let Ok(Some(b)) = super::lap_gap::bounds_for(&scene, 0, cache) {
+                bounds.push((robot, b));
             }
         }
         for &h in horizons {
@@ -75,7 +83,10 @@ pub fn run_racing_study(
     let rows: Vec<(PlantKind, RacingRow)> = jobs
         .into_par_iter()
         .map(|(robot, horizon, scene, p)| {
-            let result = run_case(&scene, 0, p, |_| {});
+            let mut result = run_case(&scene, 0, p, |_| {});
+            if let Some((_, b)) = bounds.iter().find(|(r, _)| *r == robot) {
+                super::lap_gap::attach(&mut result, b);
+            }
             on_done();
             (
                 p,
