@@ -378,7 +378,9 @@ fn run_edited(from: &str, to: &str, extra: &[&str]) -> std::process::Output {
         .replace("../tracks", &tracks);
     let dir = std::env::temp_dir().join(format!("diffdrive-mpc-options-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
-    let path = dir.join(format!("edit-{}.ron", text.len()));
+    static NEXT: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+    let n = NEXT.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    let path = dir.join(format!("edit-{n}.ron"));
     std::fs::write(&path, text).unwrap();
     let mut args = vec!["run".to_string(), path.display().to_string()];
     args.extend(extra.iter().map(|s| s.to_string()));

@@ -30,7 +30,8 @@ pub struct RunView<'a> {
 }
 
 /// Writes `<robot>-<plant>.csv` and `<robot>-<plant>-{path,errors,voltages,velocities}` figures
-/// (SVG and PNG) into `dir`; returns the files written.
+/// (SVG and PNG) into `dir`, and for a race `<robot>-<plant>-along-s` (v, omega and friction use
+/// against the progress along the centre line); returns the files written.
 pub fn write_run(r: &RunView, dir: &Path) -> Result<Vec<PathBuf>, ReportError> {
     std::fs::create_dir_all(dir).map_err(|e| ReportError::CreateDir {
         path: dir.to_path_buf(),
@@ -92,10 +93,39 @@ pub fn write_run(r: &RunView, dir: &Path) -> Result<Vec<PathBuf>, ReportError> {
             .line("omega", t.clone(), rec.omega.clone()),
     ];
     files.extend(
-        Figure::grid(title, vel, 1)
+        Figure::grid(title.clone(), vel, 1)
             .with_size(900, 800)
             .save(dir, &format!("{stem}-velocities"))?,
     );
+    if let Some(s) = rec.extra("mpc_progress") {
+        // A race: v, omega and the larger wheel's friction use against the progress along the
+        // centre line (the MPC's, updated at its ticks), so that laps and plants line up by place.
+        let s = s.to_vec();
+        let mut panels = vec![
+            Panel::new("Speed along the track", "s (m)", "v (m/s)").line(
+                "v",
+                s.clone(),
+                rec.v.clone(),
+            ),
+            Panel::new("Yaw rate along the track", "s (m)", "omega (rad/s)").line(
+                "omega",
+                s.clone(),
+                rec.omega.clone(),
+            ),
+        ];
+        if rec.friction_use.iter().any(|f| f.is_finite()) {
+            panels.push(
+                Panel::new("Friction use along the track", "s (m)", "|F| / (mu N)")
+                    .line("larger wheel", s, rec.friction_use.clone())
+                    .hline(1.0, "the friction cone"),
+            );
+        }
+        files.extend(
+            Figure::grid(title, panels, 1)
+                .with_size(900, 1000)
+                .save(dir, &format!("{stem}-along-s"))?,
+        );
+    }
     Ok(files)
 }
 

@@ -165,6 +165,24 @@ pub fn racing_verdicts(
         reasons.push(format!(
             "{robot} lap times over H_p {horizons:?}: {laps:.2?}"
         ));
+        let gaps: Vec<String> = horizons
+            .iter()
+            .map(|&h| {
+                let g = metric(rows, robot, h, |m| m.gap_to_reference);
+                if g.is_finite() {
+                    format!("{:+.1} %", 100.0 * g)
+                } else {
+                    "-".into()
+                }
+            })
+            .collect();
+        if gaps.iter().any(|g| g != "-") {
+            // One reference per robot and track: the gap falls exactly when the lap time does.
+            reasons.push(format!(
+                "{robot} gap to the reference lap over H_p {horizons:?}: [{}]",
+                gaps.join(", ")
+            ));
+        }
         let steps: Vec<Verdict> = laps
             .windows(2)
             .map(|w| Verdict::compare(w[0], w[1], |a, b| b <= a))
