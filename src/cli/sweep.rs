@@ -5,8 +5,9 @@ use super::CliError;
 use crate::report::sweep_figures::{axis_figures, pareto_figures};
 use crate::report::sweep_summary::summary_csv;
 use crate::sweep::merge::{compare, merge, read_dir};
+use crate::sweep::plan::{DEFAULT_MAX_CASES, MAX_CASES_CEILING};
 use crate::sweep::runner::RunError;
-use crate::sweep::{load_plan, run_plan, Shard};
+use crate::sweep::{load_plan_limited, run_plan, Shard};
 use std::path::{Path, PathBuf};
 
 /// Arguments of `sweep`.
@@ -31,6 +32,10 @@ pub struct SweepArgs {
     /// No progress bar.
     #[arg(long)]
     pub quiet: bool,
+    /// Refuse a sweep of more than N cases (samples times plants) before anything runs
+    /// (default 100000, at most 1000000).
+    #[arg(long, value_name = "N")]
+    pub max_cases: Option<usize>,
 }
 
 /// The sweep subcommands.
@@ -82,7 +87,13 @@ fn run_sweep(a: SweepArgs) -> Result<(), CliError> {
     if jobs == 0 {
         return Err(CliError::Input("--jobs: must be at least 1".into()));
     }
-    let plan = load_plan(&sweep)?;
+    let max_cases = a.max_cases.unwrap_or(DEFAULT_MAX_CASES);
+    if max_cases == 0 || max_cases > MAX_CASES_CEILING {
+        return Err(CliError::Input(format!(
+            "--max-cases: must be 1 to {MAX_CASES_CEILING}, got {max_cases}"
+        )));
+    }
+    let plan = load_plan_limited(&sweep, max_cases)?;
     let pb = if a.quiet {
         indicatif::ProgressBar::hidden()
     } else {

@@ -14,6 +14,6 @@ pub mod sample;
 pub mod spec;
 pub mod stability;
 
-pub use plan::{load_plan, Plan};
+pub use plan::{load_plan, load_plan_limited, Plan};
 pub use runner::{run_plan, Shard};
 pub use spec::SweepSpec;

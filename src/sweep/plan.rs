@@ -1,6 +1,12 @@
 //! Reading a sweep file into a checked plan: every field path, every axis value and every
 //! sample's scene is validated before anything runs; an error names the sweep file's
 //! line:column and field.
+//!
+//! The plan is sized before anything is expanded: each axis's number of values, the number of
+//! samples (the grid's product of axis sizes, or the Sobol count) and the number of cases
+//! (samples times plants) are counted with overflow-checked arithmetic and compared with the
+//! case limit ([`DEFAULT_MAX_CASES`], raised with `sweep --max-cases N` up to
+//! [`MAX_CASES_CEILING`]) before any value list, sample table or scene is built.
 
 use super::case::{build_scene, check_path, load_base, target, Base, Target};
 use super::results::fnv1a;
@@ -10,6 +16,16 @@ use crate::plant::PlantKind;
 use crate::scene::{locate_field, locate_item_field, outer_position, parse_ron, Scene, SceneError};
 use serde_json::Value;
 use std::path::{Path, PathBuf};
+
+/// Default largest number of cases (samples times plants) of one sweep: 1000 times the
+/// bundled `cg-vs-grip` sweep (104 cases), days of work on one machine at about a second a case.
+pub const DEFAULT_MAX_CASES: usize = 100_000;
+
+/// Largest case limit `sweep --max-cases` accepts. Loading a plan builds and checks the scene
+/// of every sample and keeps every sample's value indices (at most 10 axes: 104 bytes a
+/// sample, twice that while a Sobol sample is drawn), so 1e6 cases cost about 200 MB and the
+/// scene checks of a million samples before the first case runs.
+pub const MAX_CASES_CEILING: usize = 1_000_000;
 
 /// A checked sweep.
 #[derive(Clone, Debug)]
@@ -72,12 +88,19 @@ impl Plan {
     }
 }
 
-/// Reads and checks a sweep file.
+/// Reads and checks a sweep file, with the default case limit [`DEFAULT_MAX_CASES`].
 pub fn load_plan(path: &Path) -> Result<Plan, SceneError> {
+    load_plan_limited(path, DEFAULT_MAX_CASES)
+}
+
+/// Reads and checks a sweep file of at most `max_cases` cases (samples times plants); a larger
+/// sweep is refused before any of its values, samples or scenes is built.
+pub fn load_plan_limited(path: &Path, max_cases: usize) -> Result<Plan, SceneError> {
     let src = crate::scene::read_source(path)?;
     let spec: SweepSpec = parse_ron(path, &src)?;
     let at = SweepFile { path, src: &src };
     check_header(&spec, &at)?;
+    check_size(&spec, &at, max_cases)?;
     let dir = path.parent().unwrap_or(Path::new("."));
     let base = load_base(&dir.join(&spec.base)).map_err(|e| {
         if e.line == 0 {
@@ -156,6 +179,85 @@ fn check_header(spec: &SweepSpec, at: &SweepFile) -> Result<(), SceneError> {
     Ok(())
 }
 
+/// Number of values of an axis, counted without expanding it.
+fn axis_len(values: &Values) -> usize {
+    match values {
+        Values::Range { steps, .. } => *steps,
+        Values::List(v) => v.len(),
+    }
+}
+
+/// The product of `sizes`, `None` when it does not fit in a `usize`.
+pub fn checked_product(sizes: &[usize]) -> Option<usize> {
+    sizes.iter().try_fold(1usize, |p, &n| p.checked_mul(n))
+}
+
+/// A count for a message: exact up to 1e6, four significant digits beyond.
+fn count_text(n: f64) -> String {
+    crate::robot::short(n)
+}
+
+/// Refuses a sweep of more than `max` cases, naming the field that takes it over the limit:
+/// an axis with more values than the limit, the axis at which the grid's running product
+/// passes it, the Sobol `samples` count, or the `plants` that multiply the samples past it.
+fn check_size(spec: &SweepSpec, at: &SweepFile, max: usize) -> Result<(), SceneError> {
+    let beyond = |what: String| {
+        format!(
+            "{what}, beyond the limit of {max} cases of a sweep (raise it with \
+             `sweep --max-cases N`, at most {MAX_CASES_CEILING})"
+        )
+    };
+    let sizes: Vec<usize> = spec.axes.iter().map(|a| axis_len(&a.values)).collect();
+    for (i, &n) in sizes.iter().enumerate() {
+        if n > max {
+            let what = format!("the axis has {} values", count_text(n as f64));
+            return Err(at.axis_err(i, "values", beyond(what)));
+        }
+    }
+    let samples = match spec.samples {
+        Samples::Grid => {
+            for k in 1..=sizes.len() {
+                match checked_product(&sizes[..k]) {
+                    Some(p) if p <= max => {}
+                    _ => {
+                        // The size in f64, which cannot overflow, for the message.
+                        let p: f64 = sizes[..k].iter().map(|&n| n as f64).product();
+                        let factors: Vec<String> =
+                            sizes[..k].iter().map(usize::to_string).collect();
+                        let what = format!(
+                            "the grid of axes 0 to {} has {} = {} samples",
+                            k - 1,
+                            factors.join(" x "),
+                            count_text(p)
+                        );
+                        return Err(at.axis_err(k - 1, "values", beyond(what)));
+                    }
+                }
+            }
+            checked_product(&sizes).unwrap_or(usize::MAX)
+        }
+        Samples::Sobol { count, .. } => {
+            if count > max {
+                let what = format!("the Sobol sample has {} samples", count_text(count as f64));
+                return Err(at.err("samples", beyond(what)));
+            }
+            count
+        }
+    };
+    let plants = spec.plants.len();
+    match samples.checked_mul(plants) {
+        Some(c) if c <= max => Ok(()),
+        _ => {
+            let what = format!(
+                "{} samples on {plants} plants are {} cases",
+                count_text(samples as f64),
+                count_text(samples as f64 * plants as f64)
+            );
+            Err(at.err("plants", beyond(what)))
+        }
+    }
+}
+
 /// Each axis's target and values, every value checked on the base scene alone.
 fn check_axes(
     spec: &SweepSpec,
@@ -213,4 +315,21 @@ fn draw_samples(
             sobol_indices(sizes, count, seed)
         }
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::checked_product;
+
+    #[test]
+    #[cfg(target_pointer_width = "64")]
+    fn the_case_count_product_reports_overflow() {
+        // (2^32 - 1)^2 = 18446744065119617025 fits in 64 bits; a third factor does not.
+        let n = u32::MAX as usize;
+        assert_eq!(checked_product(&[n, n]), Some(18_446_744_065_119_617_025));
+        assert_eq!(checked_product(&[n, n, n]), None);
+        assert_eq!(checked_product(&[n, n, 0]), Some(0));
+        assert_eq!(checked_product(&[4, 2, 13]), Some(104));
+        assert_eq!(checked_product(&[]), Some(1));
+    }
 }
