@@ -229,16 +229,14 @@ fn a_grid_and_its_plants_are_counted_together() {
         "axes[1].values",
         "the grid of axes 0 to 1 has 1000 x 1000 = 1.000e6 samples, beyond the limit of 100000",
     );
-    // 40000 samples fit, 40000 x 3 plants = 120000 cases do not.
-    check(
+    // Two samples fit a limit of 5, two samples on three plants (six cases) do not.
+    check_with(
         "plants",
-        &sized(
-            "Range(from: 1.0, to: 2.0, steps: 40000)",
-            "  plants: [Lpv, Nonlinear, Physics],\n",
-        ),
+        &sized("List([1.0, 2.0])", "  plants: [Lpv, Nonlinear, Physics],\n"),
+        &["--max-cases", "5"],
         "7:3",
         "plants",
-        "40000 samples on 3 plants are 120000 cases, beyond the limit of 100000",
+        "2 samples on 3 plants are 6 cases, beyond the limit of 5",
     );
 }
 
