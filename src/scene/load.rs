@@ -13,11 +13,48 @@ pub struct Loaded<T> {
     pub source: String,
 }
 
-/// Reads an input file's text, without a leading UTF-8 byte-order mark (positions count from
-/// the character after it, as editors show them); a missing or unreadable file is an error at
-/// line 0 of `path`.
+/// Largest input file the program reads, bytes: 16 MiB, about 400 times the largest bundled
+/// input (the ORCA track) and room for a sweep of a million listed values. Every input file
+/// (scene, robot, track, weights, sweep, the sweep's base scene and the manifest `sweep.json`
+/// of a results folder) is read through [`read_capped`].
+pub const MAX_INPUT_BYTES: u64 = 16 * 1024 * 1024;
+
+/// Reads a whole file of at most [`MAX_INPUT_BYTES`]. At most one byte more than the cap is
+/// read, so a larger file, or an endless one such as `/dev/zero`, is refused (an
+/// `InvalidData` error saying so) without filling memory.
+pub fn read_capped(path: &Path) -> std::io::Result<Vec<u8>> {
+    use std::io::Read;
+    let file = std::fs::File::open(path)?;
+    let mut bytes = Vec::new();
+    file.take(MAX_INPUT_BYTES + 1).read_to_end(&mut bytes)?;
+    if bytes.len() as u64 > MAX_INPUT_BYTES {
+        return Err(std::io::Error::new(
+            std::io::ErrorKind::InvalidData,
+            format!(
+                "larger than {} MiB ({MAX_INPUT_BYTES} bytes), the limit of an input file",
+                MAX_INPUT_BYTES >> 20
+            ),
+        ));
+    }
+    Ok(bytes)
+}
+
+/// [`read_capped`] as UTF-8 text (invalid UTF-8 is an `InvalidData` error, as in
+/// `std::fs::read_to_string`).
+pub fn read_capped_text(path: &Path) -> std::io::Result<String> {
+    String::from_utf8(read_capped(path)?).map_err(|_| {
+        std::io::Error::new(
+            std::io::ErrorKind::InvalidData,
+            "stream did not contain valid UTF-8",
+        )
+    })
+}
+
+/// Reads an input file's text (at most [`MAX_INPUT_BYTES`]), without a leading UTF-8
+/// byte-order mark (positions count from the character after it, as editors show them); a
+/// missing, unreadable or too large file is an error at line 0 of `path`.
 pub fn read_source(path: &Path) -> Result<String, SceneError> {
-    let text = std::fs::read_to_string(path).map_err(|e| SceneError {
+    let text = read_capped_text(path).map_err(|e| SceneError {
         file: path.to_path_buf(),
         line: 0,
         column: 0,

@@ -14,7 +14,9 @@ mod track_file;
 mod weights_file;
 
 pub use error::{field_before, line_col, locate_field, outer_position, SceneError};
-pub use load::{load_ron, parse_ron, read_source, Loaded};
+pub use load::{
+    load_ron, parse_ron, read_capped, read_capped_text, read_source, Loaded, MAX_INPUT_BYTES,
+};
 pub use robot_file::{check_robot, load_robot, parse_robot};
 pub use scene_file::{load_scene, load_scene_with, locate_item_field, Scene, SceneTask};
 pub use schema::{CommandPiece, GainsSpec, RobotCase, SceneSpec, Start, Task};

@@ -12,7 +12,7 @@ pub fn read_dir(dir: &Path) -> Result<(Manifest, Vec<Line>), String> {
             dir.display()
         )
     })?;
-    let results = read_results(&dir.join("results.jsonl"))?;
+    let results = read_results(&dir.join("results.jsonl"), m.cases)?;
     if let Some((r, _)) = results.iter().find(|(r, _)| r.hash != m.hash) {
         return Err(format!(
             "{}: case {} has hash {}, the folder's sweep has {}",

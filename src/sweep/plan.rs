@@ -114,7 +114,10 @@ pub fn load_plan_limited(path: &Path, max_cases: usize) -> Result<Plan, SceneErr
     let samples = draw_samples(&spec.samples, &sizes, &at)?;
     let mut texts = vec![src.clone().into_bytes()];
     for f in &base.files {
-        texts.push(std::fs::read(f).map_err(|e| at.err("base", format!("{}: {e}", f.display())))?);
+        texts.push(
+            crate::scene::read_capped(f)
+                .map_err(|e| at.err("base", format!("{}: {e}", f.display())))?,
+        );
     }
     let parts: Vec<&[u8]> = texts.iter().map(Vec::as_slice).collect();
     let plan = Plan {

@@ -108,29 +108,68 @@ pub fn fnv1a(parts: &[&[u8]]) -> String {
 /// merging and sorting keep every number's text).
 pub type Line = (CaseResult, String);
 
-/// Reads `results.jsonl`. A last line without its newline (a run killed while writing) is
-/// dropped and cut from the file; any other line that does not parse is an error.
-pub fn read_results(path: &Path) -> Result<Vec<Line>, String> {
-    let text = match std::fs::read_to_string(path) {
-        Ok(t) => t,
+/// Longest line of `results.jsonl` read, bytes: a case's result is about 1 KB (its metrics,
+/// stability facts, notes and timings), so 64 KiB is far beyond any line the runner writes.
+pub const MAX_RESULT_LINE_BYTES: u64 = 64 * 1024;
+
+/// Reads `results.jsonl` of a sweep of `cases` cases, line by line: a line longer than
+/// [`MAX_RESULT_LINE_BYTES`], or more result lines than `cases`, is an error, so a file of at
+/// most `cases` times the line limit is read and an endless one is refused. A last line
+/// without its newline (a run killed while writing) is dropped and cut from the file; any
+/// other line that does not parse is an error.
+pub fn read_results(path: &Path, cases: usize) -> Result<Vec<Line>, String> {
+    use std::io::{BufRead, Read};
+    let file = match std::fs::File::open(path) {
+        Ok(f) => f,
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(Vec::new()),
         Err(e) => return Err(format!("{}: cannot read: {e}", path.display())),
     };
-    let complete = text.rfind('\n').map_or(0, |i| i + 1);
-    if complete < text.len() {
-        std::fs::write(path, &text[..complete])
-            .map_err(|e| format!("{}: cannot cut the partial line: {e}", path.display()))?;
+    let mut reader = std::io::BufReader::new(file);
+    let mut out = Vec::new();
+    let mut complete = 0u64;
+    for number in 1.. {
+        let mut bytes = Vec::new();
+        let got = (&mut reader)
+            .take(MAX_RESULT_LINE_BYTES + 1)
+            .read_until(b'\n', &mut bytes)
+            .map_err(|e| format!("{}: cannot read: {e}", path.display()))?;
+        if got == 0 {
+            break;
+        }
+        if bytes.last() != Some(&b'\n') {
+            if bytes.len() as u64 > MAX_RESULT_LINE_BYTES {
+                return Err(format!(
+                    "{}:{number}: a line longer than {} KiB, the limit of a case result",
+                    path.display(),
+                    MAX_RESULT_LINE_BYTES >> 10
+                ));
+            }
+            // The end of the file without a newline: a partial last line.
+            std::fs::OpenOptions::new()
+                .write(true)
+                .open(path)
+                .and_then(|f| f.set_len(complete))
+                .map_err(|e| format!("{}: cannot cut the partial line: {e}", path.display()))?;
+            break;
+        }
+        complete += bytes.len() as u64;
+        let line = String::from_utf8(bytes)
+            .map_err(|_| format!("{}:{number}: not UTF-8", path.display()))?;
+        if line.trim().is_empty() {
+            continue;
+        }
+        if out.len() == cases {
+            return Err(format!(
+                "{}:{number}: more result lines than the sweep's {cases} cases",
+                path.display()
+            ));
+        }
+        let text = line.trim_end_matches(['\n', '\r']);
+        let r = serde_json::from_str(text)
+            .map_err(|e| format!("{}:{number}: not a case result: {e}", path.display()))?;
+        out.push((r, format!("{text}\n")));
     }
-    text[..complete]
-        .lines()
-        .enumerate()
-        .filter(|(_, l)| !l.trim().is_empty())
-        .map(|(i, l)| {
-            serde_json::from_str(l)
-                .map(|r| (r, format!("{l}\n")))
-                .map_err(|e| format!("{}:{}: not a case result: {e}", path.display(), i + 1))
-        })
-        .collect()
+    Ok(out)
 }
 
 /// Writes the results sorted by case index (to a temporary file, then renamed over `path`).
@@ -150,7 +189,7 @@ pub fn write_sorted(path: &Path, results: &mut [Line]) -> Result<(), String> {
 /// Reads `dir/sweep.json`, `None` when absent.
 pub fn read_manifest(dir: &Path) -> Result<Option<Manifest>, String> {
     let path = dir.join("sweep.json");
-    match std::fs::read_to_string(&path) {
+    match crate::scene::read_capped_text(&path) {
         Ok(t) => serde_json::from_str(&t)
             .map(Some)
             .map_err(|e| format!("{}: not a sweep manifest: {e}", path.display())),

@@ -111,7 +111,7 @@ pub fn run_plan(
 ) -> Result<RunSummary, RunError> {
     prepare_folder(plan, dir, shard)?;
     let path = dir.join("results.jsonl");
-    let done = read_results(&path).map_err(RunError::Io)?;
+    let done = read_results(&path, plan.case_count()).map_err(RunError::Io)?;
     if let Some((r, _)) = done.iter().find(|(r, _)| r.hash != plan.hash) {
         return Err(RunError::Refused(format!(
             "{}: case {} has hash {}, not {}",
@@ -135,7 +135,7 @@ pub fn run_plan(
     if let Some(e) = failures.first() {
         return Err(RunError::Io(e.clone()));
     }
-    let mut all = read_results(&path).map_err(RunError::Io)?;
+    let mut all = read_results(&path, plan.case_count()).map_err(RunError::Io)?;
     write_sorted(&path, &mut all).map_err(RunError::Io)?;
     Ok(summary)
 }
