@@ -87,16 +87,49 @@ impl Command {
     }
 }
 
-/// Refuses an `--out` that names an existing file that is not a folder (before any work is
-/// done; a bad-input error naming `--out`).
+/// Refuses an `--out` that names an existing file that is not a folder, a folder that cannot
+/// be created or one that takes no file (before any work is done; a bad-input error naming
+/// `--out`). A folder that does not exist yet is created to prove it can be, then removed
+/// again with every parent this check created, so a refused command leaves nothing behind.
 pub fn check_out(out: Option<&std::path::Path>) -> Result<(), CliError> {
-    match out {
-        Some(dir) if dir.exists() && !dir.is_dir() => Err(CliError::Input(format!(
-            "--out: {} exists and is not a folder",
-            dir.display()
-        ))),
-        _ => Ok(()),
+    let Some(dir) = out else {
+        return Ok(());
+    };
+    if dir.exists() {
+        if !dir.is_dir() {
+            return Err(CliError::Input(format!(
+                "--out: {} exists and is not a folder",
+                dir.display()
+            )));
+        }
+        // An existing folder must take a file: one is created and removed again.
+        let probe = dir.join(format!(".diffdrive-write-check-{}", std::process::id()));
+        return match std::fs::File::create(&probe) {
+            Ok(_) => {
+                let _ = std::fs::remove_file(&probe);
+                Ok(())
+            }
+            Err(e) => Err(CliError::Input(format!(
+                "--out: cannot write into the folder {}: {e}",
+                dir.display()
+            ))),
+        };
     }
+    // The folders missing below the nearest existing ancestor, deepest first.
+    let missing: Vec<&std::path::Path> = dir
+        .ancestors()
+        .take_while(|a| !a.as_os_str().is_empty() && !a.exists())
+        .collect();
+    let created = std::fs::create_dir_all(dir);
+    for m in &missing {
+        let _ = std::fs::remove_dir(m);
+    }
+    created.map_err(|e| {
+        CliError::Input(format!(
+            "--out: cannot create the folder {}: {e}",
+            dir.display()
+        ))
+    })
 }
 
 /// Parses the arguments, runs the command, and maps errors to exit statuses (2 for bad input).

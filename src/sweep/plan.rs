@@ -167,6 +167,14 @@ fn check_header(spec: &SweepSpec, at: &SweepFile) -> Result<(), SceneError> {
     if !spec.stability_omega.is_finite() {
         return Err(at.err("stability_omega", "must be finite".into()));
     }
+    if spec.objectives.is_empty() {
+        return Err(at.err(
+            "objectives",
+            "a sweep needs at least one objective (each axis's figure plots every objective; \
+             omit the field for the default three)"
+                .into(),
+        ));
+    }
     for o in &spec.objectives {
         if !KNOWN_KEYS.contains(&o.key()) {
             return Err(at.err(
