@@ -1,5 +1,5 @@
 //! Guarantees of the report layer's CSV and JSON output: CSV values round-trip bit for bit
-//! (NaN as `nan`), inconsistent tables are errors rather than panics, and JSON never contains
+//! (NaN, a missing value, as an empty cell), inconsistent tables are errors rather than panics, and JSON never contains
 //! NaN or infinity.
 
 use std::path::PathBuf;
@@ -37,7 +37,13 @@ fn read_csv(path: &std::path::Path) -> (Vec<String>, Vec<Vec<f64>>) {
         let fields: Vec<&str> = line.split(',').collect();
         assert_eq!(fields.len(), headers.len(), "row {line:?}");
         for (c, f) in fields.iter().enumerate() {
-            columns[c].push(f.parse::<f64>().expect("number"));
+            // An empty cell is a missing value, held as NaN in the table.
+            let v = if f.is_empty() {
+                f64::NAN
+            } else {
+                f.parse::<f64>().expect("number")
+            };
+            columns[c].push(v);
         }
     }
     (headers, columns)
@@ -79,7 +85,11 @@ fn csv_round_trips_bit_for_bit() {
 
     let text = std::fs::read_to_string(&path).expect("read");
     assert!(text.starts_with("t [s],v [m/s]\n"));
-    assert!(text.contains("\nnan,nan\n"), "NaN written as nan:\n{text}");
+    assert!(
+        text.contains("\n,\n"),
+        "NaN written as an empty cell:\n{text}"
+    );
+    assert!(!text.to_lowercase().contains("nan"), "no NaN text:\n{text}");
 
     let (headers, columns) = read_csv(&path);
     assert_eq!(headers, table.headers);

@@ -13,12 +13,13 @@ pub struct CsvTable {
     pub columns: Vec<Vec<f64>>,
 }
 
-/// Format one value: Rust's shortest round-trip `Display` of f64, with NaN as `nan` (infinities
-/// are `inf` / `-inf`); every output parses back with `str::parse::<f64>` to the same bits
-/// (NaN to a NaN).
+/// Format one value: Rust's shortest round-trip `Display` of f64 (infinities are `inf` /
+/// `-inf`), and NaN, which every table uses for a value that does not exist (no marginal
+/// offset, no finished lap, no contact on a plant without one), as an empty cell. Every
+/// non-empty output parses back with `str::parse::<f64>` to the same bits.
 pub fn format_value(v: f64) -> String {
     if v.is_nan() {
-        "nan".to_string()
+        String::new()
     } else {
         v.to_string()
     }

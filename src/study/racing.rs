@@ -189,8 +189,19 @@ pub fn racing_verdicts(
             "C15",
             c15,
             vec![format!(
-                "max |delta_e| at H_p = 15 (completed runs only): P1 {d1:.2} V, P2 {d2:.2} V"
+                "max |delta_e| at H_p = 15 (completed runs only): P1 {}, P2 {}",
+                volts(d1),
+                volts(d2)
             )],
         ),
     ]
+}
+
+/// A voltage for a reason, `n/a` when it is missing (NaN: no completed run).
+fn volts(v: f64) -> String {
+    if v.is_nan() {
+        "n/a".into()
+    } else {
+        format!("{v:.2} V")
+    }
 }
