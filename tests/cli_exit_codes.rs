@@ -115,7 +115,18 @@ fn run_json_has_the_documented_keys() {
     let header: Vec<&str> = lines.next().unwrap().split(',').collect();
     let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
     let rows: Vec<Vec<f64>> = lines
-        .map(|l| l.split(',').map(|x| x.parse::<f64>().unwrap()).collect())
+        .map(|l| {
+            // An empty cell is a value the plant does not report (e.g. friction use).
+            l.split(',')
+                .map(|x| {
+                    if x.is_empty() {
+                        f64::NAN
+                    } else {
+                        x.parse::<f64>().unwrap()
+                    }
+                })
+                .collect()
+        })
         .collect();
     let max_abs = |k: usize| rows.iter().map(|r| r[k].abs()).fold(0.0, f64::max);
     let (er, el) = (col("e_r"), col("e_l"));

@@ -71,7 +71,10 @@ fn the_stability_margin_csv_leaves_a_missing_offset_empty() {
             full += 1;
         }
     }
-    assert!(empty > 0 && full > 0, "{empty} rows without, {full} with an offset");
+    assert!(
+        empty > 0 && full > 0,
+        "{empty} rows without, {full} with an offset"
+    );
     let _ = std::fs::remove_dir_all(&out);
 }
 
