@@ -49,6 +49,9 @@ pub enum SweepAction {
         /// The merged folder.
         #[arg(long)]
         out: PathBuf,
+        /// Replace the results of another sweep that `--out` holds.
+        #[arg(long)]
+        force: bool,
     },
     /// Compare two results folders, timings ignored; exit status 1 on any difference.
     Compare {
@@ -147,8 +150,8 @@ fn run_sweep(a: SweepArgs) -> Result<(), CliError> {
 pub fn run(a: SweepArgs) -> Result<(), CliError> {
     match a.action {
         None => run_sweep(a),
-        Some(SweepAction::Merge { dirs, out }) => {
-            let (m, missing) = merge(&dirs, &out).map_err(CliError::Input)?;
+        Some(SweepAction::Merge { dirs, out, force }) => {
+            let (m, missing) = merge(&dirs, &out, force).map_err(CliError::Input)?;
             finish(&out)?;
             if !missing.is_empty() {
                 eprintln!(

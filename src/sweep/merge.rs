@@ -22,6 +22,7 @@ pub fn read_dir(dir: &Path) -> Result<(Manifest, Vec<Line>), String> {
             m.hash
         ));
     }
+    check_rows(dir, &m, &results)?;
     let mut seen = std::collections::BTreeSet::new();
     if let Some((r, _)) = results.iter().find(|(r, _)| !seen.insert(r.index)) {
         return Err(format!("{}: case {} appears twice", dir.display(), r.index));
@@ -29,9 +30,70 @@ pub fn read_dir(dir: &Path) -> Result<(Manifest, Vec<Line>), String> {
     Ok((m, results))
 }
 
-/// Joins `dirs` into `out`. Refuses folders of different sweeps (or input files) and a case
-/// present in two folders. Returns the merged manifest and the indices of missing cases.
-pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<(Manifest, Vec<usize>), String> {
+/// Checks every row of a results folder against its own sweep: the case index is one of the
+/// sweep's cases, the sample and plant are the ones that index stands for
+/// (`index = sample * plants + plant`), and a folder whose manifest names a shard holds only
+/// that shard's cases.
+fn check_rows(dir: &Path, m: &Manifest, results: &[Line]) -> Result<(), String> {
+    let file = dir.join("results.jsonl");
+    let plants = &m.spec.plants;
+    if plants.is_empty() {
+        return Err(format!(
+            "{}: the manifest's sweep has no plants",
+            dir.join("sweep.json").display()
+        ));
+    }
+    for (r, _) in results {
+        let i = r.index;
+        if i >= m.cases {
+            return Err(format!(
+                "{}: case {i} is beyond the sweep's {} cases",
+                file.display(),
+                m.cases
+            ));
+        }
+        let (sample, plant) = (i / plants.len(), plants[i % plants.len()].name());
+        if r.sample != sample || r.plant != plant {
+            return Err(format!(
+                "{}: case {i} is sample {} on plant {}, but case {i} of the sweep is sample \
+                 {sample} on plant {plant}",
+                file.display(),
+                r.sample,
+                r.plant
+            ));
+        }
+        if let Some((k, n)) = m.shard {
+            if n == 0 || i % n != k {
+                return Err(format!(
+                    "{}: case {i} is not in shard {k}/{n}, which sweep.json says the folder holds",
+                    file.display()
+                ));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// The same folder, compared by canonical path when both exist.
+fn same_folder(a: &Path, b: &Path) -> bool {
+    match (std::fs::canonicalize(a), std::fs::canonicalize(b)) {
+        (Ok(a), Ok(b)) => a == b,
+        _ => a == b,
+    }
+}
+
+/// Joins `dirs` into `out`. Refuses folders of different sweeps (or input files), a row that
+/// is not a case of its folder's sweep, a case present in two folders, an `out` that is one of
+/// `dirs`, and, unless `force`, an `out` holding results of another sweep. Returns the merged
+/// manifest and the indices of missing cases.
+pub fn merge(dirs: &[PathBuf], out: &Path, force: bool) -> Result<(Manifest, Vec<usize>), String> {
+    if let Some(d) = dirs.iter().find(|d| same_folder(d, out)) {
+        return Err(format!(
+            "--out {} is the input folder {}; merge into a new folder",
+            out.display(),
+            d.display()
+        ));
+    }
     let mut first: Option<(PathBuf, Manifest)> = None;
     let mut all: BTreeMap<usize, (PathBuf, Line)> = BTreeMap::new();
     for d in dirs {
@@ -66,6 +128,17 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<(Manifest, Vec<usize>), Str
     let missing: Vec<usize> = (0..manifest.cases)
         .filter(|i| !all.contains_key(i))
         .collect();
+    if let Some(old) = read_manifest(out)? {
+        if old.hash != manifest.hash && !force {
+            return Err(format!(
+                "--out {} holds results of another sweep (hash {}, the merged sweep has {}); \
+                 refusing to replace them (use a new folder, or --force to replace them)",
+                out.display(),
+                old.hash,
+                manifest.hash
+            ));
+        }
+    }
     std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
     write_manifest(out, &manifest)?;
     let mut lines: Vec<Line> = all.into_values().map(|(_, l)| l).collect();
