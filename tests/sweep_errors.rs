@@ -157,9 +157,9 @@ fn sized(values: &str, rest: &str) -> String {
 }
 
 #[test]
-fn oversized_sweeps_from_the_probe_are_refused_before_work() {
-    // The reproductions of the third hostile-input round: a capacity-overflow panic, allocation
-    // aborts and a sweep that ran on; each is refused at the value that makes it too large.
+fn oversized_sweeps_are_refused_before_work() {
+    // Sizes that once panicked on a capacity overflow, aborted allocating or ran on: each is
+    // refused at the value that makes the sweep too large.
     let limit = "beyond the limit of 100000 cases of a sweep (raise it with `sweep --max-cases N`";
     check(
         "steps-max",

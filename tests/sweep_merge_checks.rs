@@ -71,7 +71,7 @@ fn a_row_outside_the_sweeps_plan_is_refused() {
     let dir = scratch("rows");
     let m = manifest(HASH, None);
     let out = dir.join("merged");
-    // The probe's row: index 999999 in an 8-case sweep.
+    // A row of index 999999 in an 8-case sweep.
     let a = dir.join("index");
     folder(&a, &m, &[row(0, 0, "lpv"), row(999_999, 999_999, "lpv")]);
     refused(
