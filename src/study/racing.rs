@@ -240,7 +240,9 @@ pub fn racing_verdicts(
             "C15",
             c15,
             vec![format!(
-                "max |delta_e| at H_p = 15 (completed runs only): P1 {d1:.2} V, P2 {d2:.2} V"
+                "max |delta_e| at H_p = 15 (completed runs only): P1 {}, P2 {}",
+                volts(d1),
+                volts(d2)
             )],
         ),
     ]
@@ -263,5 +265,14 @@ pub fn end_text(r: &super::RunResult) -> String {
     match s {
         Some(s) => format!("{} (t {t:.2} s, s {s:.2} m)", r.label()),
         None => format!("{} (t {t:.2} s)", r.label()),
+    }
+}
+
+/// A voltage for a reason, `n/a` when it is missing (NaN: no completed run).
+fn volts(v: f64) -> String {
+    if v.is_nan() {
+        "n/a".into()
+    } else {
+        format!("{v:.2} V")
     }
 }
