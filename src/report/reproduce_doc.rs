@@ -34,8 +34,9 @@ pub fn caption(file: &str) -> String {
          time are the Table II entries."
     } else if name.starts_with("lap-time-vs-horizon") {
         "Lap time against the prediction horizon H_p for P1 and P2 (Figure 10). Look for the \
-         lap time falling with H_p and P2 below P1 (C14); a missing point is a run that did \
-         not finish a lap (see the racing table)."
+         lap time falling with H_p and P2 below P1 (C14); a run that did not finish a lap is \
+         drawn below the line labelled no lap, with how and where it ended in the legend (and \
+         in the racing table)."
     } else if name.ends_with("-path.png") {
         "Driven path on the track with the MPC's predicted horizons every 15 outer steps \
          (Figure 9). Look for the line staying inside the borders."
@@ -132,7 +133,8 @@ pub fn table2_table(c10: &Value) -> Block {
 }
 
 /// One row per racing run: robot, H_p, plant, lap time, outcome and the counts. MPC step
-/// times are wall-clock measurements of this machine and go to `timings.json` instead.
+/// times are wall-clock measurements of this machine and go to `timings.json` instead (the
+/// report's text says so once).
 pub fn racing_table(racing: &[(PlantKind, Vec<RacingRow>)]) -> Block {
     let mut rows = Vec::new();
     for (p, runs) in racing {
@@ -149,13 +151,19 @@ pub fn racing_table(racing: &[(PlantKind, Vec<RacingRow>)]) -> Block {
                     t if t == "n/a" => t,
                     t => format!("{t} s"),
                 }),
-                r.result.label(),
+                m.map_or("n/a".into(), |m| {
+                    if m.gap_to_reference.is_finite() {
+                        format!("{:+.1} %", 100.0 * m.gap_to_reference)
+                    } else {
+                        "n/a".into()
+                    }
+                }),
+                crate::study::racing::end_text(&r.result),
                 count(|m| m.track_violations),
                 m.map_or("n/a".into(), |m| {
                     format!("{} m", number_text(&json!(m.max_violation_m)))
                 }),
                 count(|m| m.qp_failures),
-                "timings.json".into(),
             ]);
         }
     }
@@ -165,11 +173,11 @@ pub fn racing_table(racing: &[(PlantKind, Vec<RacingRow>)]) -> Block {
             "H_p",
             "plant",
             "lap time",
-            "outcome",
+            "gap to the reference lap",
+            "outcome (t, s where it ended)",
             "track violations",
             "max violation",
             "QP failures",
-            "MPC step times",
         ]
         .map(String::from)
         .to_vec(),
