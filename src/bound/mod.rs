@@ -185,10 +185,10 @@ pub fn limits(track: &Track, robot: &Robot, mpc: &MpcConfig) -> Limits {
     }
 }
 
-/// The wheels' share of the weight from the static normal loads.
+/// The wheels' share of the weight at rest: the MPC's friction circle uses the same one
+/// ([`crate::control::mpc::wheel_share`]).
 pub fn wheel_share(robot: &Robot) -> f64 {
-    let (wheel, _) = robot.static_normal_loads();
-    2.0 * wheel / (robot.total_mass() * GRAVITY)
+    crate::control::mpc::wheel_share(robot)
 }
 
 /// The rim speed of a wheel at the motor's no-load speed, r e_max / (k_b k_g), m/s; `None`
