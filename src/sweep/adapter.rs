@@ -30,9 +30,19 @@ fn is_timing(name: &str) -> bool {
     name.starts_with("mpc_step_ms")
 }
 
-/// Runs robot 0 of `scene` on `plant`.
-pub fn run_one(scene: &Scene, plant: PlantKind) -> CaseOutcome {
-    let r = run_case(scene, 0, plant, |_| {});
+/// Runs robot 0 of `scene` on `plant`; a race gets its lap-time bounds
+/// ([`crate::study::lap_gap`]) through the cache in `bounds_cache`, when one is given.
+pub fn run_one(
+    scene: &Scene,
+    plant: PlantKind,
+    bounds_cache: Option<&std::path::Path>,
+) -> CaseOutcome {
+    let mut r = run_case(scene, 0, plant, |_| {});
+    if let Some(dir) = bounds_cache {
+        if let Ok(Some(b)) = crate::study::lap_gap::bounds_for(scene, 0, dir) {
+            crate::study::lap_gap::attach(&mut r, &b);
+        }
+    }
     let mut metrics = BTreeMap::new();
     let mut timings = BTreeMap::new();
     for (k, v) in r.metrics.to_json() {

@@ -64,12 +64,17 @@ pub struct RunSummary {
     pub ran: usize,
 }
 
-/// Runs case `index` of the plan (its scene was checked when the plan was made).
-pub fn run_case(plan: &Plan, index: usize) -> Result<CaseResult, String> {
+/// Runs case `index` of the plan (its scene was checked when the plan was made); a race's
+/// lap-time bounds are cached in `bounds_cache` (the sweep's folder).
+pub fn run_case(
+    plan: &Plan,
+    index: usize,
+    bounds_cache: Option<&Path>,
+) -> Result<CaseResult, String> {
     let case = plan.case(index);
     let scene = plan.scene(case.sample)?;
     let t0 = std::time::Instant::now();
-    let out = run_one(&scene, case.plant);
+    let out = run_one(&scene, case.plant, bounds_cache);
     let mut timings: BTreeMap<String, f64> = out
         .timings
         .into_iter()
@@ -194,7 +199,7 @@ fn run_cases(
     Ok(pool.install(|| {
         todo.par_iter()
             .filter_map(|&i| {
-                let r = run_case(plan, i).and_then(|r| {
+                let r = run_case(plan, i, path.parent()).and_then(|r| {
                     let mut f = file.lock().map_err(|_| "a writer panicked".to_string())?;
                     f.write_all(r.to_line().as_bytes())
                         .and_then(|()| f.flush())
