@@ -8,6 +8,63 @@ use crate::study::claims::Claim;
 use crate::study::racing::RacingRow;
 use serde_json::{json, Value};
 
+/// The caption of a stability map from its grid (`stability_max_real_pole.csv`: columns d,
+/// v_eq, the largest real part of the poles): what the map shows, the unstable points counted,
+/// and the lowest unstable speed for d < 0, set beside the paper's 1.35 m/s (C3, C4). `None`
+/// when the text is not such a grid.
+pub fn stability_caption(csv: &str) -> Option<String> {
+    let mut points = 0usize;
+    let mut unstable = 0usize;
+    let mut lowest_behind: Option<f64> = None;
+    let mut unstable_ahead = false;
+    for line in csv.lines().skip(1) {
+        let cells: Vec<&str> = line.split(',').collect();
+        let [d, v, re] = cells[..] else {
+            return None;
+        };
+        let (d, v) = (d.parse::<f64>().ok()?, v.parse::<f64>().ok()?);
+        points += 1;
+        // An empty cell is a point the map could not evaluate: neither stable nor unstable.
+        let Ok(re) = re.parse::<f64>() else {
+            continue;
+        };
+        if re >= 0.0 {
+            unstable += 1;
+            if d < 0.0 {
+                lowest_behind = Some(lowest_behind.map_or(v, |l: f64| l.min(v)));
+            } else {
+                unstable_ahead = true;
+            }
+        }
+    }
+    if points == 0 {
+        return None;
+    }
+    let head = "Stability map of the linear model, eq. (3), over the c.g. offset d and the speed \
+                v_eq (Figure 2).";
+    Some(match lowest_behind {
+        None if unstable == 0 => format!(
+            "{head} Every one of its {points} grid points is stable: the paper's unstable \
+             region at d < 0 above about 1.35 m/s (claims C3, C4) does not appear with these \
+             motor constants."
+        ),
+        None => format!(
+            "{head} {unstable} of {points} grid points are unstable, none of them at d < 0 \
+             (the paper expects instability at d < 0 above about 1.35 m/s, claims C3, C4)."
+        ),
+        Some(v) => format!(
+            "{head} {unstable} of {points} grid points are unstable; at d < 0 the lowest \
+             unstable speed on the grid is {v:.2} m/s, against the paper's 1.35 m/s (claims \
+             C3, C4){}.",
+            if unstable_ahead {
+                "; some points at d >= 0 are unstable too"
+            } else {
+                ""
+            }
+        ),
+    })
+}
+
 /// What a figure written by `reproduce` shows and what to look for, from its file name.
 pub fn caption(file: &str) -> String {
     let name = file.rsplit('/').next().unwrap_or(file);
@@ -182,6 +239,29 @@ pub fn racing_table(racing: &[(PlantKind, Vec<RacingRow>)]) -> Block {
         .map(String::from)
         .to_vec(),
         rows,
+    }
+}
+
+#[cfg(test)]
+mod stability_caption_tests {
+    use super::stability_caption;
+
+    /// A hand-made grid: all stable says so; unstable points behind the axle give the lowest
+    /// unstable speed among them (1.5, not the 2.5 of the point ahead).
+    #[test]
+    fn the_stability_caption_says_what_the_grid_holds() {
+        let stable = "d,v_eq,value\n-0.04,1,-3\n-0.04,2,-1\n0.04,2,-5\n";
+        let c = stability_caption(stable).unwrap();
+        assert!(
+            c.contains("Every one of its 3 grid points is stable"),
+            "{c}"
+        );
+        let mixed = "d,v_eq,value\n-0.04,1,-3\n-0.04,1.5,0.2\n-0.04,2,1\n0.04,2.5,0.1\n";
+        let c = stability_caption(mixed).unwrap();
+        assert!(c.contains("3 of 4 grid points are unstable"), "{c}");
+        assert!(c.contains("1.50 m/s"), "{c}");
+        assert!(c.contains("d >= 0 are unstable too"), "{c}");
+        assert!(stability_caption("not,a\ngrid").is_none());
     }
 }
 
