@@ -214,10 +214,7 @@ fn load_race_track(
         e
     })?;
     for (case, robot) in robots {
-        let fp = crate::track::Footprint {
-            length: robot.chassis_length,
-            width: robot.chassis_width,
-        };
+        let fp = crate::track::Footprint::of(robot);
         if let Err(mut why) = crate::track::check_fits(&t, fp.width, inset.metres(&fp)) {
             // Say it in the scene's terms: its factor (or the file's intended one it fell back
             // to), which scales the width in proportion.

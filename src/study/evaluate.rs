@@ -100,10 +100,7 @@ pub fn racing_metrics(
     stats: &MpcStats,
     step_ms: &[f64],
 ) -> RacingMetrics {
-    let fp = Footprint {
-        length: robot.chassis_length,
-        width: robot.chassis_width,
-    };
+    let fp = Footprint::of(robot);
     let rep = analyse_run(track, &fp, &r.t, &r.x, &r.y, &r.theta);
     let wall_collisions = r
         .events

@@ -80,24 +80,4 @@ impl Flags {
             wall,
         }
     }
-
-    /// `+saturation`, `+slip`, `+grip_exceeded`, `+wheel_lift`, `+off_track`, `+wall`, in that
-    /// order, for the flags that are set.
-    pub fn suffix(&self) -> String {
-        let mut s = String::new();
-        for (name, f) in [
-            ("saturation", self.saturation),
-            ("slip", self.slip),
-            ("grip_exceeded", self.grip_exceeded),
-            ("wheel_lift", self.wheel_lift),
-            ("off_track", self.off_track),
-            ("wall", self.wall),
-        ] {
-            if f.is_some() {
-                s.push('+');
-                s.push_str(name);
-            }
-        }
-        s
-    }
 }

@@ -58,10 +58,7 @@ fn race_settings(scene: &Scene, case: usize, plant: PlantKind) -> Option<serde_j
         return None;
     };
     let (_, robot) = &scene.robots[case];
-    let footprint = crate::track::Footprint {
-        length: robot.chassis_length,
-        width: robot.chassis_width,
-    };
+    let footprint = crate::track::Footprint::of(robot);
     let contact = match plant {
         PlantKind::Physics => format!("{:?}", scene.plant.wheel_contact),
         _ => "model (wheels always grip)".to_string(),
@@ -280,10 +277,7 @@ pub fn run_case_with(
                 SceneTask::Racing { track_limits, .. } => *track_limits,
                 _ => TrackLimitMode::Stop,
             };
-            let footprint = crate::track::Footprint {
-                length: robot.chassis_length,
-                width: robot.chassis_width,
-            };
+            let footprint = crate::track::Footprint::of(robot);
             let mut lim = TrackLimits::new(mpc.track().clone(), footprint, mode);
             let rec = simulate_on_track(
                 s.plant.as_mut(),

@@ -33,6 +33,14 @@ pub struct Footprint {
 }
 
 impl Footprint {
+    /// The chassis footprint of `robot` (its `chassis_length` by `chassis_width`).
+    pub fn of(robot: &crate::robot::Robot) -> Footprint {
+        Footprint {
+            length: robot.chassis_length,
+            width: robot.chassis_width,
+        }
+    }
+
     /// The four corners at `pose`.
     pub fn corners(&self, pose: &Pose) -> [Vector2<f64>; 4] {
         let (s, c) = pose.theta.sin_cos();

@@ -90,7 +90,7 @@ pub struct RacingMpc {
     last_outside: f64,
     failure_log: Vec<(f64, SolverStatus)>,
     diverged: Option<String>,
-    /// The friction-circle limit fraction mu g (wheel share), m/s^2, with `grip` on.
+    /// The lateral acceleration the MPC plans with ([`lateral_limit`]), m/s^2.
     a_grip: f64,
     /// Per centre-line point: the highest speed at it from which the robot can still brake to
     /// what the curvature ahead allows (`terminal_decel`), m/s; empty without it.
@@ -187,10 +187,7 @@ impl RacingMpc {
     ) -> Result<RacingMpc, MpcConfigError> {
         cfg.validate()?;
         let h = cfg.horizon;
-        let footprint = Footprint {
-            length: robot.chassis_length,
-            width: robot.chassis_width,
-        };
+        let footprint = Footprint::of(&robot);
         let margin = cfg.border_inset.metres(&footprint);
         let omega_bounds = (cfg.v_max * track.kappa_min(), cfg.v_max * track.kappa_max());
         let weights = QpWeights {
@@ -204,9 +201,9 @@ impl RacingMpc {
             omega_max: omega_bounds.1,
         };
         let a_grip = lateral_limit(&cfg, &robot);
-        let terminal_table = cfg.terminal_decel.map_or_else(Vec::new, |a| {
-            terminal_speeds(&track, cfg.v_max, lateral_limit(&cfg, &robot), a)
-        });
+        let terminal_table = cfg
+            .terminal_decel
+            .map_or_else(Vec::new, |a| terminal_speeds(&track, cfg.v_max, a_grip, a));
         let shape = QpShape {
             per_stage_slack: cfg.border_slack == BorderSlack::PerStage,
             grip: cfg.grip.is_some(),

@@ -38,12 +38,8 @@ pub struct MpcStats {
     pub solver_builds: usize,
     /// Slack of the last accepted plan (the largest, with one per stage), m.
     pub last_rho: f64,
-    /// Largest slack of any accepted plan, m.
-    pub max_rho: f64,
     /// Accepted plans slower than `restart_below` everywhere (the next tick restarts).
     pub stall_restarts: usize,
     /// Ticks whose fallback was a braking plan ([`super::Recovery::Brake`]).
     pub braking_plans: usize,
-    /// Largest friction-circle excess sigma of any accepted plan, m/s^2 (0 without the circle).
-    pub max_grip_excess: f64,
 }

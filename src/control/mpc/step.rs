@@ -1,8 +1,7 @@
 //! One tick of the racing MPC (OpEn's solve step): state estimate, reference trajectory,
 //! linearisation and track data, the solves, the fallback, and the blow-up checks.
 
-use super::config::ControllerStateEstimate;
-use super::config::Recovery;
+use super::config::{ControllerStateEstimate, Recovery};
 use super::model::{State, StepModel, NX};
 use super::qp::Plan;
 use super::{RacingMpc, RUNAWAY_FACTOR};
@@ -295,9 +294,6 @@ impl RacingMpc {
             reference.push(*x0);
             reference.extend_from_slice(&out.plan.x);
             self.stats.last_rho = out.plan.rho;
-            self.stats.max_rho = self.stats.max_rho.max(out.plan.rho);
-            let excess = out.plan.grip_excess.iter().copied().fold(0.0, f64::max);
-            self.stats.max_grip_excess = self.stats.max_grip_excess.max(excess);
             self.cache.plan = Some(out.plan);
             accepted = true;
             shifted = false;
