@@ -8,6 +8,7 @@ use crate::model::{Pose, SlipTelemetry};
 
 pub use crate::model::ContactForces;
 
+pub mod effects;
 mod factory;
 mod lpv;
 mod nonlinear;
@@ -120,6 +121,10 @@ pub trait Plant: Send {
     /// What the wheel contacts did over the last step; `None` (the default) for plants whose
     /// wheels cannot slip.
     fn slip_telemetry(&self) -> Option<SlipTelemetry> {
+        None
+    }
+    /// The battery supplying the motors, when the plant has one (the default: none).
+    fn supply(&self) -> Option<effects::SupplyState> {
         None
     }
     /// Takes the events since the last call.

@@ -169,6 +169,15 @@ fn csv_table(rec: &Record) -> CsvTable {
     ] {
         table.push_column(name, col.clone());
     }
+    // The battery's columns, only when the robot has one (they are empty otherwise).
+    for (name, col) in [
+        ("supply_voltage", &rec.supply_voltage),
+        ("charge_used_ah", &rec.charge_used_ah),
+    ] {
+        if !col.is_empty() {
+            table.push_column(name, col.clone());
+        }
+    }
     table.push_column(
         "outer_tick",
         rec.outer_tick

@@ -1,6 +1,7 @@
 //! Input files in RON: robots and scenes. Every error names the file, the line:column and the
 //! field; the CLI turns it into exit status 2.
 
+mod effects_check;
 mod error;
 mod load;
 pub mod mpc_spec;
@@ -13,6 +14,7 @@ mod task;
 mod track_file;
 mod weights_file;
 
+pub use effects_check::{MAX_DELAY, MAX_PWM_BITS, MAX_TICKS_PER_REV};
 pub use error::{field_before, line_col, locate_field, outer_position, SceneError};
 pub use load::{
     load_ron, parse_ron, read_capped, read_capped_text, read_source, Loaded, MAX_INPUT_BYTES,

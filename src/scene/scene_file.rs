@@ -31,6 +31,8 @@ pub struct Scene {
     pub task: SceneTask,
     /// How the run starts (the file's choice or the task's default).
     pub start: Start,
+    /// Sensing and actuation effects.
+    pub effects: crate::plant::effects::EffectsSpec,
 }
 
 /// A scene's task with everything it needs: no lookups or `expect`s left for the runner.
@@ -218,6 +220,7 @@ pub fn load_scene_with(path: &Path, max_samples: f64) -> Result<Scene, SceneErro
     super::names::check_names(&spec, &at)?;
     let robots = load_robots(&spec, &at)?;
     check_inner_and_plant(&spec, &at)?;
+    super::effects_check::check_effects(&spec.effects, &robots, &at)?;
     let task = super::task::validate_task(&spec, &robots, &at)?;
     let start = match (spec.start, &task) {
         (Some(Start::AtSpeed), SceneTask::Commands { .. }) => {
@@ -240,6 +243,7 @@ pub fn load_scene_with(path: &Path, max_samples: f64) -> Result<Scene, SceneErro
         path: path.to_path_buf(),
         task,
         start,
+        effects: spec.effects,
     };
     super::run_size::check_run_size(&scene, &at, max_samples)?;
     Ok(scene)

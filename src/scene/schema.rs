@@ -39,6 +39,9 @@ pub struct SceneSpec {
     /// racing).
     #[serde(default)]
     pub start: Option<Start>,
+    /// Sensing and actuation effects (default none: exact sensing, instant exact actuation).
+    #[serde(default)]
+    pub effects: crate::plant::effects::EffectsSpec,
 }
 
 /// How a run starts.

@@ -36,6 +36,10 @@ pub struct SimConfig {
     pub task_ends_at_t_final: bool,
     /// What the inner loop measures (default the wheel encoders).
     pub feedback: Feedback,
+    /// Inner samples between an outer tick and the sample its command lands at (default 0:
+    /// at the tick itself). The outer loop computes from the tick's measurement; the inner loop
+    /// tracks the previous command until the new one lands.
+    pub compute_delay_steps: usize,
 }
 
 impl Default for SimConfig {
@@ -48,6 +52,7 @@ impl Default for SimConfig {
             stop_on_collision: false,
             task_ends_at_t_final: true,
             feedback: Feedback::Encoders,
+            compute_delay_steps: 0,
         }
     }
 }
@@ -203,6 +208,9 @@ where
     // (often three times the lap it ends at) measured slower than growing.
     let mut rec = Record::with_capacity((n_steps + 1).min(RESERVED_SAMPLES));
     let mut cmd = Command::default();
+    // Commands computed but not landed yet, with the sample each lands at (in order).
+    let mut in_flight: std::collections::VecDeque<(usize, Command)> =
+        std::collections::VecDeque::new();
     let mut telemetry: Vec<(&'static str, f64)> = Vec::new();
     let mut outcome = None;
     for k in 0..=n_steps {
@@ -215,15 +223,25 @@ where
             outcome = Some(Outcome::Diverged { t: m.t, why });
             break;
         }
+        while in_flight.front().is_some_and(|&(at, _)| at <= k) {
+            if let Some((_, c)) = in_flight.pop_front() {
+                cmd = c;
+            }
+        }
         let tick = k < n_steps && clock.fires_at(k);
         if tick {
             if let Some(end) = outer_end(outer, &m) {
                 outcome = Some(end);
                 break;
             }
-            cmd = outer.command(&m);
+            let new = outer.command(&m);
             telemetry = outer.telemetry();
-            observer.on_outer_tick(&m, &cmd, outer);
+            observer.on_outer_tick(&m, &new, outer);
+            if cfg.compute_delay_steps == 0 {
+                cmd = new;
+            } else {
+                in_flight.push_back((k + cfg.compute_delay_steps, new));
+            }
         }
         if k == n_steps {
             break;
@@ -239,6 +257,10 @@ where
             .map_or(f64::NAN, |c| c.friction_use[0].max(c.friction_use[1]));
         rec.push(&m, cmd, (e_r, e_l), fu, inner.saturated);
         rec.push_contact((v_meas, omega_meas), plant.slip_telemetry());
+        if let Some(s) = plant.supply() {
+            rec.supply_voltage.push(s.voltage);
+            rec.charge_used_ah.push(s.charge_used_ah);
+        }
         rec.outer_tick.push(tick);
         rec.push_telemetry(&telemetry);
         if let Some(lim) = limits.as_deref_mut() {

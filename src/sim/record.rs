@@ -58,6 +58,10 @@ pub struct Record {
     pub wheel_lift: Vec<bool>,
     /// True where the inner loop's output was clamped by the supply.
     pub saturated: Vec<bool>,
+    /// The battery's terminal voltage, V (empty without a battery).
+    pub supply_voltage: Vec<f64>,
+    /// Charge drawn from the battery since the start, A h (empty without a battery).
+    pub charge_used_ah: Vec<f64>,
     /// Outer-loop telemetry columns (name, values), held between outer ticks.
     pub extra: Vec<(String, Vec<f64>)>,
     /// True at the inner samples where the outer loop ran (its tick instants).
@@ -101,6 +105,8 @@ impl Record {
             sliding: b(),
             wheel_lift: b(),
             saturated: b(),
+            supply_voltage: Vec::new(),
+            charge_used_ah: Vec::new(),
             extra: Vec::new(),
             outer_tick: b(),
             events: Vec::new(),

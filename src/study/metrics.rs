@@ -29,6 +29,13 @@ pub struct CommonMetrics {
     pub sliding_fraction: f64,
     /// Simulated time at the last recorded sample, s.
     pub duration_s: f64,
+    /// Lowest terminal voltage of the battery over the recorded samples, V (only with a
+    /// battery).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub min_supply_voltage: Option<f64>,
+    /// Charge drawn from the battery by the last recorded sample, A h (only with a battery).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub charge_used_ah: Option<f64>,
 }
 
 /// Metrics of a trajectory-tracking run (the paper's Figures 7-8 and claims C12, C13).
@@ -162,14 +169,15 @@ impl Metrics {
     }
 }
 
-/// The unit of metric `key` as printed: `s`, `m`, `m/s`, `V`, `rad`, `ms`, `%`, `1` for a
+/// The unit of metric `key` as printed: `s`, `m`, `m/s`, `V`, `A h`, `rad`, `ms`, `%`, `1` for a
 /// share from 0 to 1 (or a friction use |F| / (mu N)), `count` for an integer count; `?` for
 /// a key this table does not know. `docs/json-units.md` lists the same.
 pub fn unit(key: &str) -> &'static str {
     match key {
         k if k.starts_with("t_") || k.ends_with("_s") => "s",
         k if k.ends_with("_ms_median") || k.ends_with("_ms_p99") || k.ends_with("_ms_max") => "ms",
-        "max_abs_delta_voltage" | "max_abs_voltage" => "V",
+        "max_abs_delta_voltage" | "max_abs_voltage" | "min_supply_voltage" => "V",
+        "charge_used_ah" => "A h",
         "max_abs_x_error" | "max_abs_y_error" | "rms_y_error" | "max_violation_m" => "m",
         "max_abs_heading_error" => "rad",
         "gap_to_reference" | "ratio_to_bound" => "1",
@@ -194,8 +202,15 @@ mod tests {
     #[test]
     fn every_metric_key_has_a_unit_and_is_documented() {
         let docs = include_str!("../../docs/json-units.md");
+        // A run with a battery has its two metrics too.
+        let battery = CommonMetrics {
+            min_supply_voltage: Some(24.0),
+            charge_used_ah: Some(0.01),
+            ..CommonMetrics::default()
+        };
         for m in [
             Metrics::Commands(CommonMetrics::default()),
+            Metrics::Commands(battery),
             Metrics::Tracking(TrackingMetrics::default()),
             Metrics::Racing(RacingMetrics::default()),
         ] {

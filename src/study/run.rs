@@ -84,6 +84,22 @@ fn race_settings(scene: &Scene, case: usize, plant: PlantKind) -> Option<serde_j
     }))
 }
 
+/// The settings of a run for its JSON: a race's ([`race_settings`]), and `effects` with the
+/// effective values when the scene has an `effects` section that changes anything; `None` for
+/// other runs.
+fn run_settings(scene: &Scene, case: usize, plant: PlantKind) -> Option<serde_json::Value> {
+    let race = race_settings(scene, case, plant);
+    if scene.effects == crate::plant::effects::EffectsSpec::default() {
+        return race;
+    }
+    let mut obj = match race {
+        Some(serde_json::Value::Object(m)) => m,
+        _ => serde_json::Map::new(),
+    };
+    obj.insert("effects".into(), scene.effects.echo(scene.inner.rate_hz));
+    Some(serde_json::Value::Object(obj))
+}
+
 impl RunResult {
     /// The outcome's name, the cause of the run's end (`completed`, `off_track`, `aborted`,
     /// ...); the flags raised on the way are in `flags`, each with its time.
@@ -167,7 +183,10 @@ pub fn build(scene: &Scene, case: usize, plant: PlantKind) -> Setup {
     );
     let (start, v0) = (start_pose(&scene.task), scene.start_speed());
     let walls = walls_of(&scene.task);
-    let mut p = build_plant(plant, robot, start, &scene.plant, &walls);
+    let fx = &scene.effects;
+    let p = build_plant(plant, &fx.plant_robot(robot), start, &scene.plant, &walls);
+    let rate = scene.inner.rate_hz;
+    let mut p = crate::plant::effects::with_effects(p, robot, fx, rate, scene.plant.substeps);
     if v0 != 0.0 {
         // Start on the reference at its speed, at the equilibrium of a straight run, with the
         // inner loop's integrators holding the equilibrium voltages (bumpless start).
@@ -176,7 +195,7 @@ pub fn build(scene: &Scene, case: usize, plant: PlantKind) -> Setup {
             inner.preload(u[0], u[1]);
         }
     }
-    let mut notes = Vec::new();
+    let mut notes = fx.rounding_notes(rate);
     let outer = match &scene.task {
         SceneTask::Commands { sequence } => {
             let seq: Vec<CommandPiece> = sequence.clone();
@@ -220,6 +239,7 @@ pub fn build(scene: &Scene, case: usize, plant: PlantKind) -> Setup {
         stop_on_collision: matches!(scene.task, SceneTask::Racing { .. }),
         task_ends_at_t_final: !matches!(scene.task, SceneTask::Racing { .. }),
         feedback: scene.plant.feedback,
+        compute_delay_steps: crate::plant::effects::StepDelay::new(fx.compute_delay, rate).steps,
     };
     Setup {
         plant: p,
@@ -302,6 +322,15 @@ pub fn run_case_with(
         }
     };
     let outcome = record.outcome.clone().unwrap_or(Outcome::Completed);
+    if let (Some(b), Some(&used)) = (scene.effects.battery, record.charge_used_ah.last()) {
+        if used > b.capacity_ah {
+            s.notes.push(format!(
+                "note: the battery ran past empty ({used:.3} A h drawn of {} A h): its open \
+                 circuit stayed at voltage_empty = {} V",
+                b.capacity_ah, b.voltage_empty
+            ));
+        }
+    }
     if let Some(why) = outcome.describe() {
         s.notes.push(why);
     }
@@ -324,7 +353,7 @@ pub fn run_case_with(
         robot: scene.robots[case].0.name.clone(),
         plant,
         flags,
-        settings: race_settings(scene, case, plant),
+        settings: run_settings(scene, case, plant),
         record,
         metrics,
         outcome,
