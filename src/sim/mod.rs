@@ -40,6 +40,10 @@ pub struct SimConfig {
     /// at the tick itself). The outer loop computes from the tick's measurement; the inner loop
     /// tracks the previous command until the new one lands.
     pub compute_delay_steps: usize,
+    /// The command the inner loop tracks until the first outer command lands (default 0, 0): a
+    /// run started in motion gives the command of that motion, as if the outer loop had been
+    /// running before the start. Without a compute delay the first command lands at once.
+    pub initial_command: Command,
 }
 
 impl Default for SimConfig {
@@ -53,6 +57,7 @@ impl Default for SimConfig {
             task_ends_at_t_final: true,
             feedback: Feedback::Encoders,
             compute_delay_steps: 0,
+            initial_command: Command::default(),
         }
     }
 }
@@ -207,7 +212,7 @@ where
     // 1 kHz); longer runs grow their columns as they go. Reserving a race's whole max_time
     // (often three times the lap it ends at) measured slower than growing.
     let mut rec = Record::with_capacity((n_steps + 1).min(RESERVED_SAMPLES));
-    let mut cmd = Command::default();
+    let mut cmd = cfg.initial_command;
     // Commands computed but not landed yet, with the sample each lands at (in order).
     let mut in_flight: std::collections::VecDeque<(usize, Command)> =
         std::collections::VecDeque::new();

@@ -56,8 +56,12 @@ pub fn common_metrics(r: &Record) -> CommonMetrics {
             r.sliding.iter().filter(|&&s| s).count() as f64 / r.len() as f64
         },
         duration_s: r.t.last().copied().unwrap_or(0.0),
-        min_supply_voltage: (!r.supply_voltage.is_empty())
-            .then(|| r.supply_voltage.iter().copied().fold(f64::INFINITY, f64::min)),
+        min_supply_voltage: (!r.supply_voltage.is_empty()).then(|| {
+            r.supply_voltage
+                .iter()
+                .copied()
+                .fold(f64::INFINITY, f64::min)
+        }),
         charge_used_ah: r.charge_used_ah.last().copied(),
     }
 }

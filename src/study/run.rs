@@ -175,15 +175,15 @@ fn walls_of(task: &SceneTask) -> Vec<Vec<(f64, f64)>> {
 pub fn build(scene: &Scene, case: usize, plant: PlantKind) -> Setup {
     let (rc, robot) = &scene.robots[case];
     let gains = rc.gains.gains();
+    let fx = &scene.effects;
     let mut inner = PiController::new(
-        robot,
+        &fx.inner_loop_robot(robot),
         gains,
         1.0 / scene.inner.rate_hz,
         scene.inner.discretization,
     );
     let (start, v0) = (start_pose(&scene.task), scene.start_speed());
     let walls = walls_of(&scene.task);
-    let fx = &scene.effects;
     let p = build_plant(plant, &fx.plant_robot(robot), start, &scene.plant, &walls);
     let rate = scene.inner.rate_hz;
     let mut p = crate::plant::effects::with_effects(p, robot, fx, rate, scene.plant.substeps);
@@ -240,6 +240,10 @@ pub fn build(scene: &Scene, case: usize, plant: PlantKind) -> Setup {
         task_ends_at_t_final: !matches!(scene.task, SceneTask::Racing { .. }),
         feedback: scene.plant.feedback,
         compute_delay_steps: crate::plant::effects::StepDelay::new(fx.compute_delay, rate).steps,
+        initial_command: Command {
+            v_c: v0,
+            omega_c: 0.0,
+        },
     };
     Setup {
         plant: p,

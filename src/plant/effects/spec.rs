@@ -85,11 +85,24 @@ impl EffectsSpec {
 
     /// The robot the wrapped plant simulates: with a battery, the battery's terminal voltage is
     /// the supply, so the robot file's `supply_voltage` is dropped from the plant (the inner loop
-    /// keeps it as its own anti-windup limit); otherwise the robot as it is.
+    /// keeps it as its own anti-windup limit, [`EffectsSpec::inner_loop_robot`]); otherwise the
+    /// robot as it is.
     pub fn plant_robot(&self, robot: &crate::robot::Robot) -> crate::robot::Robot {
         let mut r = robot.clone();
         if self.battery.is_some() {
             r.motor.supply_voltage = None;
+        }
+        r
+    }
+
+    /// The robot the inner loop is designed for: its anti-windup limit is the robot file's
+    /// `supply_voltage`, or without one the battery's `voltage_full` (the most the drivers can
+    /// ever put out: a firmware computing duty cycles saturates at 100 % of the nominal supply;
+    /// it does not measure the sag). Without a battery, the robot as it is.
+    pub fn inner_loop_robot(&self, robot: &crate::robot::Robot) -> crate::robot::Robot {
+        let mut r = robot.clone();
+        if let (Some(b), None) = (self.battery, r.motor.supply_voltage) {
+            r.motor.supply_voltage = Some(b.voltage_full);
         }
         r
     }
