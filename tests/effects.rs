@@ -242,9 +242,12 @@ fn a_battery_at_constant_current_sags_by_r_i_and_discharges_by_i_t() {
     assert_eq!(b.open_circuit_voltage(), 21.0);
 }
 
+/// The voltages a [`Probe`] was given, shared with the test.
+type Log = Arc<Mutex<Vec<(f64, f64)>>>;
+
 /// A plant that logs the voltages it is given and holds fixed currents (wheels at rest).
 struct Probe {
-    log: Arc<Mutex<Vec<(f64, f64)>>>,
+    log: Log,
     currents: (f64, f64),
     t: f64,
 }
@@ -281,8 +284,8 @@ fn probe(
     spec: &EffectsSpec,
     robot: &Robot,
     substeps: usize,
-) -> (EffectsPlant, Arc<Mutex<Vec<(f64, f64)>>>) {
-    let log = Arc::new(Mutex::new(Vec::new()));
+) -> (EffectsPlant, Log) {
+    let log: Log = Arc::new(Mutex::new(Vec::new()));
     let p = Probe {
         log: log.clone(),
         currents,

@@ -7,7 +7,7 @@
 /// most supply / 2^(bits + 1), half the bound supply / 2^bits. No supply (0 V, or a
 /// supply that is not a number) puts out 0 V.
 pub fn quantize(e: f64, supply: f64, bits: u32) -> f64 {
-    if !(supply > 0.0) {
+    if supply.is_nan() || supply <= 0.0 {
         return 0.0;
     }
     let level = supply / (1u64 << bits) as f64;
