@@ -11,6 +11,7 @@ pub mod inner;
 mod reproduce;
 mod run;
 mod study;
+mod study_effects;
 mod sweep;
 pub mod tune;
 mod validate;

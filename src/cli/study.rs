@@ -21,6 +21,10 @@ pub enum Which {
     Tracking,
     /// Racing (claims C14, C15): both bundled race scenes at every horizon of `--horizons`.
     Racing,
+    /// Real-robot effects: P1 and P2 with the c.g. across the paper's range, with the effects
+    /// off, realistic and doubled, and the compute delay that loses the lap (default plants:
+    /// physics and lpv).
+    Effects,
 }
 
 /// Arguments of `study`.
@@ -69,11 +73,22 @@ pub fn bundled(sub: &str) -> PathBuf {
     }
 }
 
+/// The bundled `scenes/` folder (relative to the working directory, else the crate's).
+pub fn bundled_root() -> PathBuf {
+    let local = PathBuf::from("scenes");
+    if local.is_dir() {
+        local
+    } else {
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes")
+    }
+}
+
 /// Runs the command.
 pub fn run(a: StudyArgs) -> Result<(), CliError> {
     match a.which {
         Which::Tracking => tracking(a),
         Which::Racing => racing(a),
+        Which::Effects => super::study_effects::effects(a.plant, a.out, a.scenes, a.json),
     }
 }
 
@@ -140,13 +155,13 @@ fn tracking(a: StudyArgs) -> Result<(), CliError> {
 }
 
 /// Creates the output folder (once there is something to write into it).
-fn create_dir(out: &Path) -> Result<(), CliError> {
+pub(super) fn create_dir(out: &Path) -> Result<(), CliError> {
     std::fs::create_dir_all(out)
         .map_err(|e| CliError::Runtime(format!("cannot create {}: {e}", out.display())))
 }
 
 /// Writes a study's `<stem>.json` and `<stem>.txt` into `out`, then prints the JSON or the text.
-fn finish(
+pub(super) fn finish(
     out: &Path,
     stem: &str,
     obj: &serde_json::Value,

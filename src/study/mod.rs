@@ -2,6 +2,7 @@
 
 pub mod claim_rules;
 pub mod claims;
+pub mod effects;
 pub mod evaluate;
 pub mod flags;
 pub mod grip_map;

@@ -1,0 +1,216 @@
+//! `diffdrive study effects [--plant ...] [--out DIR]`: the robustness of each c.g. position to
+//! the real-robot effects, as a table, JSON and a figure.
+
+use super::study::{bundled_root, create_dir, finish};
+use super::{CliError, PlantChoice};
+use crate::plant::PlantKind;
+use crate::report::json::finite_or_null;
+use crate::report::{Figure, Panel, Series, SeriesStyle};
+use crate::study::effects::{
+    run_effects_study, DelayRow, EffectsRow, EffectsStudy, Level, DELAY_RANGE, DESIGNS, HORIZON,
+    OFFSETS,
+};
+use std::path::{Path, PathBuf};
+
+/// Runs the effects study on `plants` (default physics and lpv) into `out`.
+pub fn effects(
+    plant: Option<PlantChoice>,
+    out: Option<PathBuf>,
+    scenes: Option<PathBuf>,
+    json: bool,
+) -> Result<(), CliError> {
+    let plants = match plant {
+        None => vec![PlantKind::Physics, PlantKind::Lpv],
+        s => PlantChoice::resolve(s, PlantKind::Physics),
+    };
+    let out = out.unwrap_or_else(|| PathBuf::from("out/study-effects"));
+    let root = scenes.unwrap_or_else(bundled_root);
+    let n = DESIGNS.len() * OFFSETS.len() * plants.len();
+    let pb = super::runs_bar(n * (Level::ALL.len() + 1), "effects study", json);
+    let study = run_effects_study(&root, &plants, || pb.inc(1))?;
+    pb.finish_and_clear();
+    create_dir(&out)?;
+    let mut text = String::new();
+    for &p in &plants {
+        text.push_str(&table_text(&study, p));
+        effects_figure(&study, p, &out)?;
+    }
+    finish(&out, "effects", &summary_json(&study), &text, json)
+}
+
+/// The table of one plant: each design at each level, then the delay search.
+fn table_text(study: &EffectsStudy, plant: PlantKind) -> String {
+    let mut t = format!(
+        "\n== plant: {} (race: H_p = {HORIZON}, recommended MPC) ==\n\
+         robot  d_m     effects    max|y_e|_m  tracking   lap_time_s  race\n",
+        plant.name()
+    );
+    for r in study.rows.iter().filter(|r| r.plant == plant) {
+        let num = |x: f64, digits: usize| {
+            if x.is_finite() {
+                format!("{x:.digits$}")
+            } else {
+                "-".into()
+            }
+        };
+        t.push_str(&format!(
+            "{:<6} {:+.3} {:<10} {:>10} {:<10} {:>10}  {}\n",
+            r.robot,
+            r.cg_offset,
+            r.level.name(),
+            num(r.max_y_error(), 4),
+            r.tracking.label(),
+            num(r.lap_time(), 2),
+            crate::study::racing::end_text(&r.race),
+        ));
+    }
+    t.push_str(&format!(
+        "compute delay that loses the lap (other effects realistic; searched in [{}, {}] s):\n",
+        DELAY_RANGE.0, DELAY_RANGE.1
+    ));
+    for d in study.delays.iter().filter(|d| d.plant == plant) {
+        t.push_str(&format!("{:<6} {:+.3}  {}\n", d.robot, d.cg_offset, delay_text(d)));
+    }
+    if let Some(best) = most_robust(study, plant) {
+        t.push_str(&format!(
+            "longest compute delay that still finishes the lap: {} at d = {:+.3} m ({})\n",
+            best.robot,
+            best.cg_offset,
+            delay_text(best)
+        ));
+    }
+    t
+}
+
+/// "laps up to 0.120 s, loses it at 0.130 s (off_track)".
+fn delay_text(d: &DelayRow) -> String {
+    match (d.last_lap_s, d.first_loss_s) {
+        (Some(a), Some(b)) => format!(
+            "laps up to {a:.3} s, loses it at {b:.3} s ({})",
+            d.loss_outcome.as_deref().unwrap_or("?")
+        ),
+        (Some(a), None) => format!("laps at every delay up to {a:.3} s"),
+        (None, Some(b)) => format!(
+            "no lap even at {b:.3} s ({})",
+            d.loss_outcome.as_deref().unwrap_or("?")
+        ),
+        (None, None) => "not run".into(),
+    }
+}
+
+/// The design with the longest compute delay that still laps on `plant` (ties: the first).
+fn most_robust(study: &EffectsStudy, plant: PlantKind) -> Option<&DelayRow> {
+    study
+        .delays
+        .iter()
+        .filter(|d| d.plant == plant && d.last_lap_s.is_some())
+        .fold(None, |best: Option<&DelayRow>, d| match best {
+            Some(b) if b.last_lap_s >= d.last_lap_s => Some(b),
+            _ => Some(d),
+        })
+}
+
+fn row_json(r: &EffectsRow) -> serde_json::Value {
+    serde_json::json!({
+        "robot": r.robot,
+        "cg_offset_m": r.cg_offset,
+        "plant": r.plant.name(),
+        "effects": r.level.name(),
+        "max_abs_y_error_m": finite_or_null(r.max_y_error()),
+        "tracking_outcome": r.tracking.label(),
+        "lap_time_s": finite_or_null(r.lap_time()),
+        "race_outcome": r.race.label(),
+    })
+}
+
+fn summary_json(study: &EffectsStudy) -> serde_json::Value {
+    let delays: Vec<serde_json::Value> = study
+        .delays
+        .iter()
+        .map(|d| {
+            serde_json::json!({
+                "robot": d.robot,
+                "cg_offset_m": d.cg_offset,
+                "plant": d.plant.name(),
+                "last_lap_compute_delay_s": d.last_lap_s,
+                "first_loss_compute_delay_s": d.first_loss_s,
+                "loss_outcome": d.loss_outcome,
+            })
+        })
+        .collect();
+    serde_json::json!({
+        "horizon": HORIZON,
+        "levels": Level::ALL.iter().map(|l| serde_json::json!({
+            "name": l.name(),
+            "effects": l.effects().echo(1000.0),
+        })).collect::<Vec<_>>(),
+        "rows": study.rows.iter().map(row_json).collect::<Vec<_>>(),
+        "delay_search": delays,
+    })
+}
+
+/// max |y_e|, lap time and the losing delay against the c.g. offset, one line per robot and
+/// level.
+fn effects_figure(study: &EffectsStudy, plant: PlantKind, out: &Path) -> Result<(), CliError> {
+    let mut y_e = Panel::new(
+        "Tracking (pi/3 corners)",
+        "c.g. offset d (m)",
+        "max |y_e| (m)",
+    );
+    let mut lap = Panel::new(
+        format!("Race, ORCA x5, H_p = {HORIZON}"),
+        "c.g. offset d (m)",
+        "lap time (s); no point: no lap",
+    );
+    for &(robot, _, _) in &DESIGNS {
+        for level in Level::ALL {
+            let rows: Vec<&EffectsRow> = study
+                .rows
+                .iter()
+                .filter(|r| r.plant == plant && r.robot == robot && r.level == level)
+                .collect();
+            let xs: Vec<f64> = rows.iter().map(|r| r.cg_offset).collect();
+            let label = format!("{robot}, effects {}", level.name());
+            y_e = y_e.series(Series::new(
+                label.clone(),
+                xs.clone(),
+                rows.iter().map(|r| r.max_y_error()).collect::<Vec<_>>(),
+                SeriesStyle::LineMarkers,
+            ));
+            lap = lap.series(Series::new(
+                label,
+                xs,
+                rows.iter().map(|r| r.lap_time()).collect::<Vec<_>>(),
+                SeriesStyle::LineMarkers,
+            ));
+        }
+    }
+    let mut delay = Panel::new(
+        "Compute delay that loses the lap (other effects realistic)",
+        "c.g. offset d (m)",
+        "longest delay with a lap (s)",
+    );
+    for &(robot, _, _) in &DESIGNS {
+        let rows: Vec<&DelayRow> = study
+            .delays
+            .iter()
+            .filter(|d| d.plant == plant && d.robot == robot)
+            .collect();
+        delay = delay.series(Series::new(
+            robot,
+            rows.iter().map(|d| d.cg_offset).collect::<Vec<_>>(),
+            rows.iter()
+                .map(|d| d.last_lap_s.unwrap_or(f64::NAN))
+                .collect::<Vec<_>>(),
+            SeriesStyle::LineMarkers,
+        ));
+    }
+    Figure::grid(
+        format!("Real-robot effects on the {} plant", plant.name()),
+        vec![y_e, lap, delay],
+        3,
+    )
+    .with_size(1500, 520)
+    .save(out, &format!("effects-{}", plant.name()))?;
+    Ok(())
+}
