@@ -1,5 +1,11 @@
 //! `diffdrive inner ROBOT.ron [--cg-offset D] [--v V] [--omega W] (--design d1|d2 | --gains
-//! g1,z1,g2,z2) [--rolloff P] [--out DIR] [--json]`: the inner-loop analysis of Table II.
+//! g1,z1,g2,z2) [--rolloff P] [--inner-rate HZ] [--discretization M] [--out DIR] [--json]`: the
+//! inner-loop analysis of Table II.
+//!
+//! It also reports the margins at the plant inputs of the loop a simulation runs (the discrete
+//! controller at `--inner-rate`, default 1000 Hz, `--discretization` tustin or zoh, on the
+//! plant through a zero-order hold): the delay margin from the characteristic loci and the
+//! loop-at-a-time gain and phase margins per channel ([`InnerMargins`]).
 //!
 //! Without `--design` or `--gains` the paper's design for the sign of d is used (D-I for
 //! d >= 0, D-II for d < 0). An unstable closed loop is reported (with its poles) and the command
@@ -8,12 +14,14 @@
 pub use super::flags::check_gains;
 use super::flags::operating_point_error;
 use super::CliError;
-use crate::control::{LoopAnalysis, PaperTable2, PiGains};
+use crate::control::{Discretization, InnerMargins, LoopAnalysis, PaperTable2, PiGains};
 use crate::linear::{logspace, sigma, step_response, StateSpace};
 use crate::model::LpvPlant;
 use crate::report::json::to_json;
-pub use crate::report::loop_report::{analysis_json, comparison_text};
-use crate::report::loop_summary::{AnalysisJson, InnerJson, LoopContext, OperatingPoint};
+pub use crate::report::loop_report::{analysis_json, comparison_text, margins_text};
+use crate::report::loop_summary::{
+    AnalysisJson, InnerJson, LoopContext, MarginsJson, OperatingPoint,
+};
 use crate::report::{write_json_value, Figure, Panel};
 use crate::robot::Robot;
 use crate::scene::load_robot;
@@ -90,9 +98,42 @@ pub struct InnerArgs {
     /// Without `--out` nothing is written (the analysis is printed only).
     #[arg(long)]
     pub out: Option<PathBuf>,
+    /// Inner-loop rate of the sampled loop whose margins are reported, Hz (default 1000, the
+    /// scenes' default).
+    #[arg(long, default_value_t = 1000.0, allow_hyphen_values = true)]
+    pub inner_rate: f64,
+    /// How that loop's controller is discretised: tustin (default, the scenes' default) or zoh.
+    #[arg(long, default_value = "tustin")]
+    pub discretization: String,
     /// Print one JSON object on stdout.
     #[arg(long)]
     pub json: bool,
+}
+
+/// Highest `--inner-rate`, Hz.
+pub const MAX_INNER_RATE_HZ: f64 = 1e6;
+
+/// Checks `--inner-rate` and parses `--discretization`.
+fn sampling(a: &InnerArgs) -> Result<(f64, Discretization), CliError> {
+    let r = a.inner_rate;
+    if !(r.is_finite() && r > 0.0 && r <= MAX_INNER_RATE_HZ) {
+        return Err(CliError::Input(format!(
+            "--inner-rate: the inner-loop rate must be finite, > 0 and at most \
+             {MAX_INNER_RATE_HZ:e} Hz, got {}",
+            crate::robot::short(r)
+        )));
+    }
+    let method = match a.discretization.to_ascii_lowercase().as_str() {
+        "tustin" => Discretization::Tustin,
+        "zoh" => Discretization::Zoh,
+        other => {
+            return Err(CliError::Input(format!(
+                "--discretization: unknown method `{}` (expected tustin or zoh)",
+                super::flags::clip(other)
+            )))
+        }
+    };
+    Ok((r, method))
 }
 
 /// Parses `g1,z1,g2,z2`.
@@ -286,9 +327,12 @@ pub fn write_inner_outputs(
 pub fn run(a: InnerArgs) -> Result<(), CliError> {
     let robot = a.plant.robot()?;
     let gains = resolve_gains(&a, robot.cg_offset)?;
-    let plant = a.plant.plant(&robot);
-    let analysis = LoopAnalysis::new(&plant.to_state_space(), &gains)
+    let (rate, method) = sampling(&a)?;
+    let plant = a.plant.plant(&robot).to_state_space();
+    let analysis = LoopAnalysis::new(&plant, &gains)
         .map_err(|e| CliError::Runtime(format!("loop analysis: {e}")))?;
+    let margins = InnerMargins::new(&plant, &gains, rate, method)
+        .map_err(|e| CliError::Runtime(format!("margins: {e}")))?;
     let files = match &a.out {
         Some(dir) => write_inner_outputs(dir, &robot, a.plant.v, a.plant.omega, &analysis)?,
         None => Vec::new(),
@@ -304,6 +348,7 @@ pub fn run(a: InnerArgs) -> Result<(), CliError> {
                 },
                 robot: a.plant.robot.display().to_string(),
             },
+            margins: MarginsJson::new(&margins),
             files: files.iter().map(|f| f.display().to_string()).collect(),
         };
         println!("{}", to_json(&obj));
@@ -325,6 +370,7 @@ pub fn run(a: InnerArgs) -> Result<(), CliError> {
             "{}",
             comparison_text(&analysis, &paper_column(&gains, robot.cg_offset))
         );
+        print!("{}", margins_text(&margins));
         for f in &files {
             println!("wrote {}", f.display());
         }

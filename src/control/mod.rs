@@ -2,6 +2,7 @@
 
 pub mod closed_loop;
 pub mod hinf_tuning;
+pub mod inner_margins;
 pub mod loop_analysis;
 pub mod mpc;
 pub mod outer;
@@ -11,6 +12,7 @@ pub mod weights;
 
 pub use closed_loop::{DiscreteInnerLoop, InnerClosedLoop};
 pub use hinf_tuning::{tune, StartResult, TuneError, TuneOptions, TuneResult, TuningProblem};
+pub use inner_margins::InnerMargins;
 pub use loop_analysis::{
     closed_loop_system, ChannelMetrics, LoopAnalysis, LoopTransfers, PaperTable2, Peak, Peaks,
 };

@@ -3,9 +3,10 @@
 //! (e_bar, delta_e), and its discrete implementation that turns measured (v, omega) and commanded
 //! (v_c, omega_c) into the two armature voltages at the inner-loop rate.
 
+use crate::linear::StateSpace;
 use crate::model::voltages_from_average_difference;
 use crate::robot::Robot;
-use nalgebra::{Matrix2, Vector2};
+use nalgebra::{DMatrix, Matrix2, Vector2};
 use serde::{Deserialize, Serialize};
 
 /// The gains of the two decentralised channels and the roll-off pole.
@@ -70,6 +71,39 @@ impl PiGains {
             (self.g1, self.z1)
         } else {
             (self.g2, self.z2)
+        }
+    }
+}
+
+impl PiGains {
+    /// The discrete controller [`PiController`] runs every `dt` seconds with `method`, as a
+    /// discrete state space (sample time `dt`) from the errors (e_v, e_omega) to
+    /// (e_bar, delta_e): 2 inputs, 2 outputs, 4 states ordered (x1_v, x2_v, x1_omega,
+    /// x2_omega). The supply clamp and its anti-windup are not part of it (they are inactive
+    /// while the voltages stay inside the supply).
+    pub fn discrete_state_space(&self, dt: f64, method: Discretization) -> StateSpace {
+        let mut a = DMatrix::zeros(4, 4);
+        let mut b = DMatrix::zeros(4, 2);
+        let mut c = DMatrix::zeros(2, 4);
+        let mut d = DMatrix::zeros(2, 2);
+        for k in 0..2 {
+            let (g, z) = self.channel(k);
+            let ch = DiscreteChannel::new(g, z, self.rolloff, dt, method);
+            for i in 0..2 {
+                for j in 0..2 {
+                    a[(2 * k + i, 2 * k + j)] = ch.a[(i, j)];
+                }
+                b[(2 * k + i, k)] = ch.b[i];
+                c[(k, 2 * k + i)] = ch.c[i];
+            }
+            d[(k, k)] = ch.d;
+        }
+        StateSpace {
+            a,
+            b,
+            c,
+            d,
+            dt: Some(dt),
         }
     }
 }

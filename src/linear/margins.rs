@@ -22,7 +22,7 @@ pub struct Margins {
 }
 
 /// Bisection of a sign change of `f` on `[a, b]` to 1e-12 relative.
-fn bisect(f: &dyn Fn(f64) -> f64, mut a: f64, mut b: f64) -> f64 {
+pub(crate) fn bisect(f: &dyn Fn(f64) -> f64, mut a: f64, mut b: f64) -> f64 {
     let fa0 = f(a);
     for _ in 0..200 {
         if (b - a) <= 1e-12 * b.abs().max(1e-300) {
@@ -52,9 +52,18 @@ pub fn margins(sys: &StateSpace) -> Result<Margins> {
             "margins need a SISO system".into(),
         ));
     }
-    let l = |w: f64| -> Complex<f64> { sys.freq_response(w)[(0, 0)] };
     let grid = search_grid(sys)?;
+    Ok(margins_on_grid(
+        &|w: f64| sys.freq_response(w)[(0, 0)],
+        &grid,
+    ))
+}
 
+/// Gain and phase margins of the SISO loop whose frequency response at `w` rad/s is `l(w)`
+/// (`L(j w)`, or `L(e^{j w T})` for a discrete loop), with the crossovers bracketed on the
+/// increasing frequency `grid` and refined by bisection as in [`margins`]. Samples where `l`
+/// is not finite (a pole on the grid) bracket nothing.
+pub fn margins_on_grid(l: &dyn Fn(f64) -> Complex<f64>, grid: &[f64]) -> Margins {
     let mut out = Margins {
         gain_margin: f64::INFINITY,
         phase_crossover: f64::NAN,
@@ -97,5 +106,5 @@ pub fn margins(sys: &StateSpace) -> Result<Margins> {
             }
         }
     }
-    Ok(out)
+    out
 }

@@ -12,6 +12,7 @@ mod freq_eval;
 pub mod frequency;
 pub mod interconnect;
 mod linalg;
+pub mod loci;
 pub mod margins;
 pub mod norms;
 pub mod response;
@@ -26,7 +27,8 @@ pub use error::{LinearError, Result};
 pub use expm::expm;
 pub use frequency::{bode_siso, logspace, sigma, sigma_max, singular_values};
 pub use interconnect::{append, feedback, parallel, series};
-pub use margins::{margins, Margins};
+pub use loci::{delay_margin, loop_at_a_time_margins, DelayMargin, LocusCrossing};
+pub use margins::{margins, margins_on_grid, Margins};
 pub use norms::{hinf_norm, linf_norm, HinfNorm};
 pub use response::{
     default_step_time, initial, lsim, lsim_zoh, step_response, step_response_siso, Simulation,

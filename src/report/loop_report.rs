@@ -3,7 +3,8 @@
 
 use super::json::to_json;
 use super::loop_summary::AnalysisJson;
-use crate::control::{LoopAnalysis, PaperTable2};
+use crate::control::{InnerMargins, LoopAnalysis, PaperTable2};
+use crate::linear::DelayMargin;
 use serde_json::Value;
 
 /// The analysis with its gains as the JSON object of `inner.json` (non-finite numbers as
@@ -109,5 +110,49 @@ pub fn comparison_text(a: &LoopAnalysis, paper: &PaperTable2) -> String {
     out += "note: \"matches\" means within 10 % (0.5 dB for KS_e, PS_c). With Table I's back-EMF \
             the plant is far more damped than the paper's analysis implies (docs/paper-notes.md), \
             so differences are expected; the model is not tuned to match.\n";
+    out
+}
+
+/// The delay margin of `m` in words: `N ms (locus crossing at W rad/s, phase margin P deg)`,
+/// `infinite (no locus reaches unit gain)` or `none: the loop is unstable without delay`.
+fn delay_text(m: &DelayMargin) -> String {
+    match (m.stable, m.critical) {
+        (false, _) => "none: the loop is unstable without delay".into(),
+        (true, None) => "infinite (no characteristic locus reaches unit gain)".into(),
+        (true, Some(c)) => format!(
+            "{} ms (locus crossing at {} rad/s, phase margin {} deg)",
+            fmt(c.delay * 1e3, 3),
+            fmt(c.omega, 3),
+            fmt(c.phase_margin.to_degrees(), 2)
+        ),
+    }
+}
+
+/// The margins at the plant inputs as the lines `inner` prints: the delay margin of the
+/// sampled loop and of the continuous-time loop, the hold's own delay, and the loop-at-a-time
+/// gain and phase margins of each channel.
+pub fn margins_text(m: &InnerMargins) -> String {
+    let method = match m.method {
+        crate::control::Discretization::Tustin => "Tustin",
+        crate::control::Discretization::Zoh => "ZOH",
+    };
+    let mut out = format!(
+        "delay margin (common delay of both voltages): {} at {} Hz ({method} PI, ZOH plant); \
+         continuous-time loop: {}; the hold's own delay T/2 = {} ms\n",
+        delay_text(&m.discrete),
+        m.rate_hz,
+        delay_text(&m.continuous),
+        fmt(m.discretization_delay() * 1e3, 3)
+    );
+    for (name, c) in ["v (e_bar)", "omega (delta_e)"].iter().zip(&m.channels) {
+        out += &format!(
+            "loop-at-a-time margins, input {name}: gain margin {} dB at {} rad/s, phase margin \
+             {} deg at {} rad/s\n",
+            fmt(20.0 * c.gain_margin.log10(), 2),
+            fmt(c.phase_crossover, 3),
+            fmt(c.phase_margin, 2),
+            fmt(c.gain_crossover, 3)
+        );
+    }
     out
 }

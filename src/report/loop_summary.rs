@@ -3,7 +3,8 @@
 //! `serde_json::Value`, so their keys come out sorted; the fields are listed in that order.
 //! Non-finite numbers come out as `null`.
 
-use crate::control::{LoopAnalysis, PiGains, TuneResult};
+use crate::control::{Discretization, InnerMargins, LoopAnalysis, PiGains, TuneResult};
+use crate::linear::{DelayMargin, Margins};
 use serde::Serialize;
 use std::collections::BTreeMap;
 
@@ -134,6 +135,98 @@ pub struct LoopContext {
     pub robot: String,
 }
 
+/// Loop-at-a-time margins of one plant-input channel of the sampled loop: the loop broken in
+/// that channel with the other closed.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct ChannelMarginJson {
+    /// `v` (the input e_bar, driven by the v controller) or `omega` (delta_e).
+    pub channel: &'static str,
+    /// Gain-crossover frequency of `phase_margin_deg`, rad/s (`null`: no gain crossover).
+    pub crossover_rad_s: f64,
+    /// Gain margin, dB (`null`: the phase never crosses -180 degrees below Nyquist).
+    pub gain_margin_db: f64,
+    /// Phase-crossover frequency of `gain_margin_db`, rad/s (`null`: none).
+    pub phase_crossover_rad_s: f64,
+    /// Phase margin, degrees in (-180, 180] (`null`: no gain crossover).
+    pub phase_margin_deg: f64,
+}
+
+impl ChannelMarginJson {
+    fn new(channel: &'static str, m: &Margins) -> Self {
+        ChannelMarginJson {
+            channel,
+            crossover_rad_s: m.gain_crossover,
+            gain_margin_db: 20.0 * m.gain_margin.log10(),
+            phase_crossover_rad_s: m.phase_crossover,
+            phase_margin_deg: m.phase_margin,
+        }
+    }
+}
+
+/// `finite` (a margin), `infinite` (stable, and no characteristic locus reaches unit gain: no
+/// common delay destabilises the loop) or `unstable` (the loop is unstable without delay).
+fn margin_status(m: &DelayMargin) -> &'static str {
+    match (m.stable, m.critical) {
+        (false, _) => "unstable",
+        (true, None) => "infinite",
+        (true, Some(_)) => "finite",
+    }
+}
+
+/// The inner loop's margins at the plant inputs (see [`InnerMargins`]).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct MarginsJson {
+    /// Loop-at-a-time margins of the sampled loop, `v` then `omega`.
+    pub channel_margins: Vec<ChannelMarginJson>,
+    /// Delay margin of the continuous-time loop K(s) P(s), s (`null` as `delay_margin_s`).
+    pub delay_margin_continuous_s: Option<f64>,
+    /// `delay_margin_status` of the continuous-time loop.
+    pub delay_margin_continuous_status: &'static str,
+    /// Frequency of the locus crossing that sets `delay_margin_s`, rad/s.
+    pub delay_margin_crossover_rad_s: Option<f64>,
+    /// Phase margin of that crossing (the turn that puts the locus on -1), degrees.
+    pub delay_margin_phase_deg: Option<f64>,
+    /// The smallest common delay of both voltages that destabilises the sampled loop, s
+    /// (`null` when `delay_margin_status` is not `finite`).
+    pub delay_margin_s: Option<f64>,
+    /// `finite`, `infinite` (no locus reaches unit gain below Nyquist: no delay destabilises
+    /// the loop) or `unstable` (unstable without delay: no margin).
+    pub delay_margin_status: &'static str,
+    /// The delay the sampling adds by itself, the zero-order hold's T/2, s (the continuous
+    /// loop's margin exceeds the sampled one's by about this).
+    pub discretization_delay_s: f64,
+    /// Inner-loop rate of the sampled loop, Hz.
+    pub inner_rate_hz: f64,
+    /// The controller's discretisation (`tustin` or `zoh`).
+    pub inner_discretization: &'static str,
+}
+
+impl MarginsJson {
+    /// The JSON of margins `m`.
+    pub fn new(m: &InnerMargins) -> Self {
+        let crit = m.discrete.critical;
+        MarginsJson {
+            channel_margins: ["v", "omega"]
+                .iter()
+                .zip(&m.channels)
+                .map(|(name, c)| ChannelMarginJson::new(name, c))
+                .collect(),
+            delay_margin_continuous_s: m.continuous.delay(),
+            delay_margin_continuous_status: margin_status(&m.continuous),
+            delay_margin_crossover_rad_s: crit.map(|c| c.omega),
+            delay_margin_phase_deg: crit.map(|c| c.phase_margin.to_degrees()),
+            delay_margin_s: m.discrete.delay(),
+            delay_margin_status: margin_status(&m.discrete),
+            discretization_delay_s: m.discretization_delay(),
+            inner_rate_hz: m.rate_hz,
+            inner_discretization: match m.method {
+                Discretization::Tustin => "tustin",
+                Discretization::Zoh => "zoh",
+            },
+        }
+    }
+}
+
 /// The `inner --json` object.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct InnerJson {
@@ -143,6 +236,9 @@ pub struct InnerJson {
     /// Robot and operating point.
     #[serde(flatten)]
     pub context: LoopContext,
+    /// The margins at the plant inputs.
+    #[serde(flatten)]
+    pub margins: MarginsJson,
     /// The files written (`--out`), empty without it.
     pub files: Vec<String>,
 }
