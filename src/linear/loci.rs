@@ -172,10 +172,25 @@ fn closed_loop_stable(l: &StateSpace) -> Result<bool> {
 /// negative feedback): the loci's unit crossings on [`loci_grid`] and the smallest
 /// `phase_margin / omega` among them (see the module documentation).
 ///
+/// A continuous loop must have `|eig(D)| < 1` (strictly proper loops have D = 0): otherwise
+/// a locus ends at or outside the unit circle as `w -> inf`, where any delay spins it round -1
+/// without bound, and no finite crossing list describes the margin.
+///
 /// Errors: a non-square or larger loop, an invalid system, an algebraic loop (`I + D`
-/// singular), or poles spread over more than 64 decades.
+/// singular), a continuous loop with `|eig(D)| >= 1`, or poles spread over more than 64
+/// decades.
 pub fn delay_margin(l: &StateSpace) -> Result<DelayMargin> {
     check_loop(l)?;
+    if l.dt.is_none() {
+        let d = l.d.map(|v| C64::new(v, 0.0));
+        if let Some(big) = loci_of(&d)?.iter().find(|e| e.norm() >= 1.0) {
+            return Err(LinearError::InvalidArgument(format!(
+                "a continuous loop whose feedthrough has an eigenvalue of modulus {} >= 1 \
+                 has no finite delay margin",
+                big.norm()
+            )));
+        }
+    }
     let stable = closed_loop_stable(l)?;
     let grid = loci_grid(l)?;
     let loci = |w: f64| loci_of(&l.freq_response(w)).unwrap_or_default();
