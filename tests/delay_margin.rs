@@ -449,3 +449,73 @@ fn text_output_has_the_delay_margin_line() {
         "{text}"
     );
 }
+
+/// The sampled loop with a delay line of `n` inner samples between the controller and the
+/// plant, as one discrete state matrix on (x_p, x_k, u[k-1], ..., u[k-n]) (r = 0):
+/// u = C_k x_k - D_k C_p x_p; x_p+ = A_p x_p + B_p u[k-n] (u itself for n = 0);
+/// x_k+ = A_k x_k - B_k C_p x_p; u[k-1]+ = u, u[k-i]+ = u[k-i+1].
+fn delayed_loop_matrix(name: &str, gains: PiGains, n: usize) -> DMatrix<f64> {
+    let t = 1.0 / RATE_HZ;
+    let p = diffdrive::linear::c2d(&bundled::plant(name), t, diffdrive::linear::C2dMethod::Zoh)
+        .unwrap();
+    let k = gains.discrete_state_space(t, Discretization::Tustin);
+    let size = 8 + 2 * n;
+    let mut a = DMatrix::zeros(size, size);
+    // u as a row block over (x_p, x_k).
+    let mut u = DMatrix::zeros(2, size);
+    u.view_mut((0, 0), (2, 4)).copy_from(&(-(&k.d * &p.c)));
+    u.view_mut((0, 4), (2, 4)).copy_from(&k.c);
+    a.view_mut((0, 0), (4, 4)).copy_from(&p.a);
+    if n == 0 {
+        let bu = &p.b * &u;
+        let top = a.view((0, 0), (4, size)).into_owned() + bu;
+        a.view_mut((0, 0), (4, size)).copy_from(&top);
+    } else {
+        a.view_mut((0, 8 + 2 * (n - 1)), (4, 2)).copy_from(&p.b);
+        a.view_mut((8, 0), (2, size)).copy_from(&u);
+        for i in 1..n {
+            a.view_mut((8 + 2 * i, 8 + 2 * (i - 1)), (2, 2))
+                .copy_from(&DMatrix::identity(2, 2));
+        }
+    }
+    a.view_mut((4, 0), (4, 4)).copy_from(&(-(&k.b * &p.c)));
+    a.view_mut((4, 4), (4, 4)).copy_from(&k.a);
+    a
+}
+
+#[test]
+fn whole_sample_delays_change_stability_at_the_margin() {
+    // A delay of n samples is exactly z^-n on the sampled loop, so the loop must be stable for
+    // n T below the margin and unstable above it: floor(tau/T) samples stable, ceil unstable.
+    let t = 1.0 / RATE_HZ;
+    for (name, gains) in cases() {
+        let m = InnerMargins::new(
+            &bundled::plant(name),
+            &gains,
+            RATE_HZ,
+            Discretization::Tustin,
+        )
+        .unwrap();
+        let samples = finite(&m.discrete) / t;
+        let radius = |n: usize| {
+            eigenvalues(&delayed_loop_matrix(name, gains, n))
+                .unwrap()
+                .iter()
+                .map(|z| z.norm())
+                .fold(0.0, f64::max)
+        };
+        for n in [0, samples.floor() as usize] {
+            assert!(
+                radius(n) < 1.0,
+                "{name}: {n} samples of {samples}: {}",
+                radius(n)
+            );
+        }
+        let n = samples.ceil() as usize;
+        assert!(
+            radius(n) > 1.0,
+            "{name}: {n} samples of {samples}: {}",
+            radius(n)
+        );
+    }
+}
