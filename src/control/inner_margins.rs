@@ -11,6 +11,11 @@
 //! T/2 at frequencies well below Nyquist, which is why the continuous-time loop K(s) P(s),
 //! also analysed, has a delay margin larger by about T/2.
 //!
+//! On the sampled loop a delay of n whole inner samples is exactly z^-n, so the loop is stable
+//! with n samples of delay when n T is below the margin and unstable just above it. A delay that
+//! is not a multiple of T is the continuous rotation e^{-j w tau} of the same loci, an
+//! interpolation between those whole-sample cases.
+//!
 //! A common delay in both voltage channels is the same in (e_r, e_l) and in
 //! (e_bar, delta_e): the input map between them is a constant matrix and commutes with a scalar
 //! delay, so the loci (eigenvalues) are the same either way. The per-channel margins are those
