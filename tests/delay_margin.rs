@@ -270,17 +270,43 @@ fn delayed_run(
     samples: usize,
     window: usize,
 ) -> Vec<f64> {
+    delayed_run_by(name, gains, delay, samples, window, false)
+}
+
+/// [`delayed_run`] with the delay realised either by the test's own line or, when
+/// `scene_effect`, by the product's `actuation_delay` effect (the plant wrapped by
+/// `with_effects`, the test's line left empty).
+fn delayed_run_by(
+    name: &str,
+    gains: PiGains,
+    delay: usize,
+    samples: usize,
+    window: usize,
+    scene_effect: bool,
+) -> Vec<f64> {
     let robot = bundled::robot(name);
     let lin = bundled::lpv(name);
     let (x_eq, u_eq) = lin.equilibrium().unwrap();
     let t = 1.0 / RATE_HZ;
     // No re-linearisation during the run: the model stays the one at the operating point.
-    let mut plant = LpvModelPlant::new(robot.clone(), Pose::default(), 1e9);
-    plant.set_state(x_eq[0], x_eq[1], x_eq[2], x_eq[3]);
+    let mut lpv = LpvModelPlant::new(robot.clone(), Pose::default(), 1e9);
+    lpv.set_state(x_eq[0], x_eq[1], x_eq[2], x_eq[3]);
+    let (mut plant, own_line): (Box<dyn Plant>, usize) = if scene_effect {
+        let fx = diffdrive::plant::effects::EffectsSpec {
+            actuation_delay: delay as f64 * t,
+            ..Default::default()
+        };
+        (
+            diffdrive::plant::effects::with_effects(Box::new(lpv), &robot, &fx, RATE_HZ, 1),
+            0,
+        )
+    } else {
+        (Box::new(lpv), delay)
+    };
     let mut pi = PiController::new(&robot, gains, t, Discretization::Tustin);
     pi.preload(u_eq[0], u_eq[1]);
     let v_eq = voltages_from_average_difference(u_eq[0], u_eq[1]);
-    let mut line: VecDeque<(f64, f64)> = std::iter::repeat_n(v_eq, delay).collect();
+    let mut line: VecDeque<(f64, f64)> = std::iter::repeat_n(v_eq, own_line).collect();
     let mut peaks = Vec::new();
     let mut peak: f64 = 0.0;
     for k in 0..samples {
@@ -304,6 +330,17 @@ fn delayed_run(
 
 #[test]
 fn the_lpv_loop_holds_at_three_quarters_of_the_margin_and_diverges_beyond_it() {
+    held_and_lost(false);
+}
+
+#[test]
+fn the_scene_actuation_delay_holds_and_loses_the_loop_at_the_same_delays() {
+    held_and_lost(true);
+}
+
+/// The loop at 0.75 and 1.3 times the delay margin, the delay made by the test's own line or
+/// by the product's actuation-delay effect.
+fn held_and_lost(scene_effect: bool) {
     let t = 1.0 / RATE_HZ;
     // 4 s in 0.5 s windows.
     let (samples, window) = (4000, 500);
@@ -320,8 +357,8 @@ fn the_lpv_loop_holds_at_three_quarters_of_the_margin_and_diverges_beyond_it() {
         let low = (0.75 * tau / t).floor() as usize;
         let high = (1.3 * tau / t).ceil() as usize;
         assert!(low >= 4, "{name}: the margin is only {} samples", tau / t);
-        let held = delayed_run(name, gains, low, samples, window);
-        let lost = delayed_run(name, gains, high, samples, window);
+        let held = delayed_run_by(name, gains, low, samples, window, scene_effect);
+        let lost = delayed_run_by(name, gains, high, samples, window, scene_effect);
         eprintln!(
             "{name}: margin {tau} s = {} samples; {low} samples: window peaks {held:?}; {high} \
              samples: {lost:?}",

@@ -69,7 +69,12 @@ fn table_text(study: &EffectsStudy, plant: PlantKind) -> String {
         DELAY_RANGE.0, DELAY_RANGE.1
     ));
     for d in study.delays.iter().filter(|d| d.plant == plant) {
-        t.push_str(&format!("{:<6} {:+.3}  {}\n", d.robot, d.cg_offset, delay_text(d)));
+        t.push_str(&format!(
+            "{:<6} {:+.3}  {}\n",
+            d.robot,
+            d.cg_offset,
+            delay_text(d)
+        ));
     }
     if let Some(best) = most_robust(study, plant) {
         t.push_str(&format!(
