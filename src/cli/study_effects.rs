@@ -159,12 +159,12 @@ fn summary_json(study: &EffectsStudy) -> serde_json::Value {
 fn effects_figure(study: &EffectsStudy, plant: PlantKind, out: &Path) -> Result<(), CliError> {
     let mut y_e = Panel::new(
         "Tracking (pi/3 corners)",
-        "c.g. offset d (m)",
+        "c.g. offset d (cm)",
         "max |y_e| (m)",
     );
     let mut lap = Panel::new(
         format!("Race, ORCA x5, H_p = {HORIZON}"),
-        "c.g. offset d (m)",
+        "c.g. offset d (cm)",
         "lap time (s); no point: no lap",
     );
     for &(robot, _, _) in &DESIGNS {
@@ -174,7 +174,7 @@ fn effects_figure(study: &EffectsStudy, plant: PlantKind, out: &Path) -> Result<
                 .iter()
                 .filter(|r| r.plant == plant && r.robot == robot && r.level == level)
                 .collect();
-            let xs: Vec<f64> = rows.iter().map(|r| r.cg_offset).collect();
+            let xs: Vec<f64> = rows.iter().map(|r| 100.0 * r.cg_offset).collect();
             let label = format!("{robot}, effects {}", level.name());
             y_e = y_e.series(Series::new(
                 label.clone(),
@@ -192,7 +192,7 @@ fn effects_figure(study: &EffectsStudy, plant: PlantKind, out: &Path) -> Result<
     }
     let mut delay = Panel::new(
         "Compute delay that loses the lap (other effects realistic)",
-        "c.g. offset d (m)",
+        "c.g. offset d (cm)",
         "longest delay with a lap (s)",
     );
     for &(robot, _, _) in &DESIGNS {
@@ -203,7 +203,7 @@ fn effects_figure(study: &EffectsStudy, plant: PlantKind, out: &Path) -> Result<
             .collect();
         delay = delay.series(Series::new(
             robot,
-            rows.iter().map(|d| d.cg_offset).collect::<Vec<_>>(),
+            rows.iter().map(|d| 100.0 * d.cg_offset).collect::<Vec<_>>(),
             rows.iter()
                 .map(|d| d.last_lap_s.unwrap_or(f64::NAN))
                 .collect::<Vec<_>>(),
