@@ -263,19 +263,9 @@ fn the_sampled_loop_loses_about_the_holds_half_sample() {
 /// Largest |v - v_eq| + |omega - omega_eq| in each `window`-sample slice of the run of the
 /// inner loop at RATE_HZ on the LPV plant held at (V_EQ, OMEGA_EQ), with `delay` samples between
 /// the controller's voltages and the plant, after a 0.2 V pulse on e_r over the first 20 samples.
-fn delayed_run(
-    name: &str,
-    gains: PiGains,
-    delay: usize,
-    samples: usize,
-    window: usize,
-) -> Vec<f64> {
-    delayed_run_by(name, gains, delay, samples, window, false)
-}
-
-/// [`delayed_run`] with the delay realised either by the test's own line or, when
-/// `scene_effect`, by the product's `actuation_delay` effect (the plant wrapped by
-/// `with_effects`, the test's line left empty).
+/// The delay is realised either by the test's own line or, when `scene_effect`, by the
+/// product's `actuation_delay` effect (the plant wrapped by `with_effects`, the test's line
+/// left empty).
 fn delayed_run_by(
     name: &str,
     gains: PiGains,
