@@ -73,7 +73,7 @@ pub fn run(a: AnalyzeArgs) -> Result<(), CliError> {
     let mut robot = load_robot(&a.robot)?;
     if let Some(d) = a.cg_offset {
         robot.cg_offset = d;
-        if let Some(bad) = robot.validate().into_iter().next() {
+        if let Some(bad) = crate::scene::ranges::first_problem(&robot) {
             return Err(CliError::Input(format!("--cg-offset: {}", bad.reason)));
         }
     }
@@ -89,6 +89,7 @@ pub fn run(a: AnalyzeArgs) -> Result<(), CliError> {
             a.omega
         )));
     }
+    super::flags::operating_point_ranges(a.v, a.omega)?;
     super::flags::operating_point_error(&a.robot, &robot, a.v, a.omega, false)?;
     if let Some(map) = a.map {
         let out = a

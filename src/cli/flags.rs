@@ -37,9 +37,22 @@ pub fn operating_point_error(
     }
 }
 
+/// Checks `--v` and `--omega` against the plausible speed and yaw rate of
+/// [`crate::scene::ranges`] (exit 2 naming the flag).
+pub fn operating_point_ranges(v: f64, omega: f64) -> Result<(), CliError> {
+    use crate::scene::ranges::{SPEED, YAW_RATE};
+    SPEED
+        .check(v)
+        .map_err(|why| CliError::Input(format!("--v: the operating speed {why}")))?;
+    YAW_RATE
+        .check(omega)
+        .map_err(|why| CliError::Input(format!("--omega: the operating yaw rate {why}")))
+}
+
 /// Largest admitted PI gain or zero (g1, z1, g2, z2): the gains multiply B_p's entries (at most
-/// 1e12) in the closed loop; the paper's gains are 3.5 to 16.5, so 1e6 is five decades beyond.
-pub const MAX_GAIN: f64 = 1e6;
+/// 1e12) in the closed loop; the paper's gains are 3.5 to 16.5, so 1e6 is five decades beyond
+/// (the top of [`crate::scene::ranges::PI_GAIN`]).
+pub const MAX_GAIN: f64 = crate::scene::ranges::PI_GAIN.high;
 
 /// Checks gains (finite, positive, including the roll-off) for the CLI.
 ///
@@ -66,6 +79,11 @@ pub fn check_gains(gains: &PiGains, what: &str) -> Result<(), CliError> {
                 "{what}: {field} = {} exceeds the limit {max:e}",
                 crate::robot::short(v)
             )));
+        }
+        if field != "rolloff" {
+            crate::scene::ranges::PI_GAIN
+                .check(v)
+                .map_err(|why| CliError::Input(format!("{what}: {field} {why}")))?;
         }
     }
     Ok(())

@@ -41,7 +41,7 @@ impl PlantArgs {
         let mut robot = load_robot(&self.robot)?;
         if let Some(d) = self.cg_offset {
             robot = robot.with_cg_offset(d);
-            if let Some(bad) = robot.validate().into_iter().next() {
+            if let Some(bad) = crate::scene::ranges::first_problem(&robot) {
                 return Err(CliError::Input(format!(
                     "--cg-offset: {}: {}",
                     bad.field, bad.reason
@@ -60,6 +60,7 @@ impl PlantArgs {
                 self.omega
             )));
         }
+        super::flags::operating_point_ranges(self.v, self.omega)?;
         operating_point_error(&self.robot, &robot, self.v, self.omega, true)?;
         Ok(robot)
     }

@@ -46,6 +46,12 @@ pub struct Cli {
     /// The command.
     #[command(subcommand)]
     pub command: Command,
+    /// Lets values outside the plausible range (or above the work budget) of the named entry
+    /// of docs/input-ranges.md through, e.g. `--outside-range contact.friction_coefficient`
+    /// for a deliberate study of mu = 5; each value let through is reported on stderr.
+    /// Repeatable.
+    #[arg(long = "outside-range", value_name = "NAME", global = true)]
+    pub outside_range: Vec<String>,
 }
 
 /// The subcommands.
@@ -150,6 +156,10 @@ pub fn main() -> ExitCode {
             };
         }
     };
+    if let Err(e) = crate::scene::ranges::allow_outside(&cli.outside_range) {
+        eprintln!("error: {e}");
+        return ExitCode::from(2);
+    }
     if let Err(e) = check_out(cli.command.out()) {
         eprintln!("error: {e}");
         return ExitCode::from(2);

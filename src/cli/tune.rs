@@ -11,10 +11,8 @@ use crate::report::loop_summary::{LoopContext, OperatingPoint, TuneJson};
 use crate::scene::load_weights;
 use std::path::PathBuf;
 
-/// Largest `--starts`: each start costs at most 50 draws and 400 evaluations of gamma (the
-/// default 3 starts on `scenes/robots/p2.ron` took 3.0 s here), so 100 starts bound a run to
-/// minutes, not hours.
-pub const MAX_STARTS: usize = 100;
+/// Largest `--starts`: the budget [`crate::scene::ranges::TUNE_STARTS`] (its reason says why).
+pub const MAX_STARTS: usize = crate::scene::ranges::TUNE_STARTS.high as usize;
 
 /// Arguments of `tune`.
 #[derive(Debug, clap::Args)]
@@ -25,7 +23,7 @@ pub struct TuneArgs {
     /// Weights file (RON, see `scenes/weights/default.ron`); default: the built-in weights.
     #[arg(long)]
     pub weights: Option<PathBuf>,
-    /// Number of seeded random starts after the paper's gains (at most 100).
+    /// Number of seeded random starts after the paper's gains (at most 20, the work budget).
     #[arg(long, default_value_t = TuneOptions::default().random_starts, allow_hyphen_values = true)]
     pub starts: usize,
     /// Seed of the random starts.
@@ -41,12 +39,9 @@ pub struct TuneArgs {
 
 /// Runs `tune`.
 pub fn run(a: TuneArgs) -> Result<(), CliError> {
-    if a.starts > MAX_STARTS {
-        return Err(CliError::Input(format!(
-            "--starts: {} random starts exceed the limit {MAX_STARTS}",
-            a.starts
-        )));
-    }
+    crate::scene::ranges::TUNE_STARTS
+        .check_count(a.starts as u64)
+        .map_err(|why| CliError::Input(format!("--starts: {why}")))?;
     let robot = a.plant.robot()?;
     let weights = match &a.weights {
         Some(path) => load_weights(path)?,

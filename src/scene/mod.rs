@@ -5,6 +5,7 @@ mod error;
 mod load;
 pub mod mpc_spec;
 pub mod names;
+pub mod ranges;
 mod robot_file;
 pub mod run_size;
 mod scene_file;

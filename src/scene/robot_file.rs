@@ -19,9 +19,10 @@ pub fn parse_robot(path: &Path, source: &str) -> Result<Robot, SceneError> {
     Ok(robot)
 }
 
-/// Validates a parsed robot, pointing at the first bad field in `source`.
+/// Validates a parsed robot, pointing at the first bad field in `source`: first the hard checks
+/// of [`Robot::validate`], then the plausible ranges of [`super::ranges`].
 pub fn check_robot(path: &Path, source: &str, robot: &Robot) -> Result<(), SceneError> {
-    match robot.validate().into_iter().next() {
+    match super::ranges::first_problem(robot) {
         None => Ok(()),
         Some(bad) => Err(SceneError::field(path, source, &bad.field, bad.reason)),
     }

@@ -270,12 +270,18 @@ fn load_robots(spec: &SceneSpec, at: &Locator) -> Result<Vec<(RobotCase, Robot)>
         })?;
         if let Some(d) = case.cg_offset {
             robot.cg_offset = d;
-            if let Some(bad) = robot.validate().into_iter().next() {
+            if let Some(bad) = crate::scene::ranges::first_problem(&robot) {
                 return Err(at.item_err("robots", i, "cg_offset", bad.reason));
             }
         }
         if let Some((f, why)) = case.gains.gains().validate().into_iter().next() {
             return Err(at.item_err("robots", i, "gains", format!("{f} {why}")));
+        }
+        let g = case.gains.gains();
+        for (f, v) in [("g1", g.g1), ("z1", g.z1), ("g2", g.g2), ("z2", g.z2)] {
+            if let Err(why) = super::ranges::PI_GAIN.check(v) {
+                return Err(at.item_err("robots", i, "gains", format!("{f} {why}")));
+            }
         }
         robots.push((case.clone(), robot));
     }
@@ -284,6 +290,7 @@ fn load_robots(spec: &SceneSpec, at: &Locator) -> Result<Vec<(RobotCase, Robot)>
 
 /// The inner loop's rate and the plant settings.
 fn check_inner_and_plant(spec: &SceneSpec, at: &Locator) -> Result<(), SceneError> {
+    use super::ranges::{INNER_RATE, RELINEARIZE_PERIOD, SUBSTEPS};
     let rate = spec.inner.rate_hz;
     if !rate.is_finite() || rate <= 0.0 || rate > 1e6 {
         return Err(at.err(
@@ -291,12 +298,18 @@ fn check_inner_and_plant(spec: &SceneSpec, at: &Locator) -> Result<(), SceneErro
             format!("the inner-loop rate must be in (0, 1e6] Hz, got {rate}"),
         ));
     }
+    INNER_RATE
+        .check(rate)
+        .map_err(|why| at.err("inner.rate_hz", why))?;
     if spec.plant.substeps == 0 || spec.plant.substeps > 10_000 {
         return Err(at.err(
             "substeps",
             format!("must be between 1 and 10000, got {}", spec.plant.substeps),
         ));
     }
+    SUBSTEPS
+        .check_count(spec.plant.substeps as u64)
+        .map_err(|why| at.err("plant.substeps", why))?;
     let relin = spec.plant.lpv_relinearize_period;
     if !relin.is_finite() || relin <= 0.0 {
         return Err(at.err(
@@ -304,5 +317,8 @@ fn check_inner_and_plant(spec: &SceneSpec, at: &Locator) -> Result<(), SceneErro
             format!("must be finite and positive, got {relin}"),
         ));
     }
+    RELINEARIZE_PERIOD
+        .check(relin)
+        .map_err(|why| at.err("plant.lpv_relinearize_period", why))?;
     Ok(())
 }

@@ -19,6 +19,7 @@ pub(crate) fn validate_task(
     match &spec.task {
         Task::Commands { sequence } => {
             check_sequence(sequence, at)?;
+            check_sequence_ranges(sequence, robots, inner_rate, at)?;
             Ok(SceneTask::Commands {
                 sequence: sequence.clone(),
             })
@@ -40,6 +41,7 @@ pub(crate) fn validate_task(
             check_mpc(mpc, inner_rate, at)?;
             let cfg = mpc.to_config(*laps);
             let track = load_race_track(track, *scale, robots, &cfg.border_inset, at)?;
+            check_laps_fit(&track, *laps, *max_time, cfg.v_max, at)?;
             Ok(SceneTask::Racing {
                 track: Box::new(track),
                 mpc: cfg,
@@ -91,6 +93,93 @@ fn check_sequence(sequence: &[CommandPiece], at: &Locator) -> Result<(), SceneEr
     Ok(())
 }
 
+/// The plausible ranges of a command sequence: durations, speeds and yaw rates, a chirp's
+/// amplitude and frequencies (rising, below the inner loop's Nyquist rate), and every command
+/// within each robot's reach (both wheels at most the robot's top wheel speed).
+fn check_sequence_ranges(
+    sequence: &[CommandPiece],
+    robots: &[(RobotCase, Robot)],
+    inner_rate: f64,
+    at: &Locator,
+) -> Result<(), SceneError> {
+    use super::ranges::{
+        wheel_reach, CHIRP_AMPLITUDE, CHIRP_FREQUENCY, PIECE_DURATION, SPEED, WHEEL_SPEED, YAW_RATE,
+    };
+    let short = crate::robot::short;
+    for (i, p) in sequence.iter().enumerate() {
+        let item = |f: &str, why: String| at.item_err("sequence", i, f, why);
+        PIECE_DURATION
+            .check(p.duration())
+            .map_err(|w| item("duration", w))?;
+        let (v_c, omega_c, swing) = match *p {
+            CommandPiece::Hold { v_c, omega_c, .. } => (v_c, omega_c, 0.0),
+            CommandPiece::Sweep {
+                v_c,
+                omega_c,
+                amplitude,
+                f0_hz,
+                f1_hz,
+                ..
+            } => {
+                CHIRP_AMPLITUDE
+                    .check(amplitude)
+                    .map_err(|w| item("amplitude", w))?;
+                CHIRP_FREQUENCY.check(f0_hz).map_err(|w| item("f0_hz", w))?;
+                CHIRP_FREQUENCY.check(f1_hz).map_err(|w| item("f1_hz", w))?;
+                if f0_hz > f1_hz {
+                    return Err(item(
+                        "f0_hz",
+                        format!(
+                            "a chirp rises: f0_hz = {} Hz must not exceed f1_hz = {} Hz",
+                            short(f0_hz),
+                            short(f1_hz)
+                        ),
+                    ));
+                }
+                let nyquist = 0.5 * inner_rate;
+                if f1_hz >= nyquist {
+                    return Err(item(
+                        "f1_hz",
+                        format!(
+                            "must be below the inner loop's Nyquist rate {} Hz (half its {} Hz, else the loop \
+                             samples an alias), got {} Hz",
+                            short(nyquist),
+                            short(inner_rate),
+                            short(f1_hz)
+                        ),
+                    ));
+                }
+                (v_c, omega_c, amplitude.abs())
+            }
+        };
+        SPEED.check(v_c).map_err(|w| item("v_c", w))?;
+        YAW_RATE.check(omega_c).map_err(|w| item("omega_c", w))?;
+        YAW_RATE
+            .check(omega_c.abs() + swing)
+            .map_err(|w| item("amplitude", format!("|omega_c| + amplitude {w}")))?;
+        for (case, robot) in robots {
+            let ask = v_c.abs() + (omega_c.abs() + swing) * 0.5 * robot.wheel_separation;
+            let reach = wheel_reach(robot);
+            if ask > reach && !super::ranges::let_through(&WHEEL_SPEED, ask) {
+                return Err(item(
+                    "v_c",
+                    format!(
+                        "asks the outer wheel of robot `{}` for |v_c| + |omega_c| d_w / 2 = {} \
+                         m/s, beyond its reach {} m/s ({}); a deliberate study beyond it \
+                         passes `--outside-range {}`",
+                        case.name,
+                        short(ask),
+                        short(reach),
+                        WHEEL_SPEED.reason,
+                        WHEEL_SPEED.name
+                    ),
+                ));
+            }
+        }
+    }
+    Ok(())
+}
+
 fn tracking(
     rate_hz: f64,
     gains: &TrackingGainsSpec,
@@ -114,6 +203,7 @@ fn tracking(
     if let Some((f, why)) = problems.into_iter().next() {
         return Err(at.err(&format!("gains.{f}"), why));
     }
+    check_tracking_ranges(rate_hz, gains, at)?;
     let resolved = match gains {
         TrackingGainsSpec::Design(d) => {
             let g = d.gains();
@@ -130,11 +220,76 @@ fn tracking(
             None => at.err(&format!("reference.{}", bad.field), bad.reason),
         });
     }
+    check_reference_ranges(reference, at)?;
     Ok(SceneTask::Tracking {
         rate_hz,
         gains: resolved,
         reference: reference.clone(),
     })
+}
+
+/// The plausible ranges of the tracker: its rate and its design or explicit gains.
+fn check_tracking_ranges(
+    rate_hz: f64,
+    gains: &TrackingGainsSpec,
+    at: &Locator,
+) -> Result<(), SceneError> {
+    use super::ranges::{
+        DAMPING_RATIO, NATURAL_FREQUENCY, OUTER_RATE, SPEED, TRACKING_GAIN, YAW_RATE,
+    };
+    OUTER_RATE
+        .check(rate_hz)
+        .map_err(|w| at.err("task.rate_hz", w))?;
+    let checks: Vec<(&str, f64, &super::ranges::Range)> = match gains {
+        TrackingGainsSpec::Design(d) => vec![
+            ("zeta_1", d.zeta_1, &DAMPING_RATIO),
+            ("omega_n1", d.omega_n1, &NATURAL_FREQUENCY),
+            ("zeta_2", d.zeta_2, &DAMPING_RATIO),
+            ("omega_n2", d.omega_n2, &NATURAL_FREQUENCY),
+            ("v_r", d.v_r, &SPEED),
+            ("omega_r", d.omega_r, &YAW_RATE),
+        ],
+        TrackingGainsSpec::Gains(g) => vec![
+            ("k_x", g.k_x, &TRACKING_GAIN),
+            ("k_y", g.k_y, &TRACKING_GAIN),
+            ("k_theta", g.k_theta, &TRACKING_GAIN),
+        ],
+    };
+    for (f, v, r) in checks {
+        r.check(v).map_err(|w| at.err(&format!("gains.{f}"), w))?;
+    }
+    if let TrackingGainsSpec::Design(d) = gains {
+        let g = d.gains();
+        for (f, v) in [("k_x", g.k_x), ("k_y", g.k_y), ("k_theta", g.k_theta)] {
+            TRACKING_GAIN
+                .check(v)
+                .map_err(|w| at.err("gains", format!("the designed {f} {w}")))?;
+        }
+    }
+    Ok(())
+}
+
+/// The plausible ranges of a reference: its speed and its segments' lengths and angles.
+fn check_reference_ranges(reference: &Reference, at: &Locator) -> Result<(), SceneError> {
+    use super::ranges::{REFERENCE_SPEED, SEGMENT_ANGLE, SEGMENT_LENGTH};
+    use crate::reference::Segment;
+    REFERENCE_SPEED
+        .check(reference.speed)
+        .map_err(|w| at.err("reference.speed", w))?;
+    for (i, seg) in reference.segments.iter().enumerate() {
+        let (field, v, r) = match *seg {
+            Segment::Line { length } => ("length", length, &SEGMENT_LENGTH),
+            Segment::Arc { angle, .. } => ("angle", angle, &SEGMENT_ANGLE),
+        };
+        r.check(v)
+            .map_err(|w| at.item_err("segments", i, field, w))?;
+        if let Segment::Arc { .. } = seg {
+            SEGMENT_LENGTH.check(seg.length()).map_err(|w| {
+                at.item_err("segments", i, "angle", format!("the arc's length {w}"))
+            })?;
+        }
+    }
+    Ok(())
 }
 
 fn check_race(
@@ -153,6 +308,49 @@ fn check_race(
         return Err(at.err(
             "max_time",
             format!("must be finite and positive, got {max_time}"),
+        ));
+    }
+    use super::ranges::{LAPS, MAX_TIME, TRACK_SCALE};
+    if let Some(scale) = scale {
+        TRACK_SCALE.check(scale).map_err(|w| at.err("scale", w))?;
+    }
+    LAPS.check_count(laps as u64)
+        .map_err(|w| at.err("laps", w))?;
+    MAX_TIME
+        .check(max_time)
+        .map_err(|w| at.err("max_time", w))?;
+    Ok(())
+}
+
+/// Refuses laps that could not even begin before `max_time`: a lap encircles the track's inner
+/// border, so it is at least as long as the perimeter of that border's convex hull (the
+/// shorter of the two borders' hulls is taken), and it is driven at most at v_max, so lap k
+/// starts no earlier than (k - 1) times that length over v_max.
+fn check_laps_fit(
+    track: &crate::track::Track,
+    laps: usize,
+    max_time: f64,
+    v_max: f64,
+    at: &Locator,
+) -> Result<(), SceneError> {
+    let lap = hull_perimeter(track.left_border()).min(hull_perimeter(track.right_border()));
+    let first_start_of_last = (laps.saturating_sub(1)) as f64 * lap / v_max;
+    if laps > 1
+        && first_start_of_last >= max_time
+        && !super::ranges::let_through(&super::ranges::LAPS, laps as f64)
+    {
+        return Err(at.err(
+            "laps",
+            format!(
+                "{laps} laps of at least {} m at v_max = {} m/s cannot all begin within \
+                 max_time = {} s (lap {laps} starts after {} s at the earliest); a deliberate \
+                 study beyond it passes `--outside-range {}`",
+                crate::robot::short(lap),
+                crate::robot::short(v_max),
+                crate::robot::short(max_time),
+                crate::robot::short(first_start_of_last),
+                super::ranges::LAPS.name
+            ),
         ));
     }
     Ok(())
@@ -183,6 +381,7 @@ fn check_mpc(mpc: &MpcSpec, inner_rate: f64, at: &Locator) -> Result<(), SceneEr
     if let Err(e) = mpc.config(1) {
         return Err(at.err(e.field, e.why));
     }
+    check_mpc_ranges(mpc, at)?;
     if mpc.rate_hz > inner_rate {
         return Err(at.err(
             "mpc.rate_hz",
@@ -193,6 +392,73 @@ fn check_mpc(mpc: &MpcSpec, inner_rate: f64, at: &Locator) -> Result<(), SceneEr
         ));
     }
     Ok(())
+}
+
+/// The plausible ranges and work budgets of the MPC and of Clarabel.
+fn check_mpc_ranges(mpc: &MpcSpec, at: &Locator) -> Result<(), SceneError> {
+    use super::ranges::*;
+    HORIZON
+        .check_count(mpc.horizon as u64)
+        .map_err(|w| at.err("horizon", w))?;
+    for (f, v, r) in [
+        ("mpc.rate_hz", mpc.rate_hz, &OUTER_RATE),
+        ("q_rho", mpc.q_rho, &Q_RHO),
+        (
+            "slack_linear_weight",
+            mpc.slack_linear_weight,
+            &SLACK_LINEAR_WEIGHT,
+        ),
+        ("mpc.r", mpc.r, &R_WEIGHT),
+        ("trust_region", mpc.trust_region, &TRUST_REGION),
+        ("v_max", mpc.v_max, &V_MAX),
+        ("solver.tolerance", mpc.solver.tolerance, &SOLVER_TOLERANCE),
+    ] {
+        r.check(v).map_err(|w| at.err(f, w))?;
+    }
+    SOLVER_MAX_ITER
+        .check_count(u64::from(mpc.solver.max_iter))
+        .map_err(|w| at.err("solver.max_iter", w))?;
+    SOLVER_EQUILIBRATE
+        .check_count(u64::from(mpc.solver.equilibrate_max_iter))
+        .map_err(|w| at.err("solver.equilibrate_max_iter", w))?;
+    Ok(())
+}
+
+/// Perimeter of the convex hull of `points`, m (Andrew's monotone chain).
+fn hull_perimeter(points: &[nalgebra::Vector2<f64>]) -> f64 {
+    let mut p: Vec<(f64, f64)> = points.iter().map(|v| (v.x, v.y)).collect();
+    p.sort_by(|a, b| a.partial_cmp(b).unwrap_or(std::cmp::Ordering::Equal));
+    p.dedup();
+    if p.len() < 2 {
+        return 0.0;
+    }
+    let cross = |o: (f64, f64), a: (f64, f64), b: (f64, f64)| {
+        (a.0 - o.0) * (b.1 - o.1) - (a.1 - o.1) * (b.0 - o.0)
+    };
+    let mut hull: Vec<(f64, f64)> = Vec::with_capacity(2 * p.len());
+    for pass in 0..2 {
+        let start = hull.len();
+        let iter: Box<dyn Iterator<Item = &(f64, f64)>> = if pass == 0 {
+            Box::new(p.iter())
+        } else {
+            Box::new(p.iter().rev())
+        };
+        for &q in iter {
+            while hull.len() >= start + 2
+                && cross(hull[hull.len() - 2], hull[hull.len() - 1], q) <= 0.0
+            {
+                hull.pop();
+            }
+            hull.push(q);
+        }
+        hull.pop();
+    }
+    (0..hull.len())
+        .map(|i| {
+            let (a, b) = (hull[i], hull[(i + 1) % hull.len()]);
+            (b.0 - a.0).hypot(b.1 - a.1)
+        })
+        .sum()
 }
 
 fn load_race_track(

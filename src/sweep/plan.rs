@@ -167,6 +167,9 @@ fn check_header(spec: &SweepSpec, at: &SweepFile) -> Result<(), SceneError> {
     if !spec.stability_omega.is_finite() {
         return Err(at.err("stability_omega", "must be finite".into()));
     }
+    crate::scene::ranges::YAW_RATE
+        .check(spec.stability_omega)
+        .map_err(|why| at.err("stability_omega", format!("the yaw rate {why}")))?;
     if spec.objectives.is_empty() {
         return Err(at.err(
             "objectives",
