@@ -218,3 +218,35 @@ fn runs_shorter_than_one_outer_period_are_refused() {
         "{err}"
     );
 }
+
+#[test]
+fn an_unknown_variant_names_the_key_that_holds_it() {
+    // Not the last field of the item before it (`angle` of the Arc before the bad segment).
+    let err = load_mutated(
+        "tracking/p1-d1-pi3.ron",
+        "Line(length: 4.0)",
+        "Spiral(length: 4.0)",
+    )
+    .expect("an unknown segment was accepted");
+    assert!(
+        err.contains("field `segments`") && err.contains("Spiral"),
+        "{err}"
+    );
+    let err = load_mutated(
+        "validation/validate.ron",
+        "Hold(duration: 1.0, v_c: 2.0, omega_c: 1.0)",
+        "Hld(duration: 1.0, v_c: 2.0, omega_c: 1.0)",
+    )
+    .expect("an unknown command piece was accepted");
+    assert!(
+        err.contains("field `sequence`") && err.contains("Hld"),
+        "{err}"
+    );
+    let err = load_mutated(
+        "tracking/p1-d1-pi3.ron",
+        "default: Physics",
+        "default: Phys",
+    )
+    .expect("an unknown plant was accepted");
+    assert!(err.contains("field `default`"), "{err}");
+}

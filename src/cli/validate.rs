@@ -209,8 +209,19 @@ fn print_text(
         "robot", "a", "b", "signal", "max_abs", "rms", "unit", "% range"
     );
     for c in cmp {
+        let share = 100.0 * c.max_abs / c.range;
+        let share = if share.is_finite() {
+            format!("{share:>9.3}%")
+        } else {
+            format!("{:>10}", "n/a")
+        };
+        let note = if crate::study::validate_summary::both_completed(c, runs) {
+            ""
+        } else {
+            "  (a run ended early: not an agreement)"
+        };
         println!(
-            "{:<6} {:<10} {:<10} {:<7} {:>12.3e} {:>12.3e} {:<6} {:>9.3}%",
+            "{:<6} {:<10} {:<10} {:<7} {:>12.3e} {:>12.3e} {:<6} {share}{note}",
             c.robot,
             c.a.name(),
             c.b.name(),
@@ -218,7 +229,6 @@ fn print_text(
             c.max_abs,
             c.rms,
             signal_unit(c.signal),
-            100.0 * c.max_abs / c.range
         );
     }
     println!("\nLPV frozen at (2 m/s, 1.2 rad/s) against physics, steps of (a/2 m/s, a rad/s):");
@@ -231,12 +241,19 @@ fn print_text(
     println!("\nCoulomb physics (feedback as the scene says) against nonlinear, same commands:");
     for c in coulomb {
         println!(
-            "  {} mu = {:<4} {:<6} max |d| = {:>10.3e} {unit} ({:>8.3}% of range), rms {:>10.3e} {unit}  [{}]",
+            "  {} mu = {:<4} {:<6} max |d| = {:>10.3e} {unit} ({:>8} of range), rms {:>10.3e} {unit}  [{}]",
             c.robot,
             c.mu,
             c.signal,
             c.max_abs,
-            100.0 * c.max_abs / c.range,
+            {
+                let share = 100.0 * c.max_abs / c.range;
+                if share.is_finite() {
+                    format!("{share:.3}%")
+                } else {
+                    "n/a".to_string()
+                }
+            },
             c.rms,
             c.outcome,
             unit = signal_unit(c.signal)

@@ -1,6 +1,6 @@
 //! Reading RON files into typed values, with errors that name file, line:column and field.
 
-use super::error::{field_before, line_col, unclosed_comment, SceneError};
+use super::error::{blank_comments, field_before, line_col, unclosed_comment, SceneError};
 use serde::de::DeserializeOwned;
 use std::path::Path;
 
@@ -94,6 +94,10 @@ pub fn parse_ron<T: DeserializeOwned>(path: &Path, source: &str) -> Result<T, Sc
             E::NoSuchStructField { found, .. } => Some(found.clone()),
             E::MissingStructField { field, .. } => Some(field.to_string()),
             E::DuplicateStructField { field, .. } => Some(field.to_string()),
+            // An unknown variant is the value of the key that encloses it (a list item's list).
+            E::NoSuchEnumVariant { .. } => {
+                enclosing_key(source, pos.0, pos.1).or_else(|| field_before(source, pos.0, pos.1))
+            }
             _ => field_before(source, pos.0, pos.1),
         };
         let message = match &e.code {
@@ -106,4 +110,41 @@ pub fn parse_ron<T: DeserializeOwned>(path: &Path, source: &str) -> Result<T, Sc
         let field = field.map(|f| crate::robot::clip_message(&f));
         SceneError::at(path, pos, field, message)
     })
+}
+
+/// The key whose value holds the position (1-based line, column): walking back from it, the
+/// identifier before the first `:` that is not inside a value closed before the position (a
+/// list item's own fields are skipped, so an item of `segments: [..]` gives `segments`).
+fn enclosing_key(src: &str, line: usize, col: usize) -> Option<String> {
+    let code = blank_comments(src);
+    let mut offset = 0usize;
+    for (i, l) in code.split_inclusive('\n').enumerate() {
+        if i + 1 == line {
+            offset += col.saturating_sub(1).min(l.len());
+            break;
+        }
+        offset += l.len();
+    }
+    let bytes = code.as_bytes();
+    let mut depth = 0i64;
+    for at in (0..offset.min(bytes.len())).rev() {
+        match bytes[at] {
+            b')' | b']' | b'}' => depth += 1,
+            b'(' | b'[' | b'{' => depth -= 1,
+            b':' if depth <= 0 => {
+                let head = code[..at].trim_end();
+                let ident: String = head
+                    .chars()
+                    .rev()
+                    .take_while(|c| c.is_alphanumeric() || *c == '_')
+                    .collect::<Vec<_>>()
+                    .into_iter()
+                    .rev()
+                    .collect();
+                return (!ident.is_empty()).then_some(ident);
+            }
+            _ => {}
+        }
+    }
+    None
 }

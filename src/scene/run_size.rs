@@ -8,6 +8,9 @@
 //! samples (2 000 s at 1 kHz, about 512 MB, twice that while a `Vec` grows) is 16 times the
 //! longest shipped scene (racing, 120 s at 1 kHz); `run --max-samples N` raises it.
 //!
+//! The plant steps `plant.substeps` times per sample, so the run's plant steps, samples times
+//! substeps, are capped at [`PLANT_STEPS_PER_SAMPLE_CAP`] times the sample cap.
+//!
 //! A run shorter than one outer-loop period never gives the outer loop a second tick: it would
 //! end "completed" with an empty record, so it is refused.
 
@@ -18,6 +21,11 @@ use super::SceneError;
 pub const BYTES_PER_SAMPLE: f64 = 256.0;
 /// Default largest number of recorded samples of one run.
 pub const DEFAULT_MAX_SAMPLES: f64 = 2e6;
+/// Largest number of plant steps (samples times `plant.substeps`) per admitted sample: the
+/// plant steps of one run are capped at this times the sample cap, 2e7 by default. A physics
+/// step costs a few microseconds to tens of them, so the default keeps a run to minutes; the
+/// longest shipped scene (racing, 120 s at 1 kHz, 1 substep) takes 1.2e5.
+pub const PLANT_STEPS_PER_SAMPLE_CAP: f64 = 10.0;
 
 /// Samples the run of `scene` records: duration times inner rate, plus one.
 pub fn estimated_samples(scene: &Scene) -> f64 {
@@ -49,6 +57,22 @@ pub(crate) fn check_run_size(
                 crate::robot::short(samples),
                 crate::robot::short(samples * BYTES_PER_SAMPLE / 1e6),
                 crate::robot::short(max_samples)
+            ),
+        ));
+    }
+    let steps = samples * scene.plant.substeps as f64;
+    let max_steps = PLANT_STEPS_PER_SAMPLE_CAP * max_samples;
+    if steps > max_steps {
+        return Err(at.err(
+            "plant.substeps",
+            format!(
+                "the run would take {} plant steps ({} samples times {} substeps), beyond the \
+                 limit of {} ({PLANT_STEPS_PER_SAMPLE_CAP} times the sample limit; raise it with \
+                 `run --max-samples`)",
+                crate::robot::short(steps),
+                crate::robot::short(samples),
+                scene.plant.substeps,
+                crate::robot::short(max_steps)
             ),
         ));
     }

@@ -15,6 +15,9 @@ pub struct ComparisonRow {
     pub a: &'static str,
     /// Second plant.
     pub b: &'static str,
+    /// Whether both runs completed the whole sequence. When not, the difference covers only the
+    /// samples before a run ended and is no agreement, however small.
+    pub complete: bool,
     /// Largest |a - b| over the common samples, in the signal's unit.
     pub max_abs: f64,
     /// Range (max - min) of the signal on plant `b`, in the signal's unit.
@@ -27,9 +30,11 @@ pub struct ComparisonRow {
     pub signal: &'static str,
 }
 
-impl From<&Comparison> for ComparisonRow {
-    fn from(c: &Comparison) -> Self {
+impl ComparisonRow {
+    /// The row of `c`, complete when both of its runs in `runs` completed.
+    pub fn new(c: &Comparison, runs: &[RunResult]) -> Self {
         ComparisonRow {
+            complete: both_completed(c, runs),
             a: c.a.name(),
             b: c.b.name(),
             max_abs: c.max_abs,
@@ -39,6 +44,14 @@ impl From<&Comparison> for ComparisonRow {
             signal: c.signal,
         }
     }
+}
+
+/// Whether the runs of both plants of `c` (its robot) completed the whole sequence.
+pub fn both_completed(c: &Comparison, runs: &[RunResult]) -> bool {
+    [c.a, c.b].iter().all(|p| {
+        runs.iter()
+            .any(|r| r.robot == c.robot && r.plant == *p && r.outcome.is_completed())
+    })
 }
 
 /// One signal of one robot on the physics plant with Coulomb wheels at friction `mu`, against
@@ -133,7 +146,7 @@ impl ValidateSummary {
         dep: &[Departure],
     ) -> Self {
         ValidateSummary {
-            comparisons: cmp.iter().map(ComparisonRow::from).collect(),
+            comparisons: cmp.iter().map(|c| ComparisonRow::new(c, runs)).collect(),
             coulomb,
             departure: dep.iter().map(DepartureRow::from).collect(),
             grip_map,
