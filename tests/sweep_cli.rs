@@ -213,3 +213,24 @@ fn merge_refuses_folders_of_different_sweeps() {
     // Compare notices the difference too (exit 1).
     assert_eq!(compare(full(), &out).status.code(), Some(1));
 }
+
+#[test]
+fn compare_covers_the_summary_csv() {
+    let d = scratch("summary-edited");
+    std::fs::create_dir_all(&d).unwrap();
+    for f in ["sweep.json", "results.jsonl", "summary.csv"] {
+        std::fs::copy(full().join(f), d.join(f)).unwrap();
+    }
+    ok(&compare(full(), &d));
+    let csv = std::fs::read_to_string(d.join("summary.csv")).unwrap();
+    // The first row's index changed: 0 -> 90.
+    std::fs::write(d.join("summary.csv"), csv.replacen("\n", "\n9", 1)).unwrap();
+    let out = compare(full(), &d);
+    assert_eq!(out.status.code(), Some(1));
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.contains("summary.csv"), "{text}");
+    std::fs::remove_file(d.join("summary.csv")).unwrap();
+    let out = compare(full(), &d);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&out.stdout).contains("summary.csv"));
+}

@@ -74,6 +74,24 @@ fn finish(dir: &Path) -> Result<(), CliError> {
     Ok(())
 }
 
+/// A difference when the folder's `summary.csv` is not the one its own `results.jsonl` gives
+/// (edited, stale or missing), so that `compare`, which compares the results, covers the
+/// summary too.
+fn stale_summary(dir: &Path) -> Result<Option<String>, CliError> {
+    let (m, lines) = read_dir(dir).map_err(CliError::Input)?;
+    let results: Vec<_> = lines.into_iter().map(|(r, _)| r).collect();
+    let csv = dir.join("summary.csv");
+    let want = summary_csv(&m.spec, &results);
+    Ok(match crate::scene::read_capped_text(&csv) {
+        Ok(have) if have == want => None,
+        Ok(_) => Some(format!(
+            "{}: differs from the summary of the folder's results.jsonl (edited or stale)",
+            csv.display()
+        )),
+        Err(e) => Some(format!("{}: cannot be read: {e}", csv.display())),
+    })
+}
+
 fn run_sweep(a: SweepArgs) -> Result<(), CliError> {
     let (Some(sweep), Some(out)) = (a.sweep, a.out) else {
         return Err(CliError::Input(
@@ -164,7 +182,10 @@ pub fn run(a: SweepArgs) -> Result<(), CliError> {
             Ok(())
         }
         Some(SweepAction::Compare { a, b }) => {
-            let diffs = compare(&a, &b).map_err(CliError::Input)?;
+            let mut diffs = compare(&a, &b).map_err(CliError::Input)?;
+            for dir in [&a, &b] {
+                diffs.extend(stale_summary(dir)?);
+            }
             if diffs.is_empty() {
                 println!(
                     "{} and {}: equal (timings ignored)",
