@@ -435,3 +435,25 @@ fn a_sweep_stability_yaw_rate_outside_its_range_is_refused() {
     diffdrive::sweep::load_plan(&file).unwrap_or_else(|e| panic!("{e}"));
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn plant_steps_beyond_the_budget_are_refused_before_the_run() {
+    // 1 011 s at 1 kHz is 1.011e6 samples: 100 substeps make 1.011e8 plant steps, beyond
+    // 10 times the 2e6-sample cap; 10 substeps (1.011e7) are within it.
+    let long = "Hold(duration: 1000.0, v_c: 1.0, omega_c: 0.0)";
+    let file = scene_variant("steps", VALIDATE, HOLD, long);
+    let text = std::fs::read_to_string(&file).unwrap();
+    let with = |n: &str| text.replacen("substeps: 1,", &format!("substeps: {n},"), 1);
+    std::fs::write(&file, with("100")).unwrap();
+    let e = load_scene(&file)
+        .err()
+        .expect("1e8 plant steps were accepted");
+    assert_eq!(e.field.as_deref(), Some("plant.substeps"), "{e}");
+    assert!(
+        e.message.contains("plant steps") && e.message.contains("--max-samples"),
+        "{e}"
+    );
+    std::fs::write(&file, with("10")).unwrap();
+    load_scene(&file).unwrap_or_else(|e| panic!("{e}"));
+    cleanup(&file);
+}
