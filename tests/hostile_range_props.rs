@@ -201,7 +201,7 @@ fn scene_values_across_their_ranges() {
         std::fs::write(&file, text.replacen(from, &to, 1)).unwrap();
         let r = load_scene(&file);
         if !range.contains(v) {
-            let e = r.err().expect("an out-of-range value loaded");
+            let e = r.expect_err("an out-of-range value loaded");
             prop_assert!(e.line > 0, "{e}");
         } else if let Err(e) = r {
             prop_assert!(

@@ -428,7 +428,9 @@ fn a_sweep_stability_yaw_rate_outside_its_range_is_refused() {
     );
     let file = dir.join("s.ron");
     std::fs::write(&file, &text).unwrap();
-    let e = diffdrive::sweep::load_plan(&file).err().expect("accepted");
+    let Err(e) = diffdrive::sweep::load_plan(&file) else {
+        panic!("stability_omega 1e300 was accepted")
+    };
     assert_eq!(e.field.as_deref(), Some("stability_omega"), "{e}");
     assert_eq!(e.line, 7, "{e}");
     std::fs::write(&file, text.replace("1e300", "-100.0")).unwrap();
@@ -445,9 +447,7 @@ fn plant_steps_beyond_the_budget_are_refused_before_the_run() {
     let text = std::fs::read_to_string(&file).unwrap();
     let with = |n: &str| text.replacen("substeps: 1,", &format!("substeps: {n},"), 1);
     std::fs::write(&file, with("100")).unwrap();
-    let e = load_scene(&file)
-        .err()
-        .expect("1e8 plant steps were accepted");
+    let e = load_scene(&file).expect_err("1e8 plant steps were accepted");
     assert_eq!(e.field.as_deref(), Some("plant.substeps"), "{e}");
     assert!(
         e.message.contains("plant steps") && e.message.contains("--max-samples"),
