@@ -42,7 +42,8 @@ pub struct Contact {
     /// chassis end on the c.g.'s side of the axle.
     #[serde(default)]
     pub caster_x: Option<f64>,
-    /// Coulomb friction coefficient between the wheels and the floor (>= 0).
+    /// Coulomb friction coefficient between the wheels and the floor: 0 (a frictionless floor)
+    /// or in [0.001, 3] (`scene::ranges::FRICTION`).
     #[serde(default = "default_mu")]
     pub friction_coefficient: f64,
     /// Height of the whole robot's centre of mass above the floor, m (>= 0, below the chassis
@@ -109,6 +110,8 @@ impl Contact {
 }
 
 /// A differential-drive robot: chassis, wheels and motors (Table I field names, SI units).
+/// A robot file's values must also lie in the plausible ranges of [`crate::scene::ranges`]
+/// (`docs/input-ranges.md`), checked when the file is read.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Robot {

@@ -11,7 +11,9 @@ use serde::{Deserialize, Serialize};
 /// R, L, v_max = 2 m/s of 26c) and H_p = 15 (the paper runs 10..25 and shows 15 in its
 /// Figures 9 and 10); the plainest reading where it does not (border inset half the chassis
 /// width, no linear slack weight, no speed band: the paper prints the band of 26c but no
-/// epsilon); our extra choices are named options, off by default.
+/// epsilon); our extra choices are named options, off by default. The numbers must lie in the
+/// ranges of [`crate::scene::ranges`] (`docs/input-ranges.md`), e.g. q_rho in [1e-3, 1e10],
+/// Clarabel's `max_iter` at most 1000.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, rename = "Mpc", default)]
 pub struct MpcSpec {
