@@ -7,7 +7,7 @@ use serde::{Deserialize, Serialize};
 
 /// One piece of a reference path.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-// Rejects unknown fields inside every struct variant (issue 13, class 4).
+// Rejects unknown fields inside every struct variant.
 #[serde(deny_unknown_fields)]
 pub enum Segment {
     /// A straight line.

@@ -62,7 +62,7 @@ impl InnerClosedLoop {
         // `<` and `<=` differ only for a real part of exactly 0.0, which the eigenvalue solver
         // does not return even for a marginal loop (zero gains leave the error integrators
         // uncoupled, eigenvalue 0 in exact arithmetic: computed -5.8e-13 and +7.1e-16 for
-        // table I at (2, 1.2)); the mutant `<=` is equivalent in practice.
+        // table I at (2, 1.2)).
         self.poles().iter().all(|p| p.re < 0.0)
     }
 }

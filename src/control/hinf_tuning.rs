@@ -78,10 +78,8 @@ impl TuningProblem {
         let mut d = DMatrix::zeros(6, 4);
         // Outputs of g: e = rows 0..2, u = 2..4, y = 4..6. Row blocks of (4): e, u, y for r;
         // -e, -u, y for d.
-        // (cargo-mutants: `* sign_d` -> `/ sign_d` is equivalent, sign_d being +1 or -1; and
-        // `2 * blk` -> `2 + blk` in the d-column's D block (destination or source) is
-        // equivalent: that block of g.d is zero, the disturbance entering through the strictly
-        // proper plant, and the copy lands in d's zero d-columns either way.)
+        // sign_d is +1 or -1. The d-columns' D block of g is zero (the disturbance enters
+        // through the strictly proper plant); it is copied for the general case.
         for (blk, sign_d) in [(0usize, -1.0), (1, -1.0), (2, 1.0)] {
             let rows = g.c.rows(2 * blk, 2);
             c.view_mut((2 * blk, 0), (2, n)).copy_from(&rows);
@@ -110,17 +108,14 @@ impl TuningProblem {
         let Ok((stack, a_cl)) = self.stack(gains) else {
             return f64::INFINITY;
         };
-        // (cargo-mutants: `<` -> `<=` is equivalent: a pole with real part exactly 0.0 would
-        // pass here and be refused by `hinf_norm` below, giving +inf all the same.)
+        // A pole with real part exactly 0.0 would be refused by `hinf_norm` below as well.
         let stable = crate::linear::eigenvalues(&a_cl)
             .map(|p| p.iter().all(|z| z.re < 0.0))
             .unwrap_or(false);
         if !stable {
             return f64::INFINITY;
         }
-        // (cargo-mutants: the guard -> `true` survives: it differs only if `hinf_norm` returned
-        // Ok with a NaN peak (for +inf both arms give +inf), which no test reaches; the guard
-        // keeps such a value from ranking as a gamma.)
+        // The guard keeps an Ok with a NaN peak from ranking as a gamma.
         match series(&stack, &self.weights).and_then(|z| hinf_norm(&z)) {
             Ok(h) if h.gamma.is_finite() => h.gamma,
             _ => f64::INFINITY,
@@ -268,9 +263,7 @@ pub fn nelder_mead(
                 .map(|(c, w)| c + t * (c - w))
                 .collect()
         };
-        // (cargo-mutants: each `<` of the comparisons below -> `<=` survives: they differ only
-        // on an exact f64 tie between two trial values, where either choice is a valid
-        // Nelder-Mead step.)
+        // On an exact tie between two trial values either branch is a valid Nelder-Mead step.
         let xr = along(alpha);
         let fr = eval(&xr, &mut evals);
         if fr < simplex[0].1 {
@@ -323,12 +316,8 @@ pub fn minimise(
     while used < budget {
         let (x2, f2, e2) = nelder_mead(f, &x, 0.1, budget - used, 1e-7, 1e-5);
         used += e2;
-        // (cargo-mutants: `1e-6 * |fx|` -> `1e-6 / |fx|` survives: it changes only when the
-        // restarts stop, by a factor |fx|^2 in the threshold, and gamma is of order 1 here; the
-        // tuned result is checked against an independent sweep (tests/tune_hinf.rs), which
-        // both thresholds meet. `f2 < fx` -> `f2 <= fx` is equivalent: at f2 == fx the gain 0
-        // fails the threshold anyway; the threshold's `>` -> `>=` and the update's `<` -> `<=`
-        // below differ only on exact ties.)
+        // Restart while a restart lowers the objective by more than 1e-6 of it (gamma is of
+        // order 1 here); the best point is kept either way.
         let improved = f2 < fx && (fx - f2) > 1e-6 * fx.abs();
         if f2 < fx {
             x = x2;
@@ -352,9 +341,8 @@ fn random_start(
     let spread = RANDOM_SPREAD.ln();
     let mut last = x_first.to_vec();
     for draw in 1..=MAX_DRAWS {
-        // (The draw is uniform on a symmetric interval: cargo-mutants' `c + draw` ->
-        // `c - draw` has the same distribution, and tests/tune_starts.rs catches it only
-        // because it relies on which start seed 7 makes win.)
+        // The draw is uniform on a symmetric interval, so `c - draw` would have the same
+        // distribution, but tests/tune_starts.rs relies on which start seed 7 makes win.
         let x: Vec<f64> = x_first
             .iter()
             .map(|&c| c + rng.random_range(-spread..=spread))

@@ -132,8 +132,8 @@ pub struct LoopTransfers {
 }
 
 /// `-s`. (Applied to `d -> u`, whose D is always zero here: u has no direct path from d when
-/// D_p = 0, which [`closed_loop_system`] requires, so negating D is kept for the general
-/// case and a mutant that drops it changes nothing.)
+/// D_p = 0, which [`closed_loop_system`] requires; negating D is kept for the general
+/// case.)
 fn negated(mut s: StateSpace) -> StateSpace {
     s.c = -s.c;
     s.d = -s.d;

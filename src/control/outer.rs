@@ -18,7 +18,6 @@ pub trait OuterLoop: Send {
     fn command(&mut self, m: &Measurement) -> Command;
     /// Named values to record at each outer tick (held between ticks), e.g. tracking errors.
     fn telemetry(&self) -> Vec<(&'static str, f64)> {
-        // (cargo-mutants' `vec![]` for this body is the same value.)
         Vec::new()
     }
     /// True when the task is over (reference finished, laps done); the run then completes.

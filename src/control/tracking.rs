@@ -120,8 +120,6 @@ impl TrackingGains {
             ));
         }
         let wn2 = self.lateral_bandwidth(v_r, omega_r);
-        // (cargo-mutants: `<` -> `<=` in the upper bounds here and in eq. 14's test differ only
-        // at exact equality with B/5, an equivalent mutant on any real design.)
         if !(wn2 > 0.0 && wn2 < b_omega / 5.0) {
             w.push(format!(
                 "omega_n2 = {wn2:.3} rad/s breaks 0 < omega_n2 < B_omega/5 = {:.3} (eq. 15)",

@@ -32,8 +32,8 @@ use serde::{Deserialize, Serialize};
 ///
 /// The weighted cost gamma of problem (4) scales with the weights, and the H-infinity level-set
 /// iteration forms `gamma^2 I - D^T D`: gains within [1e-8, 1e8] scale gamma by at most 1e8
-/// either way, so gamma^2 stays far from overflow and underflow (issue 13 reports weights of
-/// 1e300 making `tune` fail with "no start stabilises"). The default weights use 0.01 to 100.
+/// either way, so gamma^2 stays far from overflow and underflow (weights of 1e300 make `tune`
+/// fail with "no start stabilises"). The default weights use 0.01 to 100.
 pub const MIN_GAIN: f64 = 1e-8;
 /// Largest admitted weight gain (see [`MIN_GAIN`]).
 pub const MAX_GAIN: f64 = 1e8;

@@ -98,9 +98,6 @@ pub fn normal_loads(robot: &Robot, a_x: f64, a_y: f64) -> NormalLoads {
     let mut lifted = [false; 3];
     let mut caster = (weight * robot.com_offset() - m * a_x * h) / robot.caster_x();
     // A load of exactly zero is carried, not lifted (the c.g. on the axle gives caster = 0).
-    // (cargo-mutants: `> weight` -> `>= weight` below, and `< 0.0` -> `<= 0.0` for the wheels,
-    // differ only when a load comes out exactly zero by an f64 coincidence, and then only in
-    // the flag: equivalent mutants.)
     if caster < 0.0 {
         caster = 0.0;
         lifted[2] = true;
@@ -181,9 +178,8 @@ pub fn steady_turn_grips(robot: &Robot, v: f64, radius: f64) -> bool {
     let cones = [mu * f.loads.right, mu * f.loads.left];
     let mut side = 0.0;
     for (fx, c) in f.longitudinal.iter().zip(cones) {
-        // (cargo-mutants: `>` -> `==` gives the same verdict: past the cone c^2 - fx^2 < 0
-        // makes `side` NaN and the final `<=` false; it and `>` -> `>=` differ from `>` only
-        // on an exact f64 tie |F_x| = mu N, where the cone is just met.)
+        // Past its cone a wheel has no grip to spare sideways (c^2 - fx^2 < 0); a tie
+        // |F_x| = mu N just meets the cone and still grips.
         if fx.abs() > c {
             return false;
         }
@@ -200,18 +196,15 @@ pub fn steady_turn_slide_speed(robot: &Robot, radius: f64) -> f64 {
     let step = 0.01;
     let mut lo = 0.0;
     for k in 1..=10_000 {
-        // (cargo-mutants: `step * k` -> `step + k` scans in 1 m/s steps instead, which finds the
-        // same onset to the bisection's 1e-12 m/s whenever grip is lost only once as the speed
-        // rises, as on every robot tested; the fine scan is there for a robot that loses and
-        // regains it.)
+        // The fine scan is for a robot that loses grip and regains it as the speed rises; when
+        // grip is lost only once, as on every robot tested, a coarser scan would bisect to the
+        // same onset.
         let v = step * f64::from(k);
         if !steady_turn_grips(robot, v, radius) {
             if k == 1 && !steady_turn_grips(robot, 1e-9, radius) {
                 return 0.0;
             }
             let mut hi = v;
-            // (cargo-mutants: `>` -> `>=` bisects once more only when the bracket is exactly
-            // 1e-12 m/s wide: the same onset to 1e-12, an equivalent mutant.)
             while hi - lo > 1e-12 {
                 let mid = 0.5 * (lo + hi);
                 if steady_turn_grips(robot, mid, radius) {

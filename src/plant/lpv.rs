@@ -133,7 +133,7 @@ impl Plant for LpvModelPlant {
     }
 
     fn drain_events(&mut self) -> Vec<PlantEvent> {
-        // No walls, no events (cargo-mutants' `vec![]` for this body is the same value).
+        // No walls, no events.
         Vec::new()
     }
 

@@ -83,7 +83,7 @@ impl Plant for NonlinearPlant {
     }
 
     fn drain_events(&mut self) -> Vec<PlantEvent> {
-        // No walls, no events (cargo-mutants' `vec![]` for this body is the same value).
+        // No walls, no events.
         Vec::new()
     }
 

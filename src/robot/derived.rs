@@ -296,7 +296,7 @@ pub fn short(x: f64) -> String {
 
 /// User text quoted in a message, shortened: every run of more than 12 digits becomes its first
 /// 6 digits and `...(N digits)`, and every word longer than 80 characters its first 40 and `...`
-/// (issue 13: a 300-digit number or a 5 000-character name must not flood the message).
+/// (a 300-digit number or a 5 000-character name must not flood the message).
 pub fn clip_message(text: &str) -> String {
     let mut out = String::with_capacity(text.len().min(1024));
     let mut digits = String::new();

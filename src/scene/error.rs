@@ -32,7 +32,7 @@ impl SceneError {
             line,
             column,
             field,
-            // Long digit runs and words quoted from the input are shortened (issue 13).
+            // Long digit runs and words quoted from the input are shortened.
             message: crate::robot::clip_message(&message.into()),
         }
     }

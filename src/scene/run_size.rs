@@ -1,5 +1,4 @@
-//! Refusing, at load, runs too large to record or too short to mean anything (issue 13,
-//! classes 3 and 9).
+//! Refusing, at load, runs too large to record or too short to mean anything.
 //!
 //! The simulation records one sample per inner-loop step, so a run of `T` seconds at the inner
 //! rate `f` records `T f + 1` samples. A sample holds 13 `f64` columns and a flag plus the outer

@@ -117,7 +117,7 @@ impl Default for InnerSpec {
 
 /// What the scene does.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-// Rejects unknown fields inside every struct variant (issue 13, class 4).
+// Rejects unknown fields inside every struct variant.
 #[serde(deny_unknown_fields)]
 pub enum Task {
     /// A scripted sequence of (v_c, omega_c) commands fed straight to the inner loop (the
@@ -189,7 +189,7 @@ pub enum TrackingGainsSpec {
 
 /// One piece of a scripted command sequence.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-// Rejects unknown fields inside every struct variant (issue 13, class 4).
+// Rejects unknown fields inside every struct variant.
 #[serde(deny_unknown_fields)]
 pub enum CommandPiece {
     /// Hold (v_c, omega_c) for `duration` seconds.

@@ -86,10 +86,9 @@ impl OuterClock {
         if n < self.sample_of_tick(self.next) {
             return false;
         }
-        // Every tick due by this sample is taken now and the clock fires once (more than one tick
-        // only when the outer rate is above the inner rate). The loop alone advances `next`: an
-        // extra `next += 1` before it was redundant, so cargo-mutants could not tell it from
-        // `next *= 1`.
+        // Every tick due by this sample is taken now and the clock fires once: the loop advances
+        // `next` past all of them (more than one only when the outer rate is above the inner
+        // rate), so `next` is then the first tick due after sample `n`.
         while self.sample_of_tick(self.next) <= n {
             self.next += 1;
         }
@@ -97,9 +96,8 @@ impl OuterClock {
     }
 }
 
-/// Samples [`simulate`] reserves in its record before the run starts.
-// (cargo-mutants: `1 << 14` -> `1 >> 14` reserves nothing, equivalent in every result for the
-// reason given at `Record::with_capacity`.)
+/// Samples [`simulate`] reserves in its record before the run starts (a speed matter only:
+/// see `Record::with_capacity`).
 pub const RESERVED_SAMPLES: usize = 1 << 14;
 
 /// Limits past which a state is called a runaway: |v| (m/s), |omega| (rad/s), |i| (A).

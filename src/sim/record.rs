@@ -70,9 +70,8 @@ pub struct Record {
 
 impl Record {
     /// An empty record with room for `n` samples in every per-sample column.
-    // (cargo-mutants: the body -> `Default::default()` is equivalent in every result: a column
-    // without reserved room grows as it is pushed to and holds the same samples; only the
-    // allocations differ, which is a speed matter for `cargo bench`, not a test.)
+    // The room only saves reallocations: a column without it grows as it is pushed to and
+    // holds the same samples.
     pub fn with_capacity(n: usize) -> Record {
         let f = || Vec::with_capacity(n);
         let b = || Vec::with_capacity(n);

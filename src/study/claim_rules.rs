@@ -17,10 +17,6 @@ pub fn c7_verdict(relative_spread: f64) -> Verdict {
 /// C8 (P2 has a right-half-plane pole at 1.15): holds for a largest real part within 10 % of
 /// 1.15, partly for any other pole in the open right half plane, does not hold otherwise (a
 /// pole on the imaginary axis is not in the right half plane).
-///
-/// (`< 0.1 * 1.15` and `<=` differ only for a computed pole exactly on the band's edge in f64,
-/// a coincidence no world of ours meets: cargo-mutants' `<` -> `<=` there is taken as
-/// equivalent.)
 pub fn c8_verdict(max_real_pole: f64) -> Verdict {
     if (max_real_pole - 1.15).abs() < 0.1 * 1.15 {
         Verdict::Holds

@@ -98,9 +98,8 @@ fn claim_c1(robot: &Robot, out: &mut Vec<Claim>) {
         "C1",
         "d = 0 makes the A matrix of eq. (2) zero: a decoupled gain-integrator plant",
         json!({"max_abs_A_eq2": a_max, "max_cross_dc_gain_eq3": cross}),
-        // `cross < 1e-12` and `<=` differ only at exactly 1e-12; the cross gain at d = 0 comes out
-        // exactly 0 for both bundled motor sets (tests/claims_c1_c2.rs prints it), so
-        // cargo-mutants' `<` -> `<=` is equivalent here.
+        // The cross gain at d = 0 comes out exactly 0 for both bundled motor sets
+        // (tests/claims_c1_c2.rs prints it); 1e-12 only allows for rounding.
         Verdict::from_counts((a_max == 0.0) as usize + (cross < 1e-12) as usize, 2),
         "eq. (2) A and the off-diagonal DC gains of eq. (3) at d = 0, (2, 1.2)".into(),
     ));
@@ -112,8 +111,8 @@ fn claim_c2(robot: &Robot, out: &mut Vec<Claim>) {
     let at = |d: f64| robot.clone().with_cg_offset(d);
     // Per sign of d: [points, points agreeing] (stable for d > 0, unstable for d < 0).
     // The grid has no d = 0 and every v > 0, so the trace -m_c d v / I_hat is never zero and no
-    // eigenvalue has a zero real part: `< 0` / `<= 0`, `> 0` / `>= 0` and `d > 0` / `d >= 0`
-    // below give the same counts (cargo-mutants' boundary mutants of them are equivalent).
+    // eigenvalue has a zero real part: strict and non-strict comparisons below give the same
+    // counts.
     let (mut pos, mut neg) = ([0usize; 2], [0usize; 2]);
     for &d in &[-0.06, -0.04, -0.02, -0.005, 0.005, 0.02, 0.04, 0.06] {
         for &v in &[0.5, 1.0, 2.0, 3.0, 5.0] {
@@ -148,9 +147,9 @@ fn claim_c3(robot: &Robot, out: &mut Vec<Claim>) {
     let vs = lin(0.0, 5.0, 51);
     let ds_pos = lin(0.0, 0.06, 31);
     let (mut st, mut n) = (0, 0);
-    // `< 0.0` and `<= 0.0` below differ only at a largest real part of exactly 0.0; on this grid
-    // it is at most -28.1 (Table I) and -2.74 (k_b = 0), so cargo-mutants' `<` -> `<=` is
-    // equivalent here (measured with `study::maps::max_real_pole` over the same grid).
+    // On this grid the largest real part is at most -28.1 (Table I) and -2.74 (k_b = 0),
+    // far from the stability boundary (measured with `study::maps::max_real_pole` over the
+    // same grid).
     for &v in &vs {
         for &d in &ds_pos {
             n += 1;
@@ -176,18 +175,15 @@ fn claim_c4(robot: &Robot, out: &mut Vec<Claim>) {
     let w = 1.2;
     let at = |d: f64| robot.clone().with_cg_offset(d);
     let p2 = at(-0.04);
-    // `f(20.0) < 0.0` and `f(-0.14) < 0.0` (stable at the search's end: no onset, no rho) and
-    // their `<=` mutants differ only for a largest real part of exactly 0.0 there, which no world
-    // of the tests has: equivalent mutants.
+    // `f(20.0) < 0.0` and `f(-0.14) < 0.0`: stable at the search's end, so no onset, no rho.
     let onset = {
         let f = |v: f64| max_real_pole(&p2, v, w);
         if f(20.0) < 0.0 {
             f64::NAN
         } else {
             let (mut lo, mut hi) = (0.0, 20.0);
-            // Both bisections below: with `f(m) <= 0.0` for `f(m) < 0.0` an exact zero at a
-            // midpoint moves to the other end of the bracket, which still holds it, so the result
-            // stays within the final bracket (20 / 2^60 m/s, 0.14 / 2^60 m): equivalent mutants.
+            // Both bisections below count an exact zero at a midpoint as unstable; they end
+            // with brackets of 20 / 2^60 m/s and 0.14 / 2^60 m.
             for _ in 0..60 {
                 let m = 0.5 * (lo + hi);
                 if f(m) < 0.0 {
@@ -216,8 +212,6 @@ fn claim_c4(robot: &Robot, out: &mut Vec<Claim>) {
         -hi
     };
     let rhos: Vec<f64> = [2.0, 3.0, 4.0, 5.0].iter().map(|&v| rho(v)).collect();
-    // `<` and `<=` in `shrinks` and `near` differ only for two exactly equal rhos or an onset
-    // exactly on the band's edge (equivalent mutants).
     let shrinks = rhos.windows(2).all(|p| p[1] < p[0]);
     let near = (onset - 1.35).abs() < 0.1 * 1.35;
     out.push(Claim::model(
@@ -235,9 +229,7 @@ fn claim_c5_c6(robot: &Robot, out: &mut Vec<Claim>) {
     let at = |d: f64| robot.clone().with_cg_offset(d);
     let ds = lin(-0.06, 0.06, 61);
     let (mut mono, mut rows, mut kept) = (0, 0, 0);
-    // `p[1] < p[0]` below and its `<=` mutant differ only for two exactly equal DC gains at
-    // different offsets (equivalent); the stable filter's `< 0.0` / `<= 0.0` only at a largest
-    // real part of exactly 0.0 (equivalent), and its count is reported as `stable_points`.
+    // The stable filter's count is reported as `stable_points`.
     for &v in &[0.5, 1.0, 2.0, 3.0, 4.0, 5.0] {
         let g: Vec<f64> = ds
             .iter()
@@ -260,7 +252,6 @@ fn claim_c5_c6(robot: &Robot, out: &mut Vec<Claim>) {
     let eps = 0.01;
     let (gp1, gp2) = (gw(eps, 1.0), gw(eps, 2.0));
     let (gm1, gm2) = (gw(-eps, 1.0), gw(-eps, 2.0));
-    // `gp2 < gp1`, `gm2 > gm1` and their `<=`, `>=` mutants differ only for exactly equal gains.
     out.push(Claim::model(
         "C6",
         "as v_eq grows, that DC gain falls for d = +eps and rises for d = -eps",
@@ -274,8 +265,6 @@ fn claim_c5_c6(robot: &Robot, out: &mut Vec<Claim>) {
 fn claim_c7(robot: &Robot, out: &mut Vec<Claim>) {
     let w = 1.2;
     let at = |d: f64| robot.clone().with_cg_offset(d);
-    // The stable filter's `< 0.0` and `<= 0.0` differ only at a largest real part of exactly
-    // 0.0 (equivalent mutants).
     let gv: Vec<f64> = [-0.04, 0.0, 0.04]
         .iter()
         .flat_map(|&d| [0.5, 2.0, 5.0].map(|v| (d, v)))

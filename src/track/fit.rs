@@ -1,4 +1,4 @@
-//! Does a robot fit on a track? Issue 12's rule: a track is refused when, at its narrowest, it is
+//! Does a robot fit on a track? The rule: a track is refused when, at its narrowest, it is
 //! not wider than the robot's footprint plus its margin, i.e. than
 //!
 //!   w_chassis + 2 inset,
@@ -7,9 +7,9 @@
 //! border inset, `MpcConfig::border_inset` in metres for the robot's footprint). Then the corridor left to the axle centre,
 //! width - 2 inset, is wider than the chassis itself. The rule is a choice, not a feasibility
 //! limit: the MPC's border constraints leave the axle centre a corridor as soon as
-//! width > 2 inset. Issue 12 reports a race at scale 1 on a 0.46 m wide track with the 0.25 m
-//! robot ending with 43 490 track violations; with an inset of half the chassis width (0.125 m)
-//! the rule asks for 0.5 m, with half the footprint's diagonal (0.188 m) for 0.625 m.
+//! width > 2 inset. A race at scale 1 on a 0.46 m wide track with the 0.25 m robot ended with
+//! 43 490 track violations; with an inset of half the chassis width (0.125 m) the rule asks for
+//! 0.5 m, with half the footprint's diagonal (0.188 m) for 0.625 m.
 
 use super::Track;
 

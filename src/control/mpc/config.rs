@@ -119,9 +119,9 @@ pub struct SolverSettings {
 
 impl SolverSettings {
     /// The default: iterative refinement and static regularisation off, Clarabel's
-    /// equilibration and 1e-8 tolerances. Issue 14's prototype measured these fastest for the
-    /// lifted form (with static regularisation on, its QP failures rose from 7 to 28 a lap;
-    /// 1e-6 tolerances changed the laps); here, static regularisation on with refinement off
+    /// equilibration and 1e-8 tolerances. A prototype of the lifted form measured these fastest
+    /// (with static regularisation on, its QP failures rose from 7 to 28 a lap; 1e-6
+    /// tolerances changed the laps); here, static regularisation on with refinement off
     /// raised the QP failures of P2 at H_p = 10 on the LPV plant from 0 to 19.
     pub const FAST: SolverSettings = SolverSettings {
         iterative_refinement: false,
@@ -166,7 +166,7 @@ impl Default for SolverSettings {
 /// The MPC's parameters. Defaults: the paper's where it states them (f_c, q_rho, R, L, v_max,
 /// and H_p = 15, which it shows in Figures 9 and 10 of its 10..25), the plainest reading where it does not (border inset half the
 /// chassis width, no linear slack weight, no speed band: the paper prints the band of (26c)
-/// but no epsilon), and the solver choices measured in issue 14.
+/// but no epsilon), and the measured solver choices of [`SolverSettings::FAST`].
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct MpcConfig {
     /// H_p (paper: 15).

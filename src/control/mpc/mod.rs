@@ -368,8 +368,6 @@ impl OuterLoop for RacingMpc {
             return Some(why.clone());
         }
         let limit = self.track.min_width();
-        // `>` or `>=`: the same but for a robot exactly `limit` beyond the border (an f64 tie;
-        // an equivalent cargo-mutants mutant on any real run).
         (self.last_outside > limit).then(|| {
             format!(
                 "the robot left the track: {:.2} m beyond the border (limit {:.2} m)",

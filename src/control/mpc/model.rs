@@ -91,11 +91,8 @@ pub fn zoh_structured(cl: &InnerClosedLoop, dt: f64) -> DiscreteInner {
     w.fixed_view_mut::<8, 1>(0, 2).copy_from(&(cl.e * dt));
     let norm = x.abs().row_sum().max();
     // Bounded: a non-finite or huge norm gives at most 1100 squarings (then the result is NaN
-    // or infinite, which the MPC reports as a divergence). (cargo-mutants: `&&` -> `||` and
-    // `>` -> `>=` are equivalent mutants: a finite norm <= 0.25 then takes the first branch,
-    // whose ceil(log2(norm / 0.25)) <= 0 saturates to 0 squarings, the second branch's value;
-    // an infinite norm gives 1100 squarings of a scale 2^-1100 = 0, so inf * 0 = NaN entries,
-    // a non-finite result as in the third branch; a NaN norm fails both forms of the test.)
+    // or infinite, which the MPC reports as a divergence). A norm of at most 0.25 needs no
+    // squaring.
     let squarings = if norm.is_finite() && norm > 0.25 {
         ((norm / 0.25).log2().ceil() as u32).min(1100)
     } else if norm.is_finite() {

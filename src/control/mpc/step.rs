@@ -15,8 +15,8 @@ use std::time::Instant;
 /// A predicted axle centre this far (m) beyond its inset line counts as an inset crossing.
 const INSET_TOLERANCE: f64 = 1e-3;
 
-/// `a` wrapped into [-pi, pi). (cargo-mutants: `a + pi` -> `a - pi` is an equivalent mutant:
-/// the two differ by 2 pi, which `rem_euclid(2 pi)` removes.)
+/// `a` wrapped into [-pi, pi): shifted by pi, reduced by `rem_euclid(2 pi)`, shifted back (a
+/// shift by -pi would give the same, the two differing by 2 pi, which `rem_euclid` removes).
 fn wrap_angle(a: f64) -> f64 {
     let t = std::f64::consts::TAU;
     (a + 0.5 * t).rem_euclid(t) - 0.5 * t
@@ -113,7 +113,7 @@ impl RacingMpc {
             let n = self.track.normals()[j];
             let mut bl = n.dot(&self.track.left_border()[j]) - self.margin;
             let mut br = n.dot(&self.track.right_border()[j]) + self.margin;
-            // (cargo-mutants: `<` -> `<=` is equivalent: for bl == br the midpoint is bl.)
+            // Crossed bounds meet at their midpoint (for bl == br that is bl already).
             if bl < br {
                 let mid = 0.5 * (bl + br);
                 bl = mid;
@@ -203,8 +203,6 @@ impl RacingMpc {
             if !x.iter().all(|v| v.is_finite()) {
                 return Some(format!("predicted state {} is not finite", k + 1));
             }
-            // `>` or `>=`: the same but for a speed of exactly RUNAWAY_FACTOR x v_max (an
-            // equivalent cargo-mutants mutant on any real prediction).
             if x[3].abs() > v_lim {
                 return Some(format!(
                     "predicted speed {:.3e} m/s at step {} exceeds {v_lim} m/s",
@@ -213,7 +211,6 @@ impl RacingMpc {
                 ));
             }
             let d = (Vector2::new(x[0], x[1]) - p0).norm();
-            // `>` or `>=`: the same but for a distance of exactly d_lim (equivalent, as above).
             if d > d_lim {
                 return Some(format!(
                     "predicted position {:.3e} m away at step {} exceeds {d_lim:.1} m",
@@ -226,8 +223,6 @@ impl RacingMpc {
     }
 
     /// Whether a predicted axle centre of `plan` lies beyond its inset line in the last problem.
-    /// (cargo-mutants: `>` -> `>=` and `<` -> `<=` differ only for a position exactly
-    /// `INSET_TOLERANCE` beyond a line, an f64 tie; equivalent on any real plan.)
     fn crosses_inset(&self, plan: &Plan) -> bool {
         let pr = &self.problem;
         plan.x.iter().enumerate().any(|(k, x)| {
@@ -366,9 +361,8 @@ impl RacingMpc {
             // from rest, (v, omega) for a start in motion, where the inner loop was preloaded to
             // hold exactly that. Otherwise the dU weight R would hold the first command near
             // zero and brake a robot that starts at speed, and the PI-state reconstruction would
-            // see a 2 m/s error that is not there. (cargo-mutants: `&&` -> `||` is an
-            // equivalent mutant: a plan exists exactly when a tick has run, since every tick
-            // that counts itself keeps a plan and one that diverges ends the controller.)
+            // see a 2 m/s error that is not there. (No plan and no tick go together: every tick
+            // that counts itself keeps a plan, and one that diverges ends the controller.)
             self.cache.last_command = Vector2::new(m.v, m.omega);
         }
         let x0 = self.estimate_state(m);

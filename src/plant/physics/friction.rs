@@ -70,10 +70,8 @@ impl DiscBlock {
             }
             kappa += step;
             y = at(kappa);
-            // (cargo-mutants: `*` -> `/` here, and in the rescale below `>` -> `<`, `==` or
-            // `>=` and `y * (c / n)` -> `y / (c / n)`, survive: Newton has converged to a few
-            // ulps of |y| = c by then (n > 0 on the edge), so one iteration more or less, or
-            // skipping the final rescale onto the edge, moves p by rounding only.)
+            // By the time the step is this small Newton has reached |y| = c to a few ulps
+            // (n > 0 on the edge); the rescale below puts y on the edge exactly.
             if step.abs() <= 1e-15 * kappa {
                 break;
             }
@@ -104,15 +102,11 @@ pub fn solve_cones(
     cones: [f64; 2],
     start: Vector4<f64>,
 ) -> ConeSolution {
-    // The warm start projected onto the discs. (cargo-mutants: 9 mutants here survive the
-    // tests: the norm of the wrong components, `==` / `<` / `>=` for either `>`, and `+=` for
-    // the first `*=`; 7 others are caught. The start is only where the sweeps begin, and wheel
+    // The warm start projected onto the discs. The start is only where the sweeps begin: wheel
     // i's block solve reads only the other wheel's impulse, so the right wheel's start enters
-    // nothing but the first sweep's change; every minimiser moves the robot the same (two
+    // nothing but the first sweep's change; and every minimiser moves the robot the same (two
     // minimisers of a convex quadratic differ by a null vector of W = J M^-1 J^T, hence of
-    // J^T); and in `tests::the_start_is_projected_onto_the_discs` these 9 ended on the same
-    // impulses to the bit (cargo-mutants' run with its sliding problem; `*=` -> `+=` by hand
-    // with its sticking one too).)
+    // J^T).
     let mut p = start;
     for (i, &c) in cones.iter().enumerate() {
         let n = p[2 * i].hypot(p[2 * i + 1]);
@@ -142,10 +136,8 @@ pub fn solve_cones(
             p[own + 1] = new[1];
             on_cone[i] = edge;
         }
-        // (cargo-mutants: `SWEEP_TOLERANCE / scale` survives: with the discs of the tests
-        // (largest 0.01-0.3 N s) it stops when no impulse moves by 1e-11 to 3e-13 N s instead of
-        // 1e-15 to 3e-14, which the KKT check of `tests::gauss_seidel_meets_the_kkt_conditions`,
-        // its tolerance set by the slowest contraction it allows, does not resolve.)
+        // The tolerance is relative to the larger disc: with discs of 0.01-0.3 N s the sweeps
+        // stop when no impulse moves by more than 1e-15 to 3e-14 N s.
         if change <= SWEEP_TOLERANCE * scale {
             break;
         }

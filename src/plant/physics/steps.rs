@@ -35,16 +35,16 @@ impl PhysicsPlant {
                 wheels.project_coulomb(q, cones, self.warm)
             }
         };
-        // (cargo-mutants: `&&` -> `||` survives. The impulses come from q and q is updated by
-        // them, so one is non-finite when the other is; only an overflow of a finite q plus a
-        // finite impulse differs, and the next step's impulses report it.)
+        // A non-finite state or impulse ends the run as diverged. The impulses come from q and
+        // q is updated by them, so the two turn non-finite together (an overflow of a finite q
+        // plus a finite impulse shows in the next step's impulses).
         if !(q.iter().all(|x| x.is_finite()) && imp.p.iter().all(|x| x.is_finite())) {
             self.diverged = true;
             return;
         }
-        // (cargo-mutants: any other test than `sweeps > 0` survives. The warm start only picks
-        // where the friction solve begins, hence which of its minimisers it reaches, all of
-        // which move the robot the same; see `friction::solve_cones`.)
+        // The next friction solve starts from these impulses when this one swept. The warm
+        // start only picks where the solve begins, hence which of its minimisers it reaches,
+        // all of which move the robot the same; see `friction::solve_cones`.
         self.warm = (imp.sweeps > 0).then_some(imp.p);
         for (s, p) in self.impulse_sum.iter_mut().zip(imp.p) {
             *s += p;
@@ -210,8 +210,8 @@ impl FrameTurn {
 /// electrical time constants. Below x = 1e-8 its series 1 - x/2 (error x^2/6 < 2e-17) replaces
 /// the quotient, which is 0/0 at x = 0.
 fn mean_gap(x: f64) -> f64 {
-    // (cargo-mutants: `>` -> `>=` survives: it differs only at x = 1e-8 exactly, where the
-    // quotient and the series agree to rounding: the series is off by x^2/6 = 1.7e-17 there.)
+    // At x = 1e-8 the quotient and the series agree to rounding (the series is off by
+    // x^2/6 = 1.7e-17), so either may take the boundary.
     if x > 1e-8 {
         -(-x).exp_m1() / x
     } else {

@@ -232,9 +232,8 @@ pub(crate) fn build_condensed(
         let (xr, yr) = (NX * k, NX * k + 1);
         let n = prob.normals[k];
         let nb = n.x * bconst[xr] + n.y * bconst[yr];
-        // (cargo-mutants: `k + 1` -> `k * 1` survives and is equivalent: B has no x, y rows
-        // (eq. 16), so the positions of step k do not depend on du_k and the last block of
-        // columns written here is zero.)
+        // The columns of du_0..du_k; the last block is zero, as B has no x, y rows (eq. 16):
+        // the positions of step k do not depend on du_k.
         let ncols = NU * (k + 1);
         for (side, sign) in [(0, 1.0), (1, -1.0)] {
             let row = l.border(k, side);

@@ -157,8 +157,6 @@ impl QpSolver {
         let (n, m_eq) = form.size_with(h, &shape);
         let rows = RowLayout::with_shape(h, m_eq, &shape);
         let mut cones = Vec::new();
-        // (cargo-mutants: `>` -> `>=` survives every solve test of the condensed form: a zero
-        // cone of dimension 0 adds no rows and Clarabel solves the same problem.)
         if m_eq > 0 {
             cones.push(ZeroConeT(m_eq));
         }
@@ -179,10 +177,10 @@ impl QpSolver {
             cones,
             solver: None,
             settings,
-            // (cargo-mutants: `==` -> `!=` here and in `sensitivity`, and `NX * h` -> `NX + h`
-            // or `NX / h` in `bconst`, are equivalent: each is re-sized before use, by
-            // `Condensed::rebuild`, `PositionSensitivity::rebuild` and the assignment of the
-            // constant term in `forms::build_condensed`.)
+            // Only the form in use gets sized buffers; these sizes save a first allocation
+            // only, as each is re-sized before use (by `Condensed::rebuild`,
+            // `PositionSensitivity::rebuild` and the assignment of the constant term in
+            // `forms::build_condensed`).
             condensed: Condensed::zeros(if form == Formulation::Condensed { h } else { 0 }),
             sensitivity: PositionSensitivity::zeros(if form == Formulation::Lifted {
                 h
