@@ -13,7 +13,7 @@ use independent::{bisect, claim, counts, hurwitz_stable, largest_real_root, onse
 
 #[test]
 fn independent_values_are_the_ones_the_issue_quotes() {
-    // Issue 17's figures: onset 13.35 m/s with Table I's k_b and 1.354 m/s with k_b = 0 (d = -0.04,
+    // The quoted figures: onset 13.35 m/s with Table I's k_b and 1.354 m/s with k_b = 0 (d = -0.04,
     // omega = 1.2); RHP pole 1.3926 at v = 2 with k_b = 0.
     let [(_, t1), (_, nk)] = worlds();
     let p2 = |r: &Robot| r.clone().with_cg_offset(-0.04);

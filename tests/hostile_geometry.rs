@@ -1,4 +1,4 @@
-//! Issue 13, class 5: degenerate geometry is refused at load with the file, line:column and
+//! Degenerate geometry is refused at load with the file, line:column and
 //! field: a centre line whose points lie on one line, coordinates beyond the
 //! 1e6 m limit (`reference::MAX_COORDINATE`) in the file or after its `scale` or the scene's
 //! factor, borders both on one side of the centre line, and a reference start heading that is

@@ -1,4 +1,4 @@
-//! Issue 13, classes 1, 2 and 6 in the numerical layer: extreme but finite matrices give an
+//! Hostile input in the numerical layer: extreme but finite matrices give an
 //! error or a correct value (never a panic or a hang), robots with extreme finite fields and
 //! operating points far outside physics are refused with exit status 2 and a located message,
 //! and the limits do not refuse the paper's robots.
@@ -26,7 +26,7 @@ fn rel(a: f64, b: f64) -> f64 {
     ((a - b) / b).abs()
 }
 
-// ---- class 1: SVDs of finite matrices with huge entries ----
+// ---- SVDs of finite matrices with huge entries ----
 
 #[test]
 fn singular_values_of_huge_finite_entries_are_exact_not_a_panic() {
@@ -76,7 +76,7 @@ fn hinf_norm_of_a_huge_gain_system_is_its_closed_form() {
     }
 }
 
-// ---- class 2: bounded iterations on extreme matrices ----
+// ---- bounded iterations on extreme matrices ----
 
 #[test]
 fn eigenvalues_of_huge_entries_are_scaled_back_exactly() {

@@ -1,4 +1,4 @@
-//! Issue 13, classes 8 and 9 at the command line and in the tracking study: every output path
+//! Hostile output paths at the command line and in the tracking study: every output path
 //! is checked to lie inside its folder (`scene::names::join_inside`), `--out` naming an existing
 //! file is exit 2 naming `--out` before any work, `--dump-qp` into an unwritable place is exit 2
 //! naming `--dump-qp`, `--dump-qp` on a scene without an MPC says it does nothing, and the

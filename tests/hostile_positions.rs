@@ -1,4 +1,4 @@
-//! Issue 13, class 7: error positions that do not mislead. An unclosed `/*` is reported at the
+//! Error positions that do not mislead. An unclosed `/*` is reported at the
 //! comment, as no field; a UTF-8 byte-order mark is accepted and positions count from the
 //! character after it; a field that took its default is reported at the enclosing field (or the
 //! file's outer struct) and the message says so, never at 1:1 as if it were written there; a

@@ -1,4 +1,4 @@
-//! Issue 13: property tests of hostile input for `analyze`, `inner` and `tune`.
+//! Property tests of hostile input for `analyze`, `inner` and `tune`.
 //!
 //! Each case mutates a valid robot file (a field set to a value from a pool of extremes, deleted,
 //! duplicated, an unknown field added) and the numeric flags (values from the same pool), runs

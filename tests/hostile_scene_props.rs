@@ -1,4 +1,4 @@
-//! Issue 13: property tests of hostile scene files for `run` (on the LPV plant, the fastest).
+//! Property tests of hostile scene files for `run` (on the LPV plant, the fastest).
 //!
 //! Each case takes a shipped tracking or validation scene and replaces one of its numbers by a
 //! value from the pool of extremes, or a name by an unsafe one (absolute path, `..`, a

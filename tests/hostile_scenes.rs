@@ -1,4 +1,4 @@
-//! Issue 13, classes 4 and 8 at scene load: unknown fields inside enum variants (`Racing(..,
+//! Hostile scene files at load: unknown fields inside enum variants (`Racing(..,
 //! lap: 3)`, `Line(length, lenght)`, `Hold(.., omega)`, `Arc(.., radius)`, extras in
 //! `Tracking(..)` / `Commands(..)`) are refused, and scene and robot names that would become
 //! paths outside the output folder (absolute, `..`, separators, NUL, non-ASCII, too long) or

@@ -1,4 +1,4 @@
-//! Issue 13: property tests of hostile track files and racing scenes for `run` (on the LPV plant).
+//! Property tests of hostile track files and racing scenes for `run` (on the LPV plant).
 //!
 //! Each case starts from a valid racing scene (a short race: `max_time: 0.5`, `horizon: 5`) on a
 //! valid track (a 16-gon of radius 10 m, 2 m wide, or the bundled ORCA track, both scaled x5), mutates the track

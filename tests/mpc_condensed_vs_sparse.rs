@@ -18,7 +18,7 @@ fn problems(horizon: usize) -> (Vec<QpProblem>, RacingMpc) {
     })
 }
 
-/// The settings of the racing scenes before issue 12 (speed band 1e-3 m/s, linear slack weight
+/// The former settings of the racing scenes (speed band 1e-3 m/s, linear slack weight
 /// 1e3, half-diagonal inset): with them all three forms reach 1e-11 tolerances. (With the new
 /// defaults Clarabel stops the condensed form at 1e-11 with InsufficientProgress on one of these
 /// problems.)

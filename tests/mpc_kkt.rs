@@ -7,7 +7,7 @@
 //! Then: stationarity |P x + q + A_act' z|_inf, primal feasibility max(A x - b)_+ (and |A x - b|
 //! on equalities), dual feasibility z_ineq >= 0, and complementarity, which holds by construction
 //! z_i (b - A x)_i over the active set (z = 0 elsewhere by construction).
-//! An interior-point solve stopped at loose gap/feasibility tolerances (issue 17: 1e-8 -> 1e-1)
+//! An interior-point solve stopped at loose gap/feasibility tolerances (1e-1 instead of 1e-8)
 //! leaves the iterate in the interior, with slacks far above 1e-5 at the true active set, so the
 //! stationarity residual stays of the order of the gradient.
 

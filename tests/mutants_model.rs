@@ -4,7 +4,6 @@
 //! against 10^5 explicit Euler steps of the same right-hand side (an independent integrator
 //! written here) and its local error shrinking as h^5 (32 times per halving: the classical
 //! fourth-order method); the admissibility limits at and past their documented values.
-//! Written for the survivors of cargo-mutants over src/model (issue 17, item 5).
 
 use diffdrive::model::{
     average_difference_from_voltages, check_plant, nonlinear_rhs, rk4_step, unicycle_rhs,

@@ -5,7 +5,7 @@
 //! dt = 1 / (f_inner substeps); a state is a runaway strictly past `RUNAWAY`; a wall event ends
 //! the run only when `stop_on_collision`; an outer loop above the inner rate fires once per
 //! sample; telemetry columns are held between ticks and NaN before their first value; observers
-//! see every tick. Written for the survivors of cargo-mutants over src/sim (issue 17, item 5).
+//! see every tick.
 
 use diffdrive::control::{Command, Discretization, OuterLoop, PiController, PiGains};
 use diffdrive::model::{NormalLoads, Pose, SlipTelemetry};

@@ -1,4 +1,4 @@
-//! Guarantees of the Coulomb wheel contact of the physics plant (issue 11, item 8). Every
+//! Guarantees of the Coulomb wheel contact of the physics plant. Every
 //! reference number comes from a closed form derived in the test's comment or in
 //! `model::contact` (`steady_turn_slide_speed`: the rigid-body steady-turn forces against the two
 //! friction cones), never from the plant itself.

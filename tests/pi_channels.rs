@@ -64,7 +64,7 @@ fn v_channel_matches_hand_tustin_for_both_designs() {
 
 #[test]
 fn omega_channel_matches_hand_tustin_for_both_designs() {
-    // Issue 17: g2 x 1.5 in the discrete omega channel passed every test before this one.
+    // Catches a g2 scaled by 1.5 in the discrete omega channel.
     for gains in [PiGains::D1, PiGains::D2] {
         for dt in [1e-3, 5e-3] {
             check_channel(gains, 1, dt);

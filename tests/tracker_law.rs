@@ -177,8 +177,7 @@ fn controller_uses_the_leader_at_the_measurement_time() {
 /// y_e' = v_r dth; the peak of such a damped second-order response is below v_r dth / omega_n2 =
 /// 0.097 m. Heading error: at most the deficit dth. We assert those two estimates (with no margin).
 /// A sign error in the k_y term makes the lateral loop unstable (the constant term of the
-/// characteristic polynomial of eq. (13) turns negative), which issue 17 measured as
-/// max|y_e| = 1.44 m.
+/// characteristic polynomial of eq. (13) turns negative): max|y_e| = 1.44 m with it.
 #[test]
 fn closed_loop_errors_stay_within_the_lag_bound() {
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));

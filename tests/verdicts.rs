@@ -26,7 +26,7 @@ fn from_counts_every_pattern_up_to_six_parts() {
             );
         }
     }
-    // The planted bug of issue 17 ("partly" reported as "holds") fails here.
+    // A verdict that reports "partly" as "holds" fails here.
     assert_eq!(Verdict::from_counts(1, 2), Partly);
     assert_eq!(Verdict::from_counts(3, 4), Partly);
     assert_eq!(Verdict::from_counts(0, 3), DoesNotHold);

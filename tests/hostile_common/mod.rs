@@ -147,7 +147,7 @@ pub fn check(
     );
     if code == Some(2) {
         prop_assert!(err.contains("error"), "{args:?}: exit 2 without a message");
-        // Issue 13, class 7: no 300-digit numbers in messages (40 digits in a row is already
+        // No 300-digit numbers in messages (40 digits in a row is already
         // more than any shortened number prints).
         let longest = err
             .split(|c: char| !c.is_ascii_digit())
