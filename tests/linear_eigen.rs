@@ -171,12 +171,14 @@ fn invariants_of_a_dense_matrix() {
 
 #[test]
 fn permutation_matrix_needs_exceptional_shifts() {
-    // The cyclic permutation stalls the unshifted Francis iteration; its eigenvalues are the
-    // 5th roots of unity.
-    let n = 5;
-    let a = DMatrix::from_fn(n, n, |i, j| if (i + 1) % n == j { 1.0 } else { 0.0 });
-    let want: Vec<Complex<f64>> = (0..n)
-        .map(|k| Complex::from_polar(1.0, 2.0 * std::f64::consts::PI * k as f64 / n as f64))
-        .collect();
-    same_set(&eigenvalues(&a).unwrap(), &want, 1e-12);
+    // The cyclic permutation stalls the Francis iteration with the standard shift alone (for
+    // even n, nalgebra's `Schur::try_new` reaches any iteration limit); its eigenvalues are the
+    // n-th roots of unity.
+    for n in [5, 6, 8, 16] {
+        let a = DMatrix::from_fn(n, n, |i, j| if (i + 1) % n == j { 1.0 } else { 0.0 });
+        let want: Vec<Complex<f64>> = (0..n)
+            .map(|k| Complex::from_polar(1.0, 2.0 * std::f64::consts::PI * k as f64 / n as f64))
+            .collect();
+        same_set(&eigenvalues(&a).unwrap(), &want, 1e-12);
+    }
 }

@@ -4,9 +4,15 @@
 //! Hessenberg form by stabilised elementary similarity transformations (`elmhes`), then the
 //! Francis implicit double-shift QR iteration with exceptional shifts (`hqr`). Only the
 //! eigenvalues are computed (no Schur vectors), which keeps it fast enough for the
-//! Hamiltonian matrices of the H-infinity norm iteration. Unlike `nalgebra`'s Schur
-//! decomposition, it has exceptional shifts and an iteration limit, so it cannot loop forever,
-//! and it balances the matrix first, which matters for badly scaled (non-normal) matrices.
+//! Hamiltonian matrices of the H-infinity norm iteration.
+//!
+//! `nalgebra`'s Schur decomposition is not used because it neither balances nor takes
+//! exceptional shifts. Unbalanced, the badly scaled companion matrix of `tests/linear_eigen.rs`
+//! loses its eigenvalues to 1e-5 relative (1e-11 here). With the standard shift on every sweep,
+//! its iteration stalls on matrices such as the even-sized cyclic permutations: the iteration
+//! limit of `Schur::try_new` only turns that into a `None` (and its eigenvalues-only methods,
+//! which skip the Schur vectors, run with no limit at all). Here the exceptional shifts make
+//! those converge, and at most 60 sweeps per eigenvalue bound the time.
 
 use nalgebra::{Complex, DMatrix};
 
