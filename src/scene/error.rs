@@ -76,7 +76,12 @@ impl std::error::Error for SceneError {}
 /// followed by `:` after the position of the previous one. Comments are skipped. Returns `None`
 /// when the field is not written in the file (e.g. it took its default).
 pub fn locate_field(src: &str, dotted: &str) -> Option<(usize, usize)> {
-    let code = blank_comments(src);
+    field_offset(&blank_comments(src), dotted).map(|byte| line_col(src, byte))
+}
+
+/// The search of [`locate_field`] in text already passed through [`blank_comments`]: the byte
+/// offset of the last path element's key.
+pub fn field_offset(code: &str, dotted: &str) -> Option<usize> {
     let mut from = 0usize;
     let mut found = None;
     for part in dotted.split('.') {
@@ -85,7 +90,7 @@ pub fn locate_field(src: &str, dotted: &str) -> Option<(usize, usize)> {
         from = at + name.len();
         found = Some(at);
     }
-    found.map(|byte| line_col(src, byte))
+    found
 }
 
 /// Position of the file's outer value (its first character that is not blank or in a comment),

@@ -1,7 +1,7 @@
 //! Loading a scene: parse, resolve its robot files, and validate every value, pointing at the
 //! offending field with file, line and column.
 
-use super::error::{blank_comments, line_col, locate_field, outer_position, SceneError};
+use super::error::{blank_comments, field_offset, line_col, outer_position, SceneError};
 use super::load::load_ron;
 use super::robot_file::load_robot;
 use super::schema::{CommandPiece, InnerSpec, RobotCase, SceneSpec, Start};
@@ -111,18 +111,18 @@ impl Scene {
 }
 
 /// Finds the 1-based position of `field` inside item `index` of the list written after the key
-/// `list_key` (searched after the position of `after`, if given). Falls back to the list key.
+/// `list_key`. Falls back to the item's start when the item does not write `field`, and to the
+/// list key when the list has no item `index`.
 pub fn locate_item_field(
     src: &str,
     list_key: &str,
     index: usize,
     field: &str,
 ) -> Option<(usize, usize)> {
-    let key_pos = locate_field(src, list_key)?;
     // Scan the text with comments and strings blanked, so brackets, commas and keys inside
     // them do not count (byte offsets are the same as in `src`).
     let code = blank_comments(src);
-    let start = byte_of(src, key_pos);
+    let start = field_offset(&code, list_key)?;
     let open = start + code[start..].find('[')?;
     let bytes = code.as_bytes();
     let (mut depth, mut item, mut i) = (0i32, 0usize, open + 1);
@@ -143,40 +143,19 @@ pub fn locate_item_field(
                 item += 1;
                 item_start = i + 1;
             }
-            b'/' if bytes.get(i + 1) == Some(&b'/') => {
-                while i < bytes.len() && bytes[i] != b'\n' {
-                    i += 1;
-                }
-            }
             _ => {}
         }
         i += 1;
     }
     if item != index {
-        return Some(key_pos);
+        return Some(line_col(src, start));
     }
     let seg = &code[item_start..i.min(code.len())];
-    match locate_field(seg, field) {
-        Some(_) => {
-            let rel = seg.find(&format!("{field}:")).or_else(|| seg.find(field))?;
-            Some(line_col(src, item_start + rel))
-        }
-        None => {
-            let lead = seg.len() - seg.trim_start().len();
-            Some(line_col(src, item_start + lead))
-        }
-    }
-}
-
-fn byte_of(src: &str, (line, col): (usize, usize)) -> usize {
-    let mut off = 0;
-    for (i, l) in src.split_inclusive('\n').enumerate() {
-        if i + 1 == line {
-            return off + col - 1;
-        }
-        off += l.len();
-    }
-    off
+    let at = match field_offset(seg, field) {
+        Some(rel) => rel,
+        None => seg.len() - seg.trim_start().len(),
+    };
+    Some(line_col(src, item_start + at))
 }
 
 /// Where errors of one scene file point: the file and its text.
