@@ -292,30 +292,14 @@ fn check_extent(
 
 /// Position of the `index`-th `(` of the list that follows `field:`.
 fn locate_item(source: &str, field: &str, index: usize) -> Option<(usize, usize)> {
-    let (line, col) = locate_field(source, field)?;
-    // Byte offset of (line, col).
-    let mut offset = 0;
-    for (i, l) in source.split_inclusive('\n').enumerate() {
-        if i + 1 == line {
-            offset += col - 1;
-            break;
-        }
-        offset += l.len();
-    }
     // Comments and strings blanked, so brackets inside them do not count.
     let code = super::error::blank_comments(source);
     let bytes = code.as_bytes();
-    let mut i = offset;
+    let mut i = super::error::field_offset(&code, field)?;
     let mut seen = 0usize;
     let mut in_list = false;
     while i < bytes.len() {
         match bytes[i] {
-            b'/' if i + 1 < bytes.len() && bytes[i + 1] == b'/' => {
-                while i < bytes.len() && bytes[i] != b'\n' {
-                    i += 1;
-                }
-                continue;
-            }
             b'[' if !in_list => in_list = true,
             b'(' if in_list => {
                 if seen == index {
