@@ -12,6 +12,7 @@ use diffdrive::control::{Discretization, PiController, PiGains};
 use diffdrive::plant::{LpvModelPlant, Plant};
 use diffdrive::robot::Robot;
 use diffdrive::scene::load_track;
+use diffdrive::sim::OuterClock;
 use std::path::Path;
 use std::time::{Duration, Instant};
 
@@ -19,6 +20,10 @@ struct Rig {
     mpc: RacingMpc,
     plant: LpvModelPlant,
     inner: PiController,
+    /// The product's exact clock: 1000 / 15 inner samples per tick is not an integer.
+    clock: OuterClock,
+    /// Outer periods advanced.
+    ticks: u64,
 }
 
 impl Rig {
@@ -36,6 +41,8 @@ impl Rig {
             mpc: RacingMpc::new(track, robot.clone(), PiGains::D2, cfg),
             plant: LpvModelPlant::new(robot.clone(), pose, 1.0 / 15.0),
             inner: PiController::new(&robot, PiGains::D2, 1e-3, Discretization::Tustin),
+            clock: OuterClock::new(15.0, 1000.0),
+            ticks: 0,
         };
         // Get going (past the standing start and the warm-up solves).
         for _ in 0..30 {
@@ -46,8 +53,11 @@ impl Rig {
         rig
     }
 
+    /// One outer period: the inner steps from this tick's sample to the next one's.
     fn advance(&mut self, v_c: f64, omega_c: f64) {
-        for _ in 0..67 {
+        let k = self.ticks;
+        self.ticks += 1;
+        for _ in self.clock.sample_of_tick(k)..self.clock.sample_of_tick(k + 1) {
             let m = self.plant.measurement();
             let (er, el) = self.inner.voltages(m.v, m.omega, v_c, omega_c);
             self.plant.step(er, el, 1e-3);

@@ -94,7 +94,7 @@ fn reconstruct_inverts_the_armature_equation_and_the_pi_law() {
     }
 }
 
-/// Drives the MPC on the LPV plant for `ticks` ticks (inner loop at 1 kHz, 67 steps a tick).
+/// Drives the MPC on the LPV plant for `ticks` ticks (`common::Rig`, on the exact clock).
 fn drive(mpc: &mut RacingMpc, robot: &Robot, pose: Pose, ticks: usize) -> Vec<(f64, f64)> {
     let mut rig = common::Rig::new(robot, pose);
     (0..ticks)

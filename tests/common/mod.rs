@@ -1,5 +1,7 @@
-//! The closed loop the MPC test files drive: the racing MPC's command at each tick, held for 67
-//! steps of the D2 PI inner loop at 1 kHz (Tustin) on the LPV model plant.
+//! The closed loop the MPC test files drive: the racing MPC's command at each 15 Hz tick, held
+//! over the steps of the D2 PI inner loop at 1 kHz (Tustin) on the LPV model plant that the
+//! product's exact clock (`sim::OuterClock`) gives that tick (66 or 67: 1000 / 15 is not an
+//! integer).
 // Each test file that includes this module uses a part of it.
 #![allow(dead_code)]
 
@@ -9,10 +11,13 @@ use diffdrive::model::Pose;
 use diffdrive::plant::{LpvModelPlant, Plant};
 use diffdrive::robot::Robot;
 use diffdrive::scene::load_track;
+use diffdrive::sim::OuterClock;
 use std::path::Path;
 
-/// Inner-loop steps of 1 ms per MPC tick.
-pub const INNER_STEPS: usize = 67;
+/// The MPC's rate, Hz (the default `MpcConfig::rate_hz`).
+pub const OUTER_HZ: f64 = 15.0;
+/// The inner loop's rate, Hz.
+pub const INNER_HZ: f64 = 1000.0;
 
 /// The LPV model plant and its PI inner loop.
 pub struct Rig {
@@ -20,25 +25,33 @@ pub struct Rig {
     pub plant: LpvModelPlant,
     /// The inner loop.
     pub inner: PiController,
+    /// When each tick fires, in inner samples.
+    clock: OuterClock,
+    /// Ticks done.
+    ticks: u64,
 }
 
 impl Rig {
     /// The plant at `pose`, at rest, with the D2 inner loop.
     pub fn new(robot: &Robot, pose: Pose) -> Rig {
         Rig {
-            plant: LpvModelPlant::new(robot.clone(), pose, 1.0 / 15.0),
-            inner: PiController::new(robot, PiGains::D2, 1e-3, Discretization::Tustin),
+            plant: LpvModelPlant::new(robot.clone(), pose, 1.0 / OUTER_HZ),
+            inner: PiController::new(robot, PiGains::D2, 1.0 / INNER_HZ, Discretization::Tustin),
+            clock: OuterClock::new(OUTER_HZ, INNER_HZ),
+            ticks: 0,
         }
     }
 
-    /// One tick: the MPC's command from the plant's measurement, then the inner steps; returns
-    /// the command.
+    /// One tick: the MPC's command from the plant's measurement, then the inner steps up to
+    /// the next tick's sample; returns the command.
     pub fn tick(&mut self, mpc: &mut RacingMpc) -> Command {
         let c = mpc.step(&self.plant.measurement());
-        for _ in 0..INNER_STEPS {
+        let k = self.ticks;
+        self.ticks += 1;
+        for _ in self.clock.sample_of_tick(k)..self.clock.sample_of_tick(k + 1) {
             let m = self.plant.measurement();
             let (er, el) = self.inner.voltages(m.v, m.omega, c.v_c, c.omega_c);
-            self.plant.step(er, el, 1e-3);
+            self.plant.step(er, el, 1.0 / INNER_HZ);
         }
         c
     }
