@@ -21,7 +21,7 @@ fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
 }
 
-/// The battery.
+/// A 6S lithium-ion battery (25.2 V full, 21.0 V empty, 2.2 A h, 0.4 ohm).
 const PACK: BatterySpec = BatterySpec {
     voltage_full: 25.2,
     voltage_empty: 21.0,
@@ -332,7 +332,7 @@ fn the_battery_clamps_the_armature_voltages_to_its_sagging_supply() {
 #[test]
 fn pwm_levels_are_within_half_a_level_of_the_demand() {
     // 10 bits on 24 V: levels of 24 / 1024 V. Rounding to the nearest level errs by at most
-    // half a level, supply / 2^11, inside the bound supply / 2^10; and a demand between
+    // half a level, supply / 2^11, inside the bound supply / 2^10; and a demand between
     // levels is not met exactly.
     let (supply, bits) = (24.0, 10);
     let level = supply / 1024.0;

@@ -75,7 +75,7 @@ fn steady_voltages(robot: &Robot, m: &Measurement) -> (f64, f64) {
 }
 
 /// The battery current of the two H-bridges: each connects its armature to the battery with the
-/// polarity of its voltage, so it draws sgn(e) i (the i_r + i_l when both drive forward;
+/// polarity of its voltage, so it draws sgn(e) i (i_r + i_l when both drive forward;
 /// a wheel driven backwards draws too, a braking one gives back, an idle bridge, e = 0, draws
 /// nothing). The full armature current is drawn whatever the duty cycle, as in Gazebo's
 /// LinearBatteryPlugin: this over-states the drain at a partial duty.

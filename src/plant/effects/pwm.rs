@@ -4,7 +4,7 @@
 
 /// The voltage a `bits`-bit driver on `supply` volts puts out for the demand `e`: `e` clamped to
 /// +-supply, then rounded to the nearest level (half a level away from zero), so the error is at
-/// most supply / 2^(bits + 1), half the bound supply / 2^bits. No supply (0 V, or a
+/// most supply / 2^(bits + 1), half the bound supply / 2^bits of a truncating driver. No supply (0 V, or a
 /// supply that is not a number) puts out 0 V.
 pub fn quantize(e: f64, supply: f64, bits: u32) -> f64 {
     if supply.is_nan() || supply <= 0.0 {
