@@ -447,8 +447,9 @@ fn scene_step(name: &str, effects: &str) -> (Vec<f64>, Vec<f64>, Vec<f64>, Vec<S
         r#"Scene(
     name: "step",
     robots: [RobotCase(name: "p1", file: "{}", gains: D1)],
-    // Re-linearised only at the start: the closed loop is linear and time-invariant.
-    plant: PlantSettings(default: Lpv, lpv_relinearize_period: 1e9),
+    // Re-linearised only at the start (the period, 1e4 s, is far beyond the run): the closed
+    // loop is linear and time-invariant.
+    plant: PlantSettings(default: Lpv, lpv_relinearize_period: 1e4),
     effects: {effects},
     task: Commands(sequence: [Hold(duration: 0.5, v_c: 1.0, omega_c: 0.5)]),
 )"#,

@@ -34,6 +34,10 @@ pub struct ReproduceArgs {
     /// ticks only and the run figures are written as PNG only.
     #[arg(long)]
     pub full_rate_csv: bool,
+    /// Also run the real-robot effects study (`study effects` on the same plants: about 4
+    /// minutes on 2 cores) and add its tables and figures to the report.
+    #[arg(long)]
+    pub effects: bool,
 }
 
 /// The two worlds the study runs in.
@@ -143,6 +147,9 @@ pub fn run(a: ReproduceArgs) -> Result<(), CliError> {
         doc.blocks.extend(v.blocks);
         timings.push(v.timings);
         all_json.push(v.claims);
+    }
+    if a.effects {
+        effects_section(&plants, &out, &mut doc)?;
     }
     let claims_json = to_json(&ClaimsFile::new(all_json));
     write_json_value(&out.join("claims.json"), &claims_json)?;
@@ -392,4 +399,35 @@ fn racing_part(
         });
     }
     Ok((racing, racing_figs, laps))
+}
+
+/// The effects study's section: what it runs, its two tables and a figure per plant (into
+/// `out/effects`).
+fn effects_section(plants: &[PlantKind], out: &Path, doc: &mut Doc) -> Result<(), CliError> {
+    use crate::study::effects::{run_effects_study, Level, DESIGNS, OFFSETS};
+    let n = DESIGNS.len() * OFFSETS.len() * plants.len() * (Level::ALL.len() + 1);
+    let pb = super::runs_bar(n, "effects study", false);
+    let study = run_effects_study(&super::study::bundled_root(), plants, || pb.inc(1))?;
+    pb.finish_and_clear();
+    let dir = out.join("effects");
+    std::fs::create_dir_all(&dir)
+        .map_err(|e| CliError::Runtime(format!("cannot create {}: {e}", dir.display())))?;
+    doc.heading(2, "Real-robot effects (study effects)");
+    doc.para(
+        "P1 (D-I) and P2 (D-II) with the c.g. at d = -4..+4 cm on the pi/3 tracking scene and the \
+         ORCA x5 race (H_p = 15, recommended MPC), with the effects off, at a realistic set \
+         (4096-tick encoders read to 0.5 tick, 4 ms actuation and 20 ms compute delay, 10-bit \
+         PWM, an 8S battery of 0.4 ohm) and at twice each effect; then the compute delay, with \
+         the other effects realistic, at which each design loses its lap (bisection on [0, 0.4] \
+         s). docs/effects.md explains each effect.",
+    );
+    for (header, rows) in super::study_effects::report_tables(&study) {
+        doc.push(Block::Table { header, rows });
+    }
+    let mut files = Vec::new();
+    for &p in plants {
+        files.extend(super::study_effects::effects_figure(&study, p, &dir)?);
+    }
+    doc.blocks.extend(figure_blocks(out, &files));
+    Ok(())
 }

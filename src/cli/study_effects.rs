@@ -155,8 +155,12 @@ fn summary_json(study: &EffectsStudy) -> serde_json::Value {
 }
 
 /// max |y_e|, lap time and the losing delay against the c.g. offset, one line per robot and
-/// level.
-fn effects_figure(study: &EffectsStudy, plant: PlantKind, out: &Path) -> Result<(), CliError> {
+/// level; returns the files written.
+pub(super) fn effects_figure(
+    study: &EffectsStudy,
+    plant: PlantKind,
+    out: &Path,
+) -> Result<Vec<PathBuf>, CliError> {
     let mut y_e = Panel::new(
         "Tracking (pi/3 corners)",
         "c.g. offset d (cm)",
@@ -216,6 +220,69 @@ fn effects_figure(study: &EffectsStudy, plant: PlantKind, out: &Path) -> Result<
         3,
     )
     .with_size(1500, 520)
-    .save(out, &format!("effects-{}", plant.name()))?;
-    Ok(())
+    .save(out, &format!("effects-{}", plant.name()))
+    .map_err(CliError::from)
+}
+
+/// The study as report tables: (header, rows) of the runs of every plant, then of the delay
+/// search.
+pub(super) fn report_tables(study: &EffectsStudy) -> [(Vec<String>, Vec<Vec<String>>); 2] {
+    let cell = |x: f64, digits: usize| {
+        if x.is_finite() {
+            format!("{x:.digits$}")
+        } else {
+            "-".into()
+        }
+    };
+    let runs = study
+        .rows
+        .iter()
+        .map(|r| {
+            vec![
+                r.plant.name().to_string(),
+                r.robot.to_string(),
+                format!("{:+.0}", 100.0 * r.cg_offset),
+                r.level.name().to_string(),
+                cell(r.max_y_error(), 4),
+                cell(r.lap_time(), 2),
+                crate::study::racing::end_text(&r.race),
+            ]
+        })
+        .collect();
+    let delays = study
+        .delays
+        .iter()
+        .map(|d| {
+            vec![
+                d.plant.name().to_string(),
+                d.robot.to_string(),
+                format!("{:+.0}", 100.0 * d.cg_offset),
+                delay_text(d),
+            ]
+        })
+        .collect();
+    let h = |cols: &[&str]| cols.iter().map(|c| c.to_string()).collect::<Vec<_>>();
+    [
+        (
+            h(&[
+                "plant",
+                "robot",
+                "d (cm)",
+                "effects",
+                "max |y_e| (m)",
+                "lap time (s)",
+                "race",
+            ]),
+            runs,
+        ),
+        (
+            h(&[
+                "plant",
+                "robot",
+                "d (cm)",
+                "compute delay that loses the lap",
+            ]),
+            delays,
+        ),
+    ]
 }

@@ -103,6 +103,12 @@ pub fn caption(file: &str) -> String {
     } else if name.ends_with("-voltages.png") {
         "Motor voltages and their difference delta_e against time (Figures 6 and 10). Look for \
          delta_e while cornering: the paper expects it smaller for D-II / P2 (C13, C15)."
+    } else if name.starts_with("effects-") {
+        "Real-robot effects against the c.g. offset d, for P1 (D-I) and P2 (D-II): max |y_e| \
+         on the pi/3 tracking scene and the lap time on ORCA x5 (H_p = 15) with the effects \
+         off, realistic and doubled (a missing point: no lap), and the longest compute delay \
+         with which the lap still finishes. Look for which d keeps the error lowest as the \
+         effects grow."
     } else {
         "Figure written by reproduce."
     };
