@@ -149,7 +149,12 @@ pub fn field_before(src: &str, line: usize, col: usize) -> Option<String> {
     }
     let head = &code[..offset.min(code.len())];
     let colon = head.rfind(':')?;
-    let ident: String = head[..colon]
+    ident_at_end(&head[..colon])
+}
+
+/// The identifier that `text` ends with (trailing blanks ignored), if any.
+pub fn ident_at_end(text: &str) -> Option<String> {
+    let ident: String = text
         .trim_end()
         .chars()
         .rev()

@@ -1,6 +1,8 @@
 //! Reading RON files into typed values, with errors that name file, line:column and field.
 
-use super::error::{blank_comments, field_before, line_col, unclosed_comment, SceneError};
+use super::error::{
+    blank_comments, field_before, ident_at_end, line_col, unclosed_comment, SceneError,
+};
 use serde::de::DeserializeOwned;
 use std::path::Path;
 
@@ -132,16 +134,7 @@ fn enclosing_key(src: &str, line: usize, col: usize) -> Option<String> {
             b')' | b']' | b'}' => depth += 1,
             b'(' | b'[' | b'{' => depth -= 1,
             b':' if depth <= 0 => {
-                let head = code[..at].trim_end();
-                let ident: String = head
-                    .chars()
-                    .rev()
-                    .take_while(|c| c.is_alphanumeric() || *c == '_')
-                    .collect::<Vec<_>>()
-                    .into_iter()
-                    .rev()
-                    .collect();
-                return (!ident.is_empty()).then_some(ident);
+                return ident_at_end(&code[..at]);
             }
             _ => {}
         }
