@@ -161,16 +161,20 @@ pub(super) fn effects_figure(
     plant: PlantKind,
     out: &Path,
 ) -> Result<Vec<PathBuf>, CliError> {
+    // The offsets span -4..+4 cm; a range of +-5 cm gives the axis labels at -5, 0 and +5.
+    let span = (-5.0, 5.0);
     let mut y_e = Panel::new(
         "Tracking (pi/3 corners)",
         "c.g. offset d (cm)",
         "max |y_e| (m)",
-    );
+    )
+    .x_range(span.0, span.1);
     let mut lap = Panel::new(
         format!("Race, ORCA x5, H_p = {HORIZON}"),
         "c.g. offset d (cm)",
         "lap time (s); no point: no lap",
-    );
+    )
+    .x_range(span.0, span.1);
     for &(robot, _, _) in &DESIGNS {
         for level in Level::ALL {
             let rows: Vec<&EffectsRow> = study
@@ -198,7 +202,8 @@ pub(super) fn effects_figure(
         "Compute delay that loses the lap (other effects realistic)",
         "c.g. offset d (cm)",
         "longest delay with a lap (s)",
-    );
+    )
+    .x_range(span.0, span.1);
     for &(robot, _, _) in &DESIGNS {
         let rows: Vec<&DelayRow> = study
             .delays
@@ -241,7 +246,7 @@ pub(super) fn report_tables(study: &EffectsStudy) -> [(Vec<String>, Vec<Vec<Stri
             vec![
                 r.plant.name().to_string(),
                 r.robot.to_string(),
-                format!("{:+.0}", 100.0 * r.cg_offset),
+                cm(r.cg_offset),
                 r.level.name().to_string(),
                 cell(r.max_y_error(), 4),
                 cell(r.lap_time(), 2),
@@ -256,7 +261,7 @@ pub(super) fn report_tables(study: &EffectsStudy) -> [(Vec<String>, Vec<Vec<Stri
             vec![
                 d.plant.name().to_string(),
                 d.robot.to_string(),
-                format!("{:+.0}", 100.0 * d.cg_offset),
+                cm(d.cg_offset),
                 delay_text(d),
             ]
         })
@@ -285,4 +290,14 @@ pub(super) fn report_tables(study: &EffectsStudy) -> [(Vec<String>, Vec<Vec<Stri
             delays,
         ),
     ]
+}
+
+/// A c.g. offset in whole centimetres with its sign ("-4", "0", "+2").
+fn cm(d: f64) -> String {
+    let c = (100.0 * d).round();
+    if c == 0.0 {
+        "0".into()
+    } else {
+        format!("{c:+.0}")
+    }
 }
