@@ -488,3 +488,55 @@ fn slide_onset_meets_the_grip_condition() {
         assert_eq!(steady_turn_slide_speed(&r, radius), 0.0, "d {d}");
     }
 }
+
+/// Coulomb's law per wheel under lateral load transfer: in a turn past the slide speed with the
+/// c.g. 0.1 m high, the outer (right, in a left turn) wheel carries more than the inner one
+/// (roll balance: N_r - N_l = 2 m a_y h / d_w), and each wheel's friction force is bounded by
+/// mu times its own load, |F_k| <= mu N_k. A friction solve that gave a wheel the other wheel's
+/// cone would let the lighter wheel carry mu N of the heavier one.
+#[test]
+fn each_wheel_is_bounded_by_its_own_load_under_load_transfer() {
+    let mu = 0.3;
+    let mut robot = robot(0.04, 0.10, mu);
+    robot.contact.cg_height = 0.1;
+    let mut plant = PhysicsPlant::new(robot.clone(), Pose::default());
+    let mut pi = PiController::new(&robot, PiGains::D1, DT, Discretization::Tustin);
+    let (mut sliding, mut heavier_right) = (0, 0);
+    let mut previous = plant.contact_forces().map(|f| f.normal);
+    for step in 0..3000 {
+        let meas = plant.measurement();
+        // 1.5 m/s at 2 rad/s asks for 3 m/s^2 sideways, past mu g = 2.94 m/s^2.
+        let (er, el) = pi.voltages(meas.v, meas.omega, 1.5, 2.0);
+        plant.step(er, el, DT);
+        let f = plant.contact_forces().expect("forces");
+        let tel = plant.slip_telemetry().expect("telemetry");
+        // The force is the mean over the step's internal contact steps, each inside mu N of
+        // its own load, a load computed from the previous internal step's acceleration; the
+        // loads reported are the last internal step's. So the bound holds to the loads' change
+        // over a step, at most 1 % (during the launch). The other wheel's cone would be off by
+        // |N_r - N_l| / N, over 5 % in the steps counted below (more than 1 N of about 20 N).
+        for k in 0..2 {
+            let force = f.longitudinal[k].hypot(f.lateral[k]);
+            let load = previous.map_or(f.normal[k], |p| p[k].max(f.normal[k]));
+            assert!(
+                force <= mu * load * 1.01,
+                "step {step}, wheel {k}: |F| = {force} N beyond mu N = {} N (loads {:?})",
+                mu * load,
+                f.normal
+            );
+        }
+        previous = Some(f.normal);
+        if tel.on_cone.iter().any(|&c| c) {
+            sliding += 1;
+            if f.normal[0] > f.normal[1] + 1.0 {
+                heavier_right += 1;
+            }
+        }
+    }
+    // The check ran where it matters: sliding, with the loads more than 1 N apart.
+    assert!(sliding > 500, "{sliding} sliding steps");
+    assert!(
+        heavier_right > 500,
+        "{heavier_right} sliding steps with N_r > N_l + 1 N"
+    );
+}
