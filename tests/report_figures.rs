@@ -314,3 +314,48 @@ fn degenerate_heatmaps_do_not_panic() {
     };
     single.save(&dir, "single").expect("single cell");
 }
+
+/// The numbers drawn as text in an SVG, in document order.
+fn svg_numbers(svg: &str) -> Vec<f64> {
+    svg.split("<text")
+        .skip(1)
+        .filter_map(|t| {
+            let body = t.split_once('>')?.1.split_once("</text>")?.0;
+            body.trim().parse::<f64>().ok()
+        })
+        .collect()
+}
+
+/// A log-coloured map whose values span less than a decade (the DC-gain map's 0.2 to 0.73)
+/// still labels its colour bar: at least three tick values inside the data range that are not
+/// the axes' (the axes run over 0..9 here, the bar over 0.2..0.73).
+#[test]
+fn a_log_colour_bar_under_a_decade_has_tick_labels() {
+    for log in [true, false] {
+        let x: Vec<f64> = (0..10).map(f64::from).collect();
+        let y = x.clone();
+        let z: Vec<Vec<f64>> = y
+            .iter()
+            .map(|&b| x.iter().map(|&a| 0.2 + 0.53 * (a + b) / 18.0).collect())
+            .collect();
+        let map = Heatmap {
+            title: "gain".into(),
+            x_label: "x".into(),
+            y_label: "y".into(),
+            x,
+            y,
+            z,
+            colorbar_label: "gain (1)".into(),
+            kind: HeatKind::Continuous { log },
+            contour_zero: false,
+        };
+        let dir = out_dir("log-bar");
+        map.save(&dir, "map").expect("save");
+        let svg = read_svg(&dir.join("map.svg"));
+        let bar: Vec<f64> = svg_numbers(&svg)
+            .into_iter()
+            .filter(|v| (0.2..=0.73).contains(v) && v.fract() != 0.0)
+            .collect();
+        assert!(bar.len() >= 3, "log {log}: bar ticks {bar:?}");
+    }
+}

@@ -297,7 +297,10 @@ impl Render for Heatmap {
                 } else {
                     range
                 };
-                if *log {
+                // A log axis labels powers of ten (and their multiples): under a decade it may
+                // have none to label, so the bar is then drawn on a linear value axis, each
+                // colour still at the value it stands for.
+                if *log && range.1 - range.0 >= 1.0 {
                     self.draw_colour_bar(&side, bottom, (lo..hi).log_scale(), range)?;
                 } else {
                     self.draw_colour_bar(&side, bottom, lo..hi, range)?;
