@@ -67,6 +67,17 @@ impl Measurement {
         }
     }
 
+    /// The armature voltages (right, left) that hold these currents at these wheel speeds:
+    /// e = r_a i + k_b k_g omega_w (the inductance's l_a di/dt taken as zero), V.
+    pub fn steady_voltages(&self, robot: &crate::robot::Robot) -> (f64, f64) {
+        let mot = &robot.motor;
+        let e = |i: f64, w: f64| mot.resistance * i + mot.back_emf_constant * mot.gear_ratio * w;
+        (
+            e(self.i_r, self.wheel_speed_r),
+            e(self.i_l, self.wheel_speed_l),
+        )
+    }
+
     /// True when every component is finite.
     pub fn is_finite(&self) -> bool {
         [

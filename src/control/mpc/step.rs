@@ -35,10 +35,7 @@ impl RacingMpc {
         x[6] = m.i_l;
         match self.cfg.state_estimate {
             ControllerStateEstimate::Reconstruct => {
-                let mot = &self.robot.motor;
-                let kb = mot.back_emf_constant * mot.gear_ratio;
-                let e_r = mot.resistance * m.i_r + kb * m.wheel_speed_r;
-                let e_l = mot.resistance * m.i_l + kb * m.wheel_speed_l;
+                let (e_r, e_l) = m.steady_voltages(&self.robot);
                 let (x2v, x2w) = (0.5 * (e_r + e_l), e_r - e_l);
                 let last = self.cache.last_command;
                 let err = [last.x - m.v, last.y - m.omega];

@@ -67,13 +67,6 @@ pub struct EffectsPlant {
     encoders: Option<[Encoder; 2]>,
 }
 
-/// Armature voltages that hold the motion of `m` steady: e = r_a i + k_b k_g omega_w.
-fn steady_voltages(robot: &Robot, m: &Measurement) -> (f64, f64) {
-    let mot = &robot.motor;
-    let e = |i: f64, w: f64| mot.resistance * i + mot.back_emf_constant * mot.gear_ratio * w;
-    (e(m.i_r, m.wheel_speed_r), e(m.i_l, m.wheel_speed_l))
-}
-
 /// The battery current of the two H-bridges: each connects its armature to the battery with the
 /// polarity of its voltage, so it draws sgn(e) i (i_r + i_l when both drive forward;
 /// a wheel driven backwards draws too, a braking one gives back, an idle bridge, e = 0, draws
@@ -106,7 +99,7 @@ impl EffectsPlant {
     ) -> EffectsPlant {
         let m = inner.measurement();
         let steps = StepDelay::new(spec.actuation_delay, inner_rate_hz).steps;
-        let fill = steady_voltages(robot, &m);
+        let fill = m.steady_voltages(robot);
         let encoders = spec.encoder_ticks_per_rev.map(|ticks| {
             let enc = |id, speed| {
                 Encoder::new(
@@ -237,7 +230,7 @@ impl Plant for EffectsPlant {
     fn set_motion(&mut self, v: f64, omega: f64, i_r: f64, i_l: f64) {
         self.inner.set_motion(v, omega, i_r, i_l);
         let m = self.inner.measurement();
-        let fill = steady_voltages(&self.robot, &m);
+        let fill = m.steady_voltages(&self.robot);
         self.actuation.fill(fill);
         self.held = fill;
         if let Some([r, l]) = self.encoders.as_mut() {
