@@ -404,9 +404,8 @@ fn racing_part(
 /// The effects study's section: what it runs, its two tables and a figure per plant (into
 /// `out/effects`).
 fn effects_section(plants: &[PlantKind], out: &Path, doc: &mut Doc) -> Result<(), CliError> {
-    use crate::study::effects::{run_effects_study, Level, DESIGNS, OFFSETS};
-    let n = DESIGNS.len() * OFFSETS.len() * plants.len() * (Level::ALL.len() + 1);
-    let pb = super::runs_bar(n, "effects study", false);
+    use crate::study::effects::{run_count, run_effects_study};
+    let pb = super::runs_bar(run_count(plants), "effects study", false);
     let study = run_effects_study(&super::study::bundled_root(), plants, || pb.inc(1))?;
     pb.finish_and_clear();
     let dir = out.join("effects");

@@ -63,23 +63,20 @@ pub struct StudyArgs {
 
 /// The bundled scene folder `sub` (relative to the working directory, else the crate's).
 pub fn bundled(sub: &str) -> PathBuf {
-    let local = Path::new("scenes").join(sub);
-    if local.is_dir() {
-        local
-    } else {
-        Path::new(env!("CARGO_MANIFEST_DIR"))
-            .join("scenes")
-            .join(sub)
-    }
+    local_or_crate(&Path::new("scenes").join(sub))
 }
 
 /// The bundled `scenes/` folder (relative to the working directory, else the crate's).
 pub fn bundled_root() -> PathBuf {
-    let local = PathBuf::from("scenes");
-    if local.is_dir() {
-        local
+    local_or_crate(Path::new("scenes"))
+}
+
+/// The folder `rel` under the working directory when it is one, else under the crate.
+fn local_or_crate(rel: &Path) -> PathBuf {
+    if rel.is_dir() {
+        rel.to_path_buf()
     } else {
-        Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes")
+        Path::new(env!("CARGO_MANIFEST_DIR")).join(rel)
     }
 }
 

@@ -7,8 +7,8 @@ use crate::plant::PlantKind;
 use crate::report::json::finite_or_null;
 use crate::report::{Figure, Panel, Series, SeriesStyle};
 use crate::study::effects::{
-    run_effects_study, DelayRow, EffectsRow, EffectsStudy, Level, DELAY_RANGE, DESIGNS, HORIZON,
-    OFFSETS,
+    run_count, run_effects_study, DelayRow, EffectsRow, EffectsStudy, Level, DELAY_RANGE, DESIGNS,
+    HORIZON,
 };
 use std::path::{Path, PathBuf};
 
@@ -25,8 +25,7 @@ pub fn effects(
     };
     let out = out.unwrap_or_else(|| PathBuf::from("out/study-effects"));
     let root = scenes.unwrap_or_else(bundled_root);
-    let n = DESIGNS.len() * OFFSETS.len() * plants.len();
-    let pb = super::runs_bar(n * (Level::ALL.len() + 1), "effects study", json);
+    let pb = super::runs_bar(run_count(&plants), "effects study", json);
     let study = run_effects_study(&root, &plants, || pb.inc(1))?;
     pb.finish_and_clear();
     create_dir(&out)?;
@@ -46,21 +45,14 @@ fn table_text(study: &EffectsStudy, plant: PlantKind) -> String {
         plant.name()
     );
     for r in study.rows.iter().filter(|r| r.plant == plant) {
-        let num = |x: f64, digits: usize| {
-            if x.is_finite() {
-                format!("{x:.digits$}")
-            } else {
-                "-".into()
-            }
-        };
         t.push_str(&format!(
             "{:<6} {:+.3} {:<10} {:>10} {:<10} {:>10}  {}\n",
             r.robot,
             r.cg_offset,
             r.level.name(),
-            num(r.max_y_error(), 4),
+            cell(r.max_y_error(), 4),
             r.tracking.label(),
-            num(r.lap_time(), 2),
+            cell(r.lap_time(), 2),
             crate::study::racing::end_text(&r.race),
         ));
     }
@@ -232,13 +224,6 @@ pub(super) fn effects_figure(
 /// The study as report tables: (header, rows) of the runs of every plant, then of the delay
 /// search.
 pub(super) fn report_tables(study: &EffectsStudy) -> [(Vec<String>, Vec<Vec<String>>); 2] {
-    let cell = |x: f64, digits: usize| {
-        if x.is_finite() {
-            format!("{x:.digits$}")
-        } else {
-            "-".into()
-        }
-    };
     let runs = study
         .rows
         .iter()
@@ -299,5 +284,14 @@ fn cm(d: f64) -> String {
         "0".into()
     } else {
         format!("{c:+.0}")
+    }
+}
+
+/// `x` to `digits` decimals, "-" when it does not exist (no completed run).
+fn cell(x: f64, digits: usize) -> String {
+    if x.is_finite() {
+        format!("{x:.digits$}")
+    } else {
+        "-".into()
     }
 }

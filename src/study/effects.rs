@@ -142,6 +142,12 @@ pub struct DelayRow {
     pub loss_outcome: Option<String>,
 }
 
+/// The runs of a study on `plants`: every design, offset, plant and level, and one delay
+/// search for each design, offset and plant (for a progress count).
+pub fn run_count(plants: &[PlantKind]) -> usize {
+    DESIGNS.len() * OFFSETS.len() * plants.len() * (Level::ALL.len() + 1)
+}
+
 /// The whole study.
 #[derive(Clone, Debug)]
 pub struct EffectsStudy {
