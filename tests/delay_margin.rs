@@ -233,6 +233,17 @@ fn cases() -> [(&'static str, PiGains); 2] {
 
 const RATE_HZ: f64 = 1000.0;
 
+/// The margins of bundled robot `name`'s inner loop with `gains` at RATE_HZ, Tustin.
+fn bundled_margins(name: &str, gains: PiGains) -> InnerMargins {
+    InnerMargins::new(
+        &bundled::plant(name),
+        &gains,
+        RATE_HZ,
+        Discretization::Tustin,
+    )
+    .unwrap()
+}
+
 #[test]
 fn the_sampled_loop_loses_about_the_holds_half_sample() {
     // The zero-order hold behaves as a delay of T/2 well below Nyquist, and the Tustin PI
@@ -335,13 +346,7 @@ fn held_and_lost(scene_effect: bool) {
     // 4 s in 0.5 s windows.
     let (samples, window) = (4000, 500);
     for (name, gains) in cases() {
-        let m = InnerMargins::new(
-            &bundled::plant(name),
-            &gains,
-            RATE_HZ,
-            Discretization::Tustin,
-        )
-        .unwrap();
+        let m = bundled_margins(name, gains);
         let tau = finite(&m.discrete);
         // Whole samples: at most 0.75 tau, at least 1.3 tau.
         let low = (0.75 * tau / t).floor() as usize;
@@ -399,13 +404,7 @@ fn robot_path(name: &str) -> String {
 fn inner_json_reports_the_margins_of_the_sampled_loop() {
     for (name, gains, design) in [("p1", PiGains::D1, "d1"), ("p2", PiGains::D2, "d2")] {
         let v = inner_json(&["inner", &robot_path(name), "--design", design, "--json"]);
-        let m = InnerMargins::new(
-            &bundled::plant(name),
-            &gains,
-            RATE_HZ,
-            Discretization::Tustin,
-        )
-        .unwrap();
+        let m = bundled_margins(name, gains);
         assert_eq!(v["delay_margin_status"], "finite");
         close(
             v["delay_margin_s"].as_f64().unwrap(),
@@ -516,13 +515,7 @@ fn whole_sample_delays_change_stability_at_the_margin() {
     // n T below the margin and unstable above it: floor(tau/T) samples stable, ceil unstable.
     let t = 1.0 / RATE_HZ;
     for (name, gains) in cases() {
-        let m = InnerMargins::new(
-            &bundled::plant(name),
-            &gains,
-            RATE_HZ,
-            Discretization::Tustin,
-        )
-        .unwrap();
+        let m = bundled_margins(name, gains);
         let samples = finite(&m.discrete) / t;
         let radius = |n: usize| {
             eigenvalues(&delayed_loop_matrix(name, gains, n))
