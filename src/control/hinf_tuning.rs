@@ -342,7 +342,7 @@ fn random_start(
     let mut last = x_first.to_vec();
     for draw in 1..=MAX_DRAWS {
         // The draw is uniform on a symmetric interval, so `c - draw` would have the same
-        // distribution, but tests/tune_starts.rs relies on which start seed 7 makes win.
+        // distribution, but tests/it/control/tune_starts.rs relies on which start seed 7 makes win.
         let x: Vec<f64> = x_first
             .iter()
             .map(|&c| c + rng.random_range(-spread..=spread))

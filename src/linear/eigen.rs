@@ -7,7 +7,7 @@
 //! Hamiltonian matrices of the H-infinity norm iteration.
 //!
 //! `nalgebra`'s Schur decomposition is not used because it neither balances nor takes
-//! exceptional shifts. Unbalanced, the badly scaled companion matrix of `tests/linear_eigen.rs`
+//! exceptional shifts. Unbalanced, the badly scaled companion matrix of `tests/it/linear/eigen.rs`
 //! loses its eigenvalues to 1e-5 relative (1e-11 here). With the standard shift on every sweep,
 //! its iteration stalls on matrices such as the even-sized cyclic permutations: the iteration
 //! limit of `Schur::try_new` only turns that into a `None` (and its eigenvalues-only methods,

@@ -99,7 +99,7 @@ fn claim_c1(robot: &Robot, out: &mut Vec<Claim>) {
         "d = 0 makes the A matrix of eq. (2) zero: a decoupled gain-integrator plant",
         json!({"max_abs_A_eq2": a_max, "max_cross_dc_gain_eq3": cross}),
         // The cross gain at d = 0 comes out exactly 0 for both bundled motor sets
-        // (tests/claims_c1_c2.rs prints it); 1e-12 only allows for rounding.
+        // (tests/it/study/claims/c1_c2.rs prints it); 1e-12 only allows for rounding.
         Verdict::from_counts((a_max == 0.0) as usize + (cross < 1e-12) as usize, 2),
         "eq. (2) A and the off-diagonal DC gains of eq. (3) at d = 0, (2, 1.2)".into(),
     ));

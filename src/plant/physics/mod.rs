@@ -82,7 +82,7 @@
 //! motor step (about 1.4e-4 of v per second at omega = 1.2 rad/s, h_m = 0.2 ms, which the inner
 //! loop's integrators remove). The defaults (a 1 ms Rapier step at the inner-loop rate of 1 kHz, five
 //! 0.2 ms motor steps) are checked, with `NoSlip` contact, against the nonlinear plant in
-//! `tests/physics_vs_nonlinear.rs` and against eq. (2) in `tests/physics_torque_driven.rs`.
+//! `tests/it/plant/physics/vs_nonlinear.rs` and against eq. (2) in `tests/it/plant/physics/torque_driven.rs`.
 //!
 //! # Contact forces and slip telemetry
 //!

@@ -1,0 +1,3 @@
+//! The lap-time bound (`src/bound`).
+
+mod lap_bound;

@@ -1,0 +1,6 @@
+//! The command line end to end (`src/cli`): exit statuses, JSON, determinism.
+
+mod exit_codes;
+mod exit_statuses;
+mod inner_and_tune;
+mod run_determinism;

@@ -1,0 +1,6 @@
+//! The plants behind the `Plant` interface (`src/plant`).
+
+mod clocks;
+mod effects;
+mod interface;
+mod physics;

@@ -1,0 +1,6 @@
+//! Sweeps (`src/sweep`).
+
+mod cli;
+mod errors;
+mod merge_checks;
+mod stability;

@@ -1,0 +1,5 @@
+//! Track geometry (`src/track`).
+
+mod fit;
+mod geometry;
+mod parry_reference;
