@@ -22,6 +22,7 @@
 //! the first ones too). Dropping a section removes constraints, so the bound stays a bound.
 
 use super::BoundError;
+use crate::numeric::{bisect, Stop};
 use crate::track::{segments_intersect, Track};
 use nalgebra::Vector2;
 
@@ -91,16 +92,7 @@ fn exit_distance(
     while k < 1_000_000 {
         let t = step * k as f64;
         if outside(t) {
-            let (mut lo, mut hi) = (inside_at, t);
-            for _ in 0..BISECTIONS {
-                let mid = 0.5 * (lo + hi);
-                if outside(mid) {
-                    hi = mid;
-                } else {
-                    lo = mid;
-                }
-            }
-            return hi;
+            return bisect(inside_at, t, Stop::Halvings(BISECTIONS), outside).b;
         }
         inside_at = t;
         k += 1;

@@ -4,6 +4,7 @@
 use super::error::{LinearError, Result};
 use super::frequency::logspace;
 use super::state_space::StateSpace;
+use crate::numeric::{bisect, Stop};
 
 /// Grid density used to bracket the crossing (points per decade).
 pub(crate) const POINTS_PER_DECADE: usize = 100;
@@ -86,19 +87,11 @@ pub fn bandwidth(sys: &StateSpace, db_drop: f64) -> Result<Option<f64>> {
     let Some(idx) = grid.iter().position(|&w| below(w)) else {
         return Ok(None);
     };
-    let mut a = if idx == 0 { 0.0 } else { grid[idx - 1] };
-    let mut b = grid[idx];
-    // Invariant: gain(a) >= target, gain(b) < target.
-    for _ in 0..200 {
-        if (b - a) <= 1e-10 * b {
-            break;
-        }
-        let mid = 0.5 * (a + b);
-        if below(mid) {
-            b = mid;
-        } else {
-            a = mid;
-        }
-    }
-    Ok(Some(0.5 * (a + b)))
+    let a = if idx == 0 { 0.0 } else { grid[idx - 1] };
+    // gain(a) >= target, gain(b) < target.
+    let stop = Stop::RelativeWidth {
+        rtol: 1e-10,
+        max: 200,
+    };
+    Ok(Some(bisect(a, grid[idx], stop, below).mid()))
 }

@@ -5,6 +5,7 @@ use nalgebra::Complex;
 use super::bandwidth::search_grid;
 use super::error::{LinearError, Result};
 use super::state_space::StateSpace;
+use crate::numeric::{bisect_sign_change, Stop};
 
 /// Gain and phase margins of a loop `L` (closed with unity negative feedback).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -21,21 +22,14 @@ pub struct Margins {
     pub gain_crossover: f64,
 }
 
-/// Bisection of a sign change of `f` on `[a, b]` to 1e-12 relative.
-pub(crate) fn bisect(f: &dyn Fn(f64) -> f64, mut a: f64, mut b: f64) -> f64 {
-    let fa0 = f(a);
-    for _ in 0..200 {
-        if (b - a) <= 1e-12 * b.abs().max(1e-300) {
-            break;
-        }
-        let mid = 0.5 * (a + b);
-        if (f(mid) > 0.0) == (fa0 > 0.0) {
-            a = mid;
-        } else {
-            b = mid;
-        }
-    }
-    0.5 * (a + b)
+/// The crossing of a sign change of `f` on `[a, b]`: the midpoint of the bracket bisected to
+/// 1e-12 relative (200 halvings at most).
+pub(crate) fn bisect(f: &dyn Fn(f64) -> f64, a: f64, b: f64) -> f64 {
+    let stop = Stop::RelativeWidth {
+        rtol: 1e-12,
+        max: 200,
+    };
+    bisect_sign_change(a, b, stop, f).mid()
 }
 
 /// Gain margin and phase margin of the SISO loop `sys`.

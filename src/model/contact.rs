@@ -27,6 +27,7 @@
 //! gyroscopic moments are neglected. A contact that would carry a negative load carries zero,
 //! the others take the whole weight, and the contact is flagged as lifted.
 
+use crate::numeric::{bisect, Stop};
 use crate::robot::Robot;
 
 /// The forces each wheel contact carries, in the body frame, and how much of the available
@@ -204,16 +205,12 @@ pub fn steady_turn_slide_speed(robot: &Robot, radius: f64) -> f64 {
             if k == 1 && !steady_turn_grips(robot, 1e-9, radius) {
                 return 0.0;
             }
-            let mut hi = v;
-            while hi - lo > 1e-12 {
-                let mid = 0.5 * (lo + hi);
-                if steady_turn_grips(robot, mid, radius) {
-                    lo = mid;
-                } else {
-                    hi = mid;
-                }
-            }
-            return 0.5 * (lo + hi);
+            // 200 halvings are never reached: 0.01 m/s / 2^34 is already below 1e-12 m/s.
+            let stop = Stop::Width {
+                tol: 1e-12,
+                max: 200,
+            };
+            return bisect(lo, v, stop, |mid| !steady_turn_grips(robot, mid, radius)).mid();
         }
         lo = v;
     }

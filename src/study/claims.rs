@@ -6,6 +6,7 @@ use super::maps::{dc_gain, max_real_pole, plant_sigma};
 use super::verdict::Verdict;
 use crate::control::tracking::TrackingDesign;
 use crate::model::{LinearDynamics, LpvPlant};
+use crate::numeric::{bisect, Stop};
 use crate::robot::Robot;
 use serde_json::{json, Value};
 
@@ -181,18 +182,9 @@ fn claim_c4(robot: &Robot, out: &mut Vec<Claim>) {
         if f(20.0) < 0.0 {
             f64::NAN
         } else {
-            let (mut lo, mut hi) = (0.0, 20.0);
             // Both bisections below count an exact zero at a midpoint as unstable; they end
             // with brackets of 20 / 2^60 m/s and 0.14 / 2^60 m.
-            for _ in 0..60 {
-                let m = 0.5 * (lo + hi);
-                if f(m) < 0.0 {
-                    lo = m
-                } else {
-                    hi = m
-                }
-            }
-            hi
+            bisect(0.0, 20.0, Stop::Halvings(60), |v| f(v) >= 0.0).b
         }
     };
     let rho = |v: f64| {
@@ -200,16 +192,7 @@ fn claim_c4(robot: &Robot, out: &mut Vec<Claim>) {
         if f(-0.14) < 0.0 {
             return f64::NAN;
         }
-        let (mut lo, mut hi) = (-0.14, 0.0);
-        for _ in 0..60 {
-            let m = 0.5 * (lo + hi);
-            if f(m) < 0.0 {
-                hi = m
-            } else {
-                lo = m
-            }
-        }
-        -hi
+        -bisect(-0.14, 0.0, Stop::Halvings(60), |d| f(d) < 0.0).b
     };
     let rhos: Vec<f64> = [2.0, 3.0, 4.0, 5.0].iter().map(|&v| rho(v)).collect();
     let shrinks = rhos.windows(2).all(|p| p[1] < p[0]);

@@ -268,6 +268,8 @@ fn delay_search(robot: &'static str, d: f64, plant: PlantKind, race: &Scene) -> 
         }
         Some(why) => row.loss_outcome = Some(why),
     }
+    // Not `numeric::bisect`: each midpoint is rounded onto the inner-step clock (a rounding
+    // back onto an end stops the search) and the losing probe's outcome is kept.
     while hi - lo > DELAY_RESOLUTION {
         let mid = on_clock(0.5 * (lo + hi));
         if mid <= lo || mid >= hi {

@@ -3,6 +3,7 @@
 //! the singular values of P1 and P2 over frequency (Figure 4).
 
 use crate::model::LpvPlant;
+use crate::numeric::{bisect, Stop};
 use crate::robot::Robot;
 use nalgebra::{Complex, Matrix2};
 
@@ -114,16 +115,7 @@ pub fn marginal_offsets(robot: &Robot, grid: &Grid) -> Vec<f64> {
                 return f64::NAN;
             }
             // Bisection between dmin (unstable) and 0 (stable).
-            let (mut lo, mut hi) = (dmin, 0.0);
-            for _ in 0..60 {
-                let mid = 0.5 * (lo + hi);
-                if f(mid) < 0.0 {
-                    hi = mid;
-                } else {
-                    lo = mid;
-                }
-            }
-            hi
+            bisect(dmin, 0.0, Stop::Halvings(60), |d| f(d) < 0.0).b
         })
         .collect()
 }

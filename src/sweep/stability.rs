@@ -2,6 +2,7 @@
 //! (the task's speed, the sweep's yaw rate), its largest real pole, and the speed at which it
 //! first turns unstable.
 
+use crate::numeric::{bisect, Stop};
 use crate::robot::Robot;
 use crate::scene::schema::CommandPiece;
 use crate::scene::{Scene, SceneTask};
@@ -74,16 +75,12 @@ pub fn boundary_speed(robot: &Robot, omega: f64) -> Option<f64> {
     for i in 1..=n {
         let v = i as f64 * SCAN_STEP;
         if f(v) >= 0.0 {
-            let mut hi = v;
-            while hi - lo > 1e-9 {
-                let mid = 0.5 * (lo + hi);
-                if f(mid) >= 0.0 {
-                    hi = mid;
-                } else {
-                    lo = mid;
-                }
-            }
-            return Some(hi);
+            // 200 halvings are never reached: the 0.05 m/s step is below 1e-9 m/s after 26.
+            let stop = Stop::Width {
+                tol: 1e-9,
+                max: 200,
+            };
+            return Some(bisect(lo, v, stop, |mid| f(mid) >= 0.0).b);
         }
         lo = v;
     }

@@ -152,6 +152,7 @@ mod tests {
     //! inverse, and the coupled problem by its KKT conditions (sufficient for this convex
     //! problem), on W = J M^-1 J^T built here from the Table I robot.
     use super::*;
+    use crate::numeric::{bisect, Stop};
     use crate::robot::Robot;
     use nalgebra::SMatrix;
 
@@ -170,16 +171,9 @@ mod tests {
         if p_of(0.0).norm() <= c {
             return (p_of(0.0), false);
         }
-        let (mut lo, mut hi) = (0.0, b.norm() / c);
-        for _ in 0..200 {
-            let mid = 0.5 * (lo + hi);
-            if p_of(mid).norm() > c {
-                lo = mid;
-            } else {
-                hi = mid;
-            }
-        }
-        (p_of(0.5 * (lo + hi)), true)
+        let inside = |k: f64| p_of(k).norm() <= c;
+        let kappa = bisect(0.0, b.norm() / c, Stop::Halvings(200), inside).mid();
+        (p_of(kappa), true)
     }
 
     /// A 4x4 matrix with `a` as its first diagonal block (the solve reads only that block).
