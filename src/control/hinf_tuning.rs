@@ -15,10 +15,13 @@
 //!
 //! **The optimiser** works on the logarithms of the parameters (so they stay positive) and is
 //! Nelder–Mead with the dimension-adapted coefficients of Gao & Han (2012), restarted from its
-//! best vertex with a fresh simplex until a restart no longer improves gamma by a relative
-//! 1e-6 (restarts are the usual remedy for the simplex collapsing on the kinks of a max of
-//! singular values, which is what gamma is: nonsmooth). It needs no gradients. Starts: the
-//! given first start (the paper's gains), then `random_starts` seeded random starts drawn
+//! best vertex with a fresh simplex until a restart no longer improves gamma by a relative 1e-6
+//! (restarts are the usual remedy for the simplex collapsing on the kinks of a max of singular
+//! values, which is what gamma is: nonsmooth). It needs no gradients. The simplex method is
+//! ours, not `argmin`'s `NelderMead`: that one refuses a contraction coefficient above 0.5 (Gao
+//! & Han's is 0.75 - 1/(2n): 0.625 for the four gains), stops on the standard deviation of the
+//! vertex values alone (no simplex diameter) and counts iterations, not evaluations. Starts:
+//! the given first start (the paper's gains), then `random_starts` seeded random starts drawn
 //! log-uniformly within a factor [`RANDOM_SPREAD`] of the first start (like `hinfstruct`'s
 //! `RandomStart`; a random start is redrawn up to [`MAX_DRAWS`] times until it stabilises the
 //! loop). Everything is sequential and seeded (`ChaCha8Rng`), so the same seed gives the same
