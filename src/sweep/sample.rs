@@ -1,6 +1,8 @@
 //! Choosing samples from the axes: the full grid, or points of the Sobol sequence
 //! (Joe and Kuo's direction numbers, `new-joe-kuo-6.21201`, first ten dimensions) with an
-//! optional seeded digital shift. A sample is one value index per axis.
+//! optional seeded digital shift. A sample is one value index per axis. Not `sobol_burley`:
+//! its sequence ends at 2^16 points (checked only in debug builds), fewer than the 100 000
+//! samples a sweep may draw, it yields f32 and it has no unscrambled sequence for seed 0.
 
 use rand::{RngCore, SeedableRng};
 
