@@ -9,6 +9,7 @@ mod control;
 mod hostile;
 mod linear;
 mod model;
+mod numeric;
 mod plant;
 mod report;
 mod scene;

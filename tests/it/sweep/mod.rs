@@ -3,4 +3,5 @@
 mod cli;
 mod errors;
 mod merge_checks;
+mod sobol_strata;
 mod stability;

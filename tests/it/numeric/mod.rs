@@ -1,0 +1,3 @@
+//! The shared numerical helpers (`src/numeric`).
+
+mod bisect;
