@@ -4,7 +4,7 @@
 //! progress it reads along a circle, the plan it keeps and the Clarabel solver it builds once.
 
 use diffdrive::control::mpc::{LpvInner, MpcConfig, RacingMpc, StepModel, NX};
-use diffdrive::control::PiGains;
+use diffdrive::control::{OuterLoop, OuterStatus, PiGains};
 use diffdrive::model::Pose;
 use diffdrive::plant::{Measurement, Plant};
 use diffdrive::robot::Robot;
@@ -159,10 +159,10 @@ fn at_vertex(robot: &Robot, k: usize, t: f64) -> Measurement {
 /// A lap is the centre line's length from the start: measurements every second vertex, one a
 /// tick of 1/15 s, from vertex 0 at t = 0 reach vertex 200 (the start again) at t = 100/15 s;
 /// the crossing is interpolated between the ticks around it, so the one lap reads 100/15 s
-/// (up to rounding), `finished` turns true with it (one lap asked, the default) and not before.
+/// (up to rounding), the status turns `Finished` with it (one lap asked, the default) and not
+/// before.
 #[test]
 fn one_lap_round_the_circle_is_counted_and_finishes_the_run() {
-    use diffdrive::control::OuterLoop;
     let robot = Robot::table1().with_cg_offset(-0.04);
     let cfg = MpcConfig::default();
     assert_eq!(cfg.laps, 1);
@@ -170,7 +170,12 @@ fn one_lap_round_the_circle_is_counted_and_finishes_the_run() {
     for k in 0..=101 {
         let m = at_vertex(&robot, 2 * k, k as f64 / 15.0);
         if k <= 100 {
-            assert!(!mpc.finished(&m), "tick {k}: finished before the lap");
+            let status = mpc.status(&m);
+            assert_eq!(
+                status,
+                OuterStatus::Running,
+                "tick {k}: finished before the lap"
+            );
         }
         mpc.step(&m);
         if k < 100 {
@@ -178,7 +183,8 @@ fn one_lap_round_the_circle_is_counted_and_finishes_the_run() {
         }
     }
     assert_eq!(mpc.laps(), 1);
-    assert!(mpc.finished(&at_vertex(&robot, 204, 102.0 / 15.0)));
+    let m = at_vertex(&robot, 204, 102.0 / 15.0);
+    assert_eq!(mpc.status(&m), OuterStatus::Finished);
     let times = mpc.lap_times();
     assert_eq!(times.len(), 1);
     assert!((times[0] - 100.0 / 15.0).abs() < 1e-9, "{times:?}");
@@ -376,14 +382,12 @@ fn the_run_is_aborted_once_the_robot_is_a_track_width_outside() {
             y: 0.0,
             theta: std::f64::consts::FRAC_PI_2,
         };
-        mpc.step(&Measurement::from_motion(
-            &robot,
-            0.0,
-            pose,
-            (0.5, 0.0),
-            (0.0, 0.0),
-        ));
-        let why = mpc.abort();
+        let m = Measurement::from_motion(&robot, 0.0, pose, (0.5, 0.0), (0.0, 0.0));
+        mpc.step(&m);
+        let why = match mpc.status(&m) {
+            OuterStatus::Aborted(why) => Some(why),
+            _ => None,
+        };
         assert_eq!(why.is_some(), aborted, "r = {radius}: {why:?}");
         if let Some(why) = why {
             assert!(why.starts_with("the robot left the track"), "{why}");

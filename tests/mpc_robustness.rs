@@ -130,14 +130,16 @@ fn a_blown_up_prediction_is_reported_as_diverged() {
             .unwrap();
     let plant = LpvModelPlant::new(robot, pose, 1.0 / 15.0);
     let m = plant.measurement();
-    use diffdrive::control::OuterLoop;
-    assert_eq!(OuterLoop::diverged(&mpc), None);
+    use diffdrive::control::{OuterLoop, OuterStatus};
+    assert_eq!(mpc.status(&m), OuterStatus::Running);
     let c = mpc.command(&m);
-    let why = mpc.abort().expect("the controller reports the blow-up");
+    let why = mpc
+        .diverged()
+        .expect("the controller reports the blow-up")
+        .to_string();
     assert!(why.starts_with("diverged:"), "{why}");
-    assert_eq!(mpc.diverged(), Some(why.as_str()));
-    // The outer-loop interface (what the sim loop reads) gives the same reason.
-    assert_eq!(OuterLoop::diverged(&mpc), Some(why.clone()));
+    // The outer-loop interface (what the sim loop reads) gives the same reason, as a divergence.
+    assert_eq!(mpc.status(&m), OuterStatus::Diverged(why.clone()));
     assert_eq!((c.v_c, c.omega_c), (0.0, 0.0));
     // Later ticks do not solve again.
     let solves = mpc.stats().solves;

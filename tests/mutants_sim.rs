@@ -7,7 +7,7 @@
 //! sample; telemetry columns are held between ticks and NaN before their first value; observers
 //! see every tick.
 
-use diffdrive::control::{Command, Discretization, OuterLoop, PiController, PiGains};
+use diffdrive::control::{Command, Discretization, OuterLoop, OuterStatus, PiController, PiGains};
 use diffdrive::model::{NormalLoads, Pose, SlipTelemetry};
 use diffdrive::plant::{ContactForces, Measurement, Plant, PlantEvent};
 use diffdrive::robot::Robot;
@@ -112,18 +112,17 @@ impl OuterLoop for Outer {
             vec![("a", k)]
         }
     }
-    fn finished(&self, _m: &Measurement) -> bool {
-        self.finish_at_tick.is_some_and(|k| self.ticks >= k)
-    }
-    fn diverged(&self) -> Option<String> {
-        self.diverge_at_tick
-            .is_some_and(|k| self.ticks >= k)
-            .then(|| "prediction blew up".into())
-    }
-    fn abort(&self) -> Option<String> {
-        self.abort_at_tick
-            .is_some_and(|k| self.ticks >= k)
-            .then(|| "left the track".into())
+    fn status(&self, _m: &Measurement) -> OuterStatus {
+        let at = |tick: Option<usize>| tick.is_some_and(|k| self.ticks >= k);
+        if at(self.finish_at_tick) {
+            OuterStatus::Finished
+        } else if at(self.diverge_at_tick) {
+            OuterStatus::Diverged("prediction blew up".into())
+        } else if at(self.abort_at_tick) {
+            OuterStatus::Aborted("left the track".into())
+        } else {
+            OuterStatus::Running
+        }
     }
 }
 
@@ -248,7 +247,7 @@ fn a_wall_event_is_recorded_and_ends_the_run_only_when_asked() {
 
 #[test]
 fn the_outer_loop_ends_the_run_at_its_tick() {
-    // Ticks at samples 0, 2, 4, ... (500 Hz over 1 kHz). `finished` is asked before `command`:
+    // Ticks at samples 0, 2, 4, ... (500 Hz over 1 kHz). `status` is asked before `command`:
     // an outer loop that is finished after 2 commands ends the run at its 3rd tick, sample 4,
     // t = 4 ms, with 4 samples recorded.
     let c = cfg();
@@ -271,10 +270,9 @@ fn the_outer_loop_ends_the_run_at_its_tick() {
         why: "left the track".into(),
     };
     assert_eq!(rec.outcome, Some(end));
-    // A divergence outranks an abort due at the same tick.
+    // A divergence ends the run as diverged, not aborted.
     let mut o = Outer {
         diverge_at_tick: Some(1),
-        abort_at_tick: Some(1),
         ..Outer::default()
     };
     let rec = run(&mut Scripted::new((0.0, 0.0, 0.0, 0.0)), &mut o, &c);

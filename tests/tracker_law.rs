@@ -7,7 +7,7 @@
 //! Eqs. (8-9): v_c = v_r cos(theta_e) + k_x x_e, omega_c = omega_r + k_y v_r y_e + k_theta v_r sin(theta_e).
 
 use diffdrive::control::tracking::{tracking_command, tracking_errors};
-use diffdrive::control::{OuterLoop, TrackingController, TrackingGains};
+use diffdrive::control::{OuterLoop, OuterStatus, TrackingController, TrackingGains};
 use diffdrive::model::Pose;
 use diffdrive::plant::{Measurement, PlantKind};
 use diffdrive::reference::{Reference, Segment};
@@ -161,7 +161,8 @@ fn controller_uses_the_leader_at_the_measurement_time() {
     // It finishes at the reference's end: 10 m at 2 m/s is 5 s.
     for (t, done) in [(0.0, false), (4.999, false), (5.0, true), (7.0, true)] {
         let m = Measurement::from_motion(&robot, t, pose(0.0, 0.0, 0.0), (1.0, 0.0), (0.0, 0.0));
-        assert_eq!(c.finished(&m), done, "t = {t}");
+        let finished = c.status(&m) == OuterStatus::Finished;
+        assert_eq!(finished, done, "t = {t}");
     }
 }
 

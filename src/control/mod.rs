@@ -16,7 +16,7 @@ pub use inner_margins::InnerMargins;
 pub use loop_analysis::{
     closed_loop_system, ChannelMetrics, LoopAnalysis, LoopTransfers, PaperTable2, Peak, Peaks,
 };
-pub use outer::{Command, OuterLoop, ScriptedCommands};
+pub use outer::{Command, OuterLoop, OuterStatus, ScriptedCommands};
 pub use pi::{Discretization, PiController, PiGains};
 pub use tracking::{TrackingController, TrackingDesign, TrackingGains};
 pub use weights::{Weight, Weights};

@@ -20,19 +20,25 @@ pub trait OuterLoop: Send {
     fn telemetry(&self) -> Vec<(&'static str, f64)> {
         Vec::new()
     }
-    /// True when the task is over (reference finished, laps done); the run then completes.
-    fn finished(&self, _m: &Measurement) -> bool {
-        false
+    /// Where the task stands at measurement `m`, asked at every outer tick before
+    /// [`OuterLoop::command`]: anything but [`OuterStatus::Running`] ends the run.
+    fn status(&self, _m: &Measurement) -> OuterStatus {
+        OuterStatus::Running
     }
-    /// A reason to stop early that is the outer loop's to report (e.g. left the track).
-    fn abort(&self) -> Option<String> {
-        None
-    }
-    /// What blew up inside the controller (a non-finite or runaway prediction), when something
-    /// did: the run then ends as diverged, not aborted.
-    fn diverged(&self) -> Option<String> {
-        None
-    }
+}
+
+/// Where an outer loop's task stands; the simulator ends the run on anything but `Running`.
+#[derive(Clone, Debug, PartialEq)]
+pub enum OuterStatus {
+    /// The task goes on.
+    Running,
+    /// The task is over (reference finished, laps done): the run completes.
+    Finished,
+    /// The outer loop stops the run for a reason of the task (e.g. the robot left the track).
+    Aborted(String),
+    /// Something blew up inside the controller (a non-finite or runaway prediction): the run
+    /// ends as diverged, not aborted.
+    Diverged(String),
 }
 
 /// A scripted outer loop: a piecewise-defined command as a function of time.

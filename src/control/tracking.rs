@@ -5,7 +5,7 @@
 //! the gain design from (zeta_1, omega_n1, zeta_2, omega_n2, v_r, omega_r), the bandwidth
 //! guidelines (14-15), and the linearised error dynamics (13).
 
-use crate::control::{Command, OuterLoop};
+use crate::control::{Command, OuterLoop, OuterStatus};
 use crate::model::Pose;
 use crate::plant::Measurement;
 use crate::reference::Reference;
@@ -227,7 +227,11 @@ impl OuterLoop for TrackingController {
         ]
     }
 
-    fn finished(&self, m: &Measurement) -> bool {
-        m.t >= self.end_time
+    fn status(&self, m: &Measurement) -> OuterStatus {
+        if m.t >= self.end_time {
+            OuterStatus::Finished
+        } else {
+            OuterStatus::Running
+        }
     }
 }

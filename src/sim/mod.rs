@@ -13,7 +13,7 @@ pub use outcome::Outcome;
 pub use record::Record;
 pub use track_limit::{TrackLimitMode, TrackLimits, Violation};
 
-use crate::control::{Command, OuterLoop, PiController};
+use crate::control::{Command, OuterLoop, OuterStatus, PiController};
 use crate::plant::{Feedback, Measurement, Plant, PlantEvent};
 
 /// Rates and duration of a run.
@@ -140,13 +140,12 @@ fn runaway(m: &Measurement) -> Option<String> {
 
 /// The end the outer loop asks for at an outer tick: done, blown up, or stopped.
 fn outer_end<O: OuterLoop + ?Sized>(outer: &O, m: &Measurement) -> Option<Outcome> {
-    if outer.finished(m) {
-        return Some(Outcome::Completed);
+    match outer.status(m) {
+        OuterStatus::Running => None,
+        OuterStatus::Finished => Some(Outcome::Completed),
+        OuterStatus::Diverged(why) => Some(Outcome::Diverged { t: m.t, why }),
+        OuterStatus::Aborted(why) => Some(Outcome::Aborted { t: m.t, why }),
     }
-    if let Some(why) = outer.diverged() {
-        return Some(Outcome::Diverged { t: m.t, why });
-    }
-    outer.abort().map(|why| Outcome::Aborted { t: m.t, why })
 }
 
 /// Moves the plant's events into the record; the end of the run when the chassis hit a wall and
@@ -170,7 +169,7 @@ fn wall_hit(plant: &mut dyn Plant, rec: &mut Record, cfg: &SimConfig) -> Option<
     }
 }
 
-/// Runs `outer` and `inner` on `plant` until `cfg.t_final`, the outer loop's `finished`, or a bad
+/// Runs `outer` and `inner` on `plant` until `cfg.t_final`, the outer loop's end of its task, or a bad
 /// end, telling `observer` about every tick.
 pub fn simulate<O, V>(
     plant: &mut dyn Plant,

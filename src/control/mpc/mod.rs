@@ -59,7 +59,7 @@ pub use sensitivity::PositionSensitivity;
 pub use stats::MpcStats;
 
 use crate::control::PiGains;
-use crate::control::{Command, OuterLoop};
+use crate::control::{Command, OuterLoop, OuterStatus};
 use crate::plant::Measurement;
 use crate::robot::Robot;
 use crate::track::{Footprint, LapCounter, Track};
@@ -353,26 +353,23 @@ impl OuterLoop for RacingMpc {
         ]
     }
 
-    fn finished(&self, _m: &Measurement) -> bool {
-        self.laps.laps() >= self.cfg.laps
-    }
-
-    fn diverged(&self) -> Option<String> {
-        RacingMpc::diverged(self).map(str::to_string)
-    }
-
-    /// A blown-up prediction ("diverged: ..."), or the robot beyond the border by more than
-    /// the track's narrowest width.
-    fn abort(&self) -> Option<String> {
+    /// Finished when the laps asked for are driven; else diverged when the prediction blew up
+    /// ("diverged: ..."); else aborted when the robot is beyond the border by more than the
+    /// track's narrowest width.
+    fn status(&self, _m: &Measurement) -> OuterStatus {
+        if self.laps.laps() >= self.cfg.laps {
+            return OuterStatus::Finished;
+        }
         if let Some(why) = &self.diverged {
-            return Some(why.clone());
+            return OuterStatus::Diverged(why.clone());
         }
         let limit = self.track.min_width();
-        (self.last_outside > limit).then(|| {
-            format!(
+        if self.last_outside > limit {
+            return OuterStatus::Aborted(format!(
                 "the robot left the track: {:.2} m beyond the border (limit {:.2} m)",
                 self.last_outside, limit
-            )
-        })
+            ));
+        }
+        OuterStatus::Running
     }
 }
