@@ -4,7 +4,7 @@
 //! progress it reads along a circle, the plan it keeps and the Clarabel solver it builds once.
 
 use diffdrive::control::mpc::{LpvInner, MpcConfig, RacingMpc, StepModel, NX};
-use diffdrive::control::{OuterLoop, OuterStatus, PiGains};
+use diffdrive::control::{OuterLoop, OuterStatus, PiGains, Telemetry};
 use diffdrive::model::Pose;
 use diffdrive::plant::{Measurement, Plant};
 use diffdrive::robot::Robot;
@@ -190,7 +190,7 @@ fn one_lap_round_the_circle_is_counted_and_finishes_the_run() {
     assert!((times[0] - 100.0 / 15.0).abs() < 1e-9, "{times:?}");
 }
 
-/// The telemetry the sim loop records names six channels, each the value of its accessor.
+/// The telemetry the sim loop records: the racing MPC's six values, each that of its accessor.
 #[test]
 fn telemetry_reports_the_controllers_own_counters() {
     use diffdrive::control::OuterLoop;
@@ -201,26 +201,16 @@ fn telemetry_reports_the_controllers_own_counters() {
     }
     let s = mpc.stats();
     assert!(s.last_iterations > 0 && mpc.progress() > 0.5, "{s:?}");
-    let tel = mpc.telemetry();
-    let names: Vec<&str> = tel.iter().map(|(n, _)| *n).collect();
-    assert_eq!(
-        names,
-        [
-            "mpc_progress",
-            "mpc_laps",
-            "mpc_qp_failures",
-            "mpc_iterations",
-            "mpc_rho",
-            "mpc_outside"
-        ]
-    );
-    assert_eq!(tel[0].1, mpc.progress());
-    assert_eq!(tel[1].1, mpc.laps() as f64);
-    assert_eq!(tel[2].1, mpc.qp_failures() as f64);
-    assert_eq!(tel[3].1, s.last_iterations as f64);
-    assert_eq!(tel[4].1, s.last_rho);
+    let Telemetry::Racing(tel) = mpc.telemetry() else {
+        panic!("the MPC reports racing telemetry");
+    };
+    assert_eq!(tel.progress, mpc.progress());
+    assert_eq!(tel.laps, mpc.laps());
+    assert_eq!(tel.qp_failures, mpc.qp_failures());
+    assert_eq!(tel.iterations, s.last_iterations);
+    assert_eq!(tel.rho, s.last_rho);
     // On the centre line, heading along it, the 0.25 m wide chassis is inside the 1.5 m track.
-    assert_eq!(tel[5].1, 0.0);
+    assert_eq!(tel.outside, 0.0);
 }
 
 /// The default inset is half the chassis width (`BorderInset::HalfWidth`): 0.25 / 2 m for the

@@ -7,11 +7,16 @@
 //! sample; telemetry columns are held between ticks and NaN before their first value; observers
 //! see every tick.
 
-use diffdrive::control::{Command, Discretization, OuterLoop, OuterStatus, PiController, PiGains};
+use diffdrive::control::{
+    Command, Discretization, OuterLoop, OuterStatus, PiController, PiGains, Telemetry,
+    TrackingTelemetry,
+};
 use diffdrive::model::{NormalLoads, Pose, SlipTelemetry};
 use diffdrive::plant::{ContactForces, Measurement, Plant, PlantEvent};
 use diffdrive::robot::Robot;
-use diffdrive::sim::{simulate, Observer, OnOuterTick, Outcome, OuterClock, Record, SimConfig};
+use diffdrive::sim::{
+    columns, simulate, Observer, OnOuterTick, Outcome, OuterClock, Record, SimConfig,
+};
 
 /// A plant whose measured state is fixed by the test: it records every step and reports a wall
 /// event, contact forces and slip telemetry when told to.
@@ -85,9 +90,9 @@ impl Plant for Scripted {
     }
 }
 
-/// An outer loop with a constant command; it counts its ticks, publishes telemetry "a" (the
-/// tick count) from the first tick and "b" (ten times it) from the third, and ends the run as
-/// told.
+/// An outer loop with a constant command; it counts its ticks, publishes no telemetry for its
+/// first two ticks and tracking telemetry from the third (x_e the tick count, y_e ten times it),
+/// and ends the run as told.
 #[derive(Default)]
 struct Outer {
     ticks: usize,
@@ -104,12 +109,16 @@ impl OuterLoop for Outer {
             omega_c: -0.2,
         }
     }
-    fn telemetry(&self) -> Vec<(&'static str, f64)> {
+    fn telemetry(&self) -> Telemetry {
         let k = self.ticks as f64;
         if self.ticks >= 3 {
-            vec![("a", k), ("b", 10.0 * k)]
+            Telemetry::Tracking(TrackingTelemetry {
+                x_e: k,
+                y_e: 10.0 * k,
+                ..TrackingTelemetry::default()
+            })
         } else {
-            vec![("a", k)]
+            Telemetry::None
         }
     }
     fn status(&self, _m: &Measurement) -> OuterStatus {
@@ -363,15 +372,15 @@ fn the_record_holds_state_command_voltages_telemetry_and_contacts() {
         // Either wheel on its cone is sliding; either driven wheel lifted is a lift.
         assert!(rec.sliding[k] && rec.wheel_lift[k]);
     }
-    // Telemetry "a" from the first tick, held between ticks: 1, 1, 2, 2, ...; "b" from the
-    // third tick (sample 4) on, NaN before it.
-    let a: Vec<f64> = (0..10).map(|k| (k / 2 + 1) as f64).collect();
-    assert_eq!(rec.extra("a"), Some(a.as_slice()));
-    let b = rec.extra("b").unwrap();
-    assert_eq!(b.len(), 10);
-    assert!(b[..4].iter().all(|x| x.is_nan()), "{b:?}");
-    assert_eq!(&b[4..], &[30.0, 30.0, 40.0, 40.0, 50.0, 50.0]);
-    assert_eq!(rec.extra("c"), None);
+    // Tracking telemetry from the third tick (sample 4) on, held between ticks: x_e 3, 3, 4,
+    // 4, 5, 5 and y_e ten times that; NaN before it; no racing columns.
+    let x_e = columns::X_E.series(&rec);
+    assert_eq!(x_e.len(), 10);
+    assert!(x_e[..4].iter().all(|x| x.is_nan()), "{x_e:?}");
+    assert_eq!(&x_e[4..], &[3.0, 3.0, 4.0, 4.0, 5.0, 5.0]);
+    let y_e = columns::Y_E.series(&rec);
+    assert_eq!(&y_e[4..], &[30.0, 30.0, 40.0, 40.0, 50.0, 50.0]);
+    assert!(columns::MPC_PROGRESS.values(&rec).is_none());
 }
 
 #[test]

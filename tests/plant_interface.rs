@@ -5,7 +5,7 @@
 //! are `model::contact_forces` at their own state, rates and wheel torques; a scripted outer
 //! loop has no telemetry, never finishes, aborts or diverges.
 
-use diffdrive::control::{Command, OuterLoop, OuterStatus, ScriptedCommands};
+use diffdrive::control::{Command, OuterLoop, OuterStatus, ScriptedCommands, Telemetry};
 use diffdrive::model::{contact_forces, nonlinear_rhs, wheel_speeds, NonlinearState, Pose};
 use diffdrive::plant::{
     build_plant, LpvModelPlant, NonlinearPlant, Plant, PlantKind, PlantSettings,
@@ -51,7 +51,7 @@ fn a_scripted_outer_loop_only_commands() {
     let robot = Robot::table1();
     let plant = default_plant(PlantKind::Nonlinear, &robot);
     let m = plant.measurement();
-    assert!(outer.telemetry().is_empty());
+    assert_eq!(outer.telemetry(), Telemetry::None);
     assert_eq!(outer.status(&m), OuterStatus::Running);
 }
 

@@ -7,7 +7,9 @@
 //! Eqs. (8-9): v_c = v_r cos(theta_e) + k_x x_e, omega_c = omega_r + k_y v_r y_e + k_theta v_r sin(theta_e).
 
 use diffdrive::control::tracking::{tracking_command, tracking_errors};
-use diffdrive::control::{OuterLoop, OuterStatus, TrackingController, TrackingGains};
+use diffdrive::control::{
+    OuterLoop, OuterStatus, Telemetry, TrackingController, TrackingGains, TrackingTelemetry,
+};
 use diffdrive::model::Pose;
 use diffdrive::plant::{Measurement, PlantKind};
 use diffdrive::reference::{Reference, Segment};
@@ -140,18 +142,26 @@ fn controller_uses_the_leader_at_the_measurement_time() {
             cmd.omega_c
         );
         // The telemetry the run records: the leader's pose and the errors of this command.
-        let tel = c.telemetry();
-        let want = [
-            ("x_ref", 2.0 * t),
-            ("y_ref", 0.0),
-            ("theta_ref", 0.0),
-            ("x_e", h.0),
-            ("y_e", h.1),
-            ("theta_e", h.2),
+        let want = TrackingTelemetry {
+            x_ref: 2.0 * t,
+            y_ref: 0.0,
+            theta_ref: 0.0,
+            x_e: h.0,
+            y_e: h.1,
+            theta_e: h.2,
+        };
+        let Telemetry::Tracking(got) = c.telemetry() else {
+            panic!("the tracker reports tracking telemetry");
+        };
+        let pairs = [
+            ("x_ref", got.x_ref, want.x_ref),
+            ("y_ref", got.y_ref, want.y_ref),
+            ("theta_ref", got.theta_ref, want.theta_ref),
+            ("x_e", got.x_e, want.x_e),
+            ("y_e", got.y_e, want.y_e),
+            ("theta_e", got.theta_e, want.theta_e),
         ];
-        assert_eq!(tel.len(), want.len(), "{tel:?}");
-        for ((name, got), (want_name, want)) in tel.iter().zip(want) {
-            assert_eq!(*name, want_name, "{tel:?}");
+        for (name, got, want) in pairs {
             assert!(
                 (got - want).abs() < 1e-12,
                 "t = {t}: {name} {got} vs {want}"

@@ -7,6 +7,7 @@ pub mod loop_analysis;
 pub mod mpc;
 pub mod outer;
 pub mod pi;
+pub mod telemetry;
 pub mod tracking;
 pub mod weights;
 
@@ -18,5 +19,6 @@ pub use loop_analysis::{
 };
 pub use outer::{Command, OuterLoop, OuterStatus, ScriptedCommands};
 pub use pi::{Discretization, PiController, PiGains};
+pub use telemetry::{RacingTelemetry, Telemetry, TrackingTelemetry};
 pub use tracking::{TrackingController, TrackingDesign, TrackingGains};
 pub use weights::{Weight, Weights};

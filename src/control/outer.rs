@@ -1,6 +1,7 @@
 //! The outer loop's interface: whatever sets (v_c, omega_c) for the inner loop — the Lyapunov
 //! tracker, the racing MPC or a scripted sequence — sees only a [`Measurement`].
 
+use super::Telemetry;
 use crate::plant::Measurement;
 
 /// The command the outer loop sends the inner loop.
@@ -16,9 +17,9 @@ pub struct Command {
 pub trait OuterLoop: Send {
     /// The command for the next outer period, from the current measurement.
     fn command(&mut self, m: &Measurement) -> Command;
-    /// Named values to record at each outer tick (held between ticks), e.g. tracking errors.
-    fn telemetry(&self) -> Vec<(&'static str, f64)> {
-        Vec::new()
+    /// What to record at each outer tick (held between ticks), e.g. tracking errors.
+    fn telemetry(&self) -> Telemetry {
+        Telemetry::None
     }
     /// Where the task stands at measurement `m`, asked at every outer tick before
     /// [`OuterLoop::command`]: anything but [`OuterStatus::Running`] ends the run.

@@ -5,7 +5,7 @@
 //! the gain design from (zeta_1, omega_n1, zeta_2, omega_n2, v_r, omega_r), the bandwidth
 //! guidelines (14-15), and the linearised error dynamics (13).
 
-use crate::control::{Command, OuterLoop, OuterStatus};
+use crate::control::{Command, OuterLoop, OuterStatus, Telemetry, TrackingTelemetry};
 use crate::model::Pose;
 use crate::plant::Measurement;
 use crate::reference::Reference;
@@ -184,7 +184,7 @@ pub fn tracking_command(
 pub struct TrackingController {
     reference: Reference,
     gains: TrackingGains,
-    last: [f64; 6],
+    last: TrackingTelemetry,
     end_time: f64,
 }
 
@@ -195,7 +195,7 @@ impl TrackingController {
         TrackingController {
             reference,
             gains,
-            last: [0.0; 6],
+            last: TrackingTelemetry::default(),
             end_time,
         }
     }
@@ -205,26 +205,19 @@ impl OuterLoop for TrackingController {
     fn command(&mut self, m: &Measurement) -> Command {
         let leader = self.reference.leader(m.t);
         let errors = tracking_errors(&leader.pose, &m.pose);
-        self.last = [
-            leader.pose.x,
-            leader.pose.y,
-            leader.pose.theta,
-            errors.0,
-            errors.1,
-            errors.2,
-        ];
+        self.last = TrackingTelemetry {
+            x_ref: leader.pose.x,
+            y_ref: leader.pose.y,
+            theta_ref: leader.pose.theta,
+            x_e: errors.0,
+            y_e: errors.1,
+            theta_e: errors.2,
+        };
         tracking_command(&self.gains, errors, leader.v_r, leader.omega_r)
     }
 
-    fn telemetry(&self) -> Vec<(&'static str, f64)> {
-        vec![
-            ("x_ref", self.last[0]),
-            ("y_ref", self.last[1]),
-            ("theta_ref", self.last[2]),
-            ("x_e", self.last[3]),
-            ("y_e", self.last[4]),
-            ("theta_e", self.last[5]),
-        ]
+    fn telemetry(&self) -> Telemetry {
+        Telemetry::Tracking(self.last)
     }
 
     fn status(&self, m: &Measurement) -> OuterStatus {

@@ -3,7 +3,9 @@
 //! paper's Figure 6).
 
 use super::{CsvTable, Figure, Panel, ReportError};
+use crate::sim::columns::{self as col, Column};
 use crate::sim::Record;
+use std::borrow::Cow;
 use std::path::{Path, PathBuf};
 
 /// What the report of one run shows: its labels, its record and the overlays of its path figure.
@@ -47,29 +49,21 @@ pub fn write_run(r: &RunView, dir: &Path) -> Result<Vec<PathBuf>, ReportError> {
             source: std::io::Error::new(std::io::ErrorKind::InvalidInput, why),
         }
     })?;
-    let table = csv_table(rec);
-    let delta: Vec<f64> = rec.e_r.iter().zip(&rec.e_l).map(|(a, b)| a - b).collect();
-    table.write(&csv)?;
+    csv_table(rec).write(&csv)?;
     let mut files = vec![csv];
     let title = run_title(r);
     let t = &rec.t;
     let path = path_panel(r);
     files.extend(Figure::grid(title.clone(), vec![path], 1).save(dir, &format!("{stem}-path"))?);
-    if let (Some(xe), Some(ye), Some(te)) =
-        (rec.extra("x_e"), rec.extra("y_e"), rec.extra("theta_e"))
-    {
+    let errors = [col::X_E, col::Y_E, col::THETA_E].map(|c| c.values(rec));
+    if let [Some(xe), Some(ye), Some(te)] = errors {
+        let line = |title: &str, c: Column, values: Cow<[f64]>| {
+            Panel::new(title, "t (s)", c.axis()).line(c.name, t.clone(), values.into_owned())
+        };
         let panels = vec![
-            Panel::new("Longitudinal error", "t (s)", "x_e (m)").line(
-                "x_e",
-                t.clone(),
-                xe.to_vec(),
-            ),
-            Panel::new("Lateral error", "t (s)", "y_e (m)").line("y_e", t.clone(), ye.to_vec()),
-            Panel::new("Heading error", "t (s)", "theta_e (rad)").line(
-                "theta_e",
-                t.clone(),
-                te.to_vec(),
-            ),
+            line("Longitudinal error", col::X_E, xe),
+            line("Lateral error", col::Y_E, ye),
+            line("Heading error", col::THETA_E, te),
         ];
         files.extend(
             Figure::grid(title.clone(), panels, 1)
@@ -78,37 +72,37 @@ pub fn write_run(r: &RunView, dir: &Path) -> Result<Vec<PathBuf>, ReportError> {
         );
     }
     let volts = Panel::new("Armature voltages", "t (s)", "voltage (V)")
-        .line("e_r", t.clone(), rec.e_r.clone())
-        .line("e_l", t.clone(), rec.e_l.clone())
-        .line("delta_e = e_r - e_l", t.clone(), delta);
+        .line(col::E_R.name, t.clone(), rec.e_r.clone())
+        .line(col::E_L.name, t.clone(), rec.e_l.clone())
+        .line("delta_e = e_r - e_l", t.clone(), col::DELTA_E.series(rec));
     files.extend(
         Figure::grid(title.clone(), vec![volts], 1).save(dir, &format!("{stem}-voltages"))?,
     );
     let vel = vec![
-        Panel::new("Speed", "t (s)", "v (m/s)")
-            .dashed("v_c", t.clone(), rec.v_c.clone())
-            .line("v", t.clone(), rec.v.clone()),
-        Panel::new("Yaw rate", "t (s)", "omega (rad/s)")
-            .dashed("omega_c", t.clone(), rec.omega_c.clone())
-            .line("omega", t.clone(), rec.omega.clone()),
+        Panel::new("Speed", "t (s)", col::V.axis())
+            .dashed(col::V_C.name, t.clone(), rec.v_c.clone())
+            .line(col::V.name, t.clone(), rec.v.clone()),
+        Panel::new("Yaw rate", "t (s)", col::OMEGA.axis())
+            .dashed(col::OMEGA_C.name, t.clone(), rec.omega_c.clone())
+            .line(col::OMEGA.name, t.clone(), rec.omega.clone()),
     ];
     files.extend(
         Figure::grid(title.clone(), vel, 1)
             .with_size(900, 800)
             .save(dir, &format!("{stem}-velocities"))?,
     );
-    if let Some(s) = rec.extra("mpc_progress") {
+    if let Some(s) = col::MPC_PROGRESS.values(rec) {
         // A race: v, omega and the larger wheel's friction use against the progress along the
         // centre line (the MPC's, updated at its ticks), so that laps and plants line up by place.
-        let s = s.to_vec();
+        let s = s.into_owned();
         let mut panels = vec![
-            Panel::new("Speed along the track", "s (m)", "v (m/s)").line(
-                "v",
+            Panel::new("Speed along the track", "s (m)", col::V.axis()).line(
+                col::V.name,
                 s.clone(),
                 rec.v.clone(),
             ),
-            Panel::new("Yaw rate along the track", "s (m)", "omega (rad/s)").line(
-                "omega",
+            Panel::new("Yaw rate along the track", "s (m)", col::OMEGA.axis()).line(
+                col::OMEGA.name,
                 s.clone(),
                 rec.omega.clone(),
             ),
@@ -129,67 +123,12 @@ pub fn write_run(r: &RunView, dir: &Path) -> Result<Vec<PathBuf>, ReportError> {
     Ok(files)
 }
 
-/// The record as a table: the signals, the physics plant's slip columns, the outer-tick marks
-/// and the outer loop's telemetry (wall-clock timings left out).
+/// The record as a table: every column of [`col::COLUMNS`] the record has, in that order.
 fn csv_table(rec: &Record) -> CsvTable {
-    let delta: Vec<f64> = rec.e_r.iter().zip(&rec.e_l).map(|(a, b)| a - b).collect();
-    let mut table = CsvTable::new(
-        [
-            "t", "x", "y", "theta", "v", "omega", "v_c", "omega_c", "e_r", "e_l", "delta_e",
-        ]
-        .iter()
-        .map(|s| s.to_string())
-        .collect(),
-        vec![
-            rec.t.clone(),
-            rec.x.clone(),
-            rec.y.clone(),
-            rec.theta.clone(),
-            rec.v.clone(),
-            rec.omega.clone(),
-            rec.v_c.clone(),
-            rec.omega_c.clone(),
-            rec.e_r.clone(),
-            rec.e_l.clone(),
-            delta,
-        ],
-    );
-    table.push_column("i_r", rec.i_r.clone());
-    table.push_column("i_l", rec.i_l.clone());
-    table.push_column("friction_use", rec.friction_use.clone());
-    for (name, col) in [
-        ("v_meas", &rec.v_meas),
-        ("omega_meas", &rec.omega_meas),
-        ("lateral_slip", &rec.lateral_slip),
-        ("wheel_slip_r", &rec.wheel_slip_r),
-        ("wheel_slip_l", &rec.wheel_slip_l),
-        ("normal_load_r", &rec.normal_load_r),
-        ("normal_load_l", &rec.normal_load_l),
-        ("normal_load_caster", &rec.normal_load_caster),
-    ] {
-        table.push_column(name, col.clone());
-    }
-    // The battery's columns, only when the robot has one (they are empty otherwise).
-    for (name, col) in [
-        ("supply_voltage", &rec.supply_voltage),
-        ("charge_used_ah", &rec.charge_used_ah),
-    ] {
-        if !col.is_empty() {
-            table.push_column(name, col.clone());
-        }
-    }
-    table.push_column(
-        "outer_tick",
-        rec.outer_tick
-            .iter()
-            .map(|&b| f64::from(u8::from(b)))
-            .collect(),
-    );
-    for (name, col) in &rec.extra {
-        // Wall-clock timings are measurements of this machine, not of the simulation: they stay
-        // out of the CSV so that the same scene writes the same file bit for bit.
-        if !name.ends_with("_ms") {
-            table.push_column(name.clone(), col.clone());
+    let mut table = CsvTable::default();
+    for c in col::COLUMNS {
+        if let Some(values) = c.values(rec) {
+            table.push_column(c.name, values.into_owned());
         }
     }
     table
@@ -217,8 +156,8 @@ fn path_panel(r: &RunView) -> Panel {
         path = path
             .series(super::Series::new(label, bx, by, super::SeriesStyle::Dashed).with_color(7));
     }
-    if let (Some(xr), Some(yr)) = (rec.extra("x_ref"), rec.extra("y_ref")) {
-        path = path.dashed("reference", xr.to_vec(), yr.to_vec());
+    if let (Some(xr), Some(yr)) = (col::X_REF.values(rec), col::Y_REF.values(rec)) {
+        path = path.dashed("reference", xr.into_owned(), yr.into_owned());
     }
     for (i, h) in r.horizons.iter().enumerate() {
         let label = if i == 0 {

@@ -1,9 +1,9 @@
 //! Refusing, at load, runs too large to record or too short to mean anything.
 //!
 //! The simulation records one sample per inner-loop step, so a run of `T` seconds at the inner
-//! rate `f` records `T f + 1` samples. A sample holds 13 `f64` columns and a flag plus the outer
-//! loop's telemetry (at most 13 more `f64` for the shipped controllers): at most 27 * 8 = 216
-//! bytes, counted as [`BYTES_PER_SAMPLE`] = 256. The default cap [`DEFAULT_MAX_SAMPLES`] = 2e6
+//! rate `f` records `T f + 1` samples. A sample holds 23 `f64` columns (two of them the
+//! battery's), 4 flags and the outer loop's telemetry (one 56-byte value for the shipped
+//! controllers): at most 244 bytes, counted as [`BYTES_PER_SAMPLE`] = 256. The default cap [`DEFAULT_MAX_SAMPLES`] = 2e6
 //! samples (2 000 s at 1 kHz, about 512 MB, twice that while a `Vec` grows) is 16 times the
 //! longest shipped scene (racing, 120 s at 1 kHz); `run --max-samples N` raises it.
 //!

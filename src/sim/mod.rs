@@ -3,6 +3,7 @@
 //! plant advances in `plant_substeps` steps per inner sample. Everything is recorded at the inner
 //! rate; [`Observer`]s watch every tick. A bad end (divergence) is an [`Outcome`], never a panic.
 
+pub mod columns;
 mod observer;
 mod outcome;
 mod record;
@@ -13,7 +14,7 @@ pub use outcome::Outcome;
 pub use record::Record;
 pub use track_limit::{TrackLimitMode, TrackLimits, Violation};
 
-use crate::control::{Command, OuterLoop, OuterStatus, PiController};
+use crate::control::{Command, OuterLoop, OuterStatus, PiController, Telemetry};
 use crate::plant::{Feedback, Measurement, Plant, PlantEvent};
 
 /// Rates and duration of a run.
@@ -213,7 +214,7 @@ where
     // Commands computed but not landed yet, with the sample each lands at (in order).
     let mut in_flight: std::collections::VecDeque<(usize, Command)> =
         std::collections::VecDeque::new();
-    let mut telemetry: Vec<(&'static str, f64)> = Vec::new();
+    let mut telemetry = Telemetry::None;
     let mut outcome = None;
     for k in 0..=n_steps {
         let mut m = plant.measurement();
@@ -264,7 +265,7 @@ where
             rec.charge_used_ah.push(s.charge_used_ah);
         }
         rec.outer_tick.push(tick);
-        rec.push_telemetry(&telemetry);
+        rec.push_telemetry(telemetry);
         if let Some(lim) = limits.as_deref_mut() {
             if let Some(v) = lim.check(m.t, &m.pose) {
                 if lim.mode == TrackLimitMode::Stop {

@@ -1,7 +1,13 @@
 //! The time series of a run, at the inner-loop rate.
+//!
+//! A struct of typed columns, not a `Vec` of samples: a figure or a metric reads one signal over
+//! the whole run as a contiguous slice (a panel's series, a peak), and 2e6 samples of ~25 `f64`
+//! pack without per-sample padding. Signals that come as one group per tick from one source (the
+//! outer loop's [`Telemetry`]) are stored as one typed value per sample. [`super::columns`] lists
+//! every signal with its name, unit and accessor; the CSV and the run figures read them there.
 
 use super::Outcome;
-use crate::control::Command;
+use crate::control::{Command, Telemetry};
 use crate::model::SlipTelemetry;
 use crate::plant::{Measurement, PlantEvent};
 
@@ -62,8 +68,10 @@ pub struct Record {
     pub supply_voltage: Vec<f64>,
     /// Charge drawn from the battery since the start, A h (empty without a battery).
     pub charge_used_ah: Vec<f64>,
-    /// Outer-loop telemetry columns (name, values), held between outer ticks.
-    pub extra: Vec<(String, Vec<f64>)>,
+    /// The outer loop's telemetry, held between outer ticks: empty while it has reported
+    /// nothing ([`Telemetry::None`]), else one per sample ([`Telemetry::None`] before its first
+    /// report). Wall-clock timings are not telemetry: the same scene records the same values.
+    pub telemetry: Vec<Telemetry>,
     /// True at the inner samples where the outer loop ran (its tick instants).
     pub outer_tick: Vec<bool>,
     /// Plant events.
@@ -106,19 +114,11 @@ impl Record {
             saturated: b(),
             supply_voltage: Vec::new(),
             charge_used_ah: Vec::new(),
-            extra: Vec::new(),
+            telemetry: Vec::new(),
             outer_tick: b(),
             events: Vec::new(),
             outcome: None,
         }
-    }
-
-    /// The telemetry column `name`, if recorded.
-    pub fn extra(&self, name: &str) -> Option<&[f64]> {
-        self.extra
-            .iter()
-            .find(|(n, _)| n == name)
-            .map(|(_, v)| v.as_slice())
     }
 
     /// The instants at which the outer loop ran, s.
@@ -141,19 +141,22 @@ impl Record {
         self.t.is_empty()
     }
 
-    pub(crate) fn push_telemetry(&mut self, telemetry: &[(&'static str, f64)]) {
-        for (name, value) in telemetry {
-            match self.extra.iter_mut().find(|(n, _)| n == name) {
-                Some((_, col)) => col.push(*value),
-                None => {
-                    let mut col = vec![f64::NAN; self.t.len() - 1];
-                    col.push(*value);
-                    self.extra.push((name.to_string(), col));
-                }
+    /// Records `telemetry` for the sample just pushed; nothing while every report so far is
+    /// [`Telemetry::None`].
+    pub(crate) fn push_telemetry(&mut self, telemetry: Telemetry) {
+        if self.telemetry.is_empty() {
+            if telemetry == Telemetry::None {
+                return;
             }
+            self.telemetry = vec![Telemetry::None; self.t.len() - 1];
         }
+        self.telemetry.push(telemetry);
     }
 
+    /// The difference of the armature voltages e_r - e_l at sample `i`, V.
+    pub fn delta_e_at(&self, i: usize) -> f64 {
+        self.e_r[i] - self.e_l[i]
+    }
     /// The inner loop's inputs and the plant's slip telemetry of the step that led to this sample.
     pub(crate) fn push_contact(&mut self, meas: (f64, f64), tel: Option<SlipTelemetry>) {
         self.v_meas.push(meas.0);

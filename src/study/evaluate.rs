@@ -4,6 +4,7 @@ use super::metrics::{CommonMetrics, RacingMetrics, TrackingMetrics};
 use crate::control::mpc::MpcStats;
 use crate::plant::PlantEvent;
 use crate::robot::Robot;
+use crate::sim::columns::{Column, DELTA_E, THETA_E, X_E, Y_E};
 use crate::sim::Record;
 use crate::track::{analyse_run, Footprint, Track};
 
@@ -23,7 +24,7 @@ fn peak(x: &[f64], t: &[f64]) -> (f64, f64) {
 
 /// The metrics every run has.
 pub fn common_metrics(r: &Record) -> CommonMetrics {
-    let delta: Vec<f64> = r.e_r.iter().zip(&r.e_l).map(|(a, b)| a - b).collect();
+    let delta = DELTA_E.series(r);
     let sat = r.saturated.iter().filter(|&&s| s).count();
     let (max_delta, t_delta) = peak(&delta, &r.t);
     let (max_r, t_r) = peak(&r.e_r, &r.t);
@@ -68,8 +69,8 @@ pub fn common_metrics(r: &Record) -> CommonMetrics {
 
 /// Tracking metrics; `omega_r_max` is the largest reference yaw rate, rad/s.
 pub fn tracking_metrics(r: &Record, omega_r_max: f64) -> TrackingMetrics {
-    let col = |n: &str| r.extra(n).unwrap_or(&[]);
-    let ye = col("y_e");
+    let col = |c: Column| c.series(r);
+    let (xe, ye, te) = (col(X_E), col(Y_E), col(THETA_E));
     let rms = if ye.is_empty() {
         0.0
     } else {
@@ -81,9 +82,9 @@ pub fn tracking_metrics(r: &Record, omega_r_max: f64) -> TrackingMetrics {
     } else {
         0.0
     };
-    let (max_x, t_x) = peak(col("x_e"), &r.t);
-    let (max_y, t_y) = peak(ye, &r.t);
-    let (max_h, t_h) = peak(col("theta_e"), &r.t);
+    let (max_x, t_x) = peak(&xe, &r.t);
+    let (max_y, t_y) = peak(&ye, &r.t);
+    let (max_h, t_h) = peak(&te, &r.t);
     TrackingMetrics {
         common: common_metrics(r),
         max_abs_x_error: max_x,

@@ -59,7 +59,7 @@ pub use sensitivity::PositionSensitivity;
 pub use stats::MpcStats;
 
 use crate::control::PiGains;
-use crate::control::{Command, OuterLoop, OuterStatus};
+use crate::control::{Command, OuterLoop, OuterStatus, RacingTelemetry, Telemetry};
 use crate::plant::Measurement;
 use crate::robot::Robot;
 use crate::track::{Footprint, LapCounter, Track};
@@ -342,15 +342,15 @@ impl OuterLoop for RacingMpc {
         self.step(m)
     }
 
-    fn telemetry(&self) -> Vec<(&'static str, f64)> {
-        vec![
-            ("mpc_progress", self.laps.progress()),
-            ("mpc_laps", self.laps.laps() as f64),
-            ("mpc_qp_failures", self.stats.qp_failures as f64),
-            ("mpc_iterations", self.stats.last_iterations as f64),
-            ("mpc_rho", self.stats.last_rho),
-            ("mpc_outside", self.last_outside),
-        ]
+    fn telemetry(&self) -> Telemetry {
+        Telemetry::Racing(RacingTelemetry {
+            progress: self.laps.progress(),
+            laps: self.laps.laps(),
+            qp_failures: self.stats.qp_failures,
+            iterations: self.stats.last_iterations,
+            rho: self.stats.last_rho,
+            outside: self.last_outside,
+        })
     }
 
     /// Finished when the laps asked for are driven; else diverged when the prediction blew up
