@@ -219,21 +219,6 @@ impl PlantChoice {
     }
 }
 
-/// What the report of run `r` shows.
-pub fn view(r: &crate::study::RunResult) -> crate::report::run_report::RunView<'_> {
-    crate::report::run_report::RunView {
-        scene: &r.scene,
-        robot: &r.robot,
-        plant: r.plant.name(),
-        record: &r.record,
-        borders: &r.borders,
-        mpc_horizon: r.mpc_horizon,
-        horizons: &r.horizons,
-        outcome: r.label(),
-        completed: r.outcome.is_completed(),
-    }
-}
-
 /// A progress bar on stderr for a run of `total` simulated seconds, hidden when `quiet`: it
 /// counts simulated time in seconds ("12.3/43.2 s simulated"), its position set in ms.
 pub fn progress_bar(total: f64, label: &str, quiet: bool) -> indicatif::ProgressBar {

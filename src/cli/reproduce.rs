@@ -292,7 +292,7 @@ fn tracking_part(
     for (_, r) in &rows {
         for row in r {
             let sub = dir.join("tracking").join(&row.result.scene);
-            let files = write_run_csv(&super::view(&row.result), &sub, a.full_rate_csv)?;
+            let files = write_run_csv(&row.result, &sub, a.full_rate_csv)?;
             tracking_figs.extend(files.into_iter().filter(|f| {
                 let n = f.to_string_lossy();
                 n.contains("pi3") && (n.ends_with("-errors.png") || n.ends_with("-voltages.png"))
@@ -360,7 +360,7 @@ fn racing_part(
             let sub = dir
                 .join("racing")
                 .join(format!("{}-h{}", r.result.scene, r.horizon));
-            let files = write_run_csv(&super::view(&r.result), &sub, a.full_rate_csv)?;
+            let files = write_run_csv(&r.result, &sub, a.full_rate_csv)?;
             racing_figs.extend(files.into_iter().filter(|f| {
                 let n = f.to_string_lossy();
                 n.ends_with("-path.png") || (r.horizon == 15 && n.ends_with("-voltages.png"))

@@ -1,6 +1,6 @@
 //! `diffdrive run SCENE.ron [--plant lpv|nonlinear|physics|all] [--out DIR] [--json]`.
 
-use super::{progress_bar, view, CliError, PlantChoice};
+use super::{progress_bar, CliError, PlantChoice};
 use crate::plant::PlantKind;
 use crate::report::run_report::write_run;
 use crate::scene::{load_scene_with, SceneTask};
@@ -107,7 +107,7 @@ pub fn run(a: RunArgs) -> Result<(), CliError> {
     // The bars are cleared before the summary is printed, so the two never interleave.
     let _ = multi.clear();
     for r in &results {
-        let files = write_run(&view(r), &out)?;
+        let files = write_run(r, &out)?;
         print_result(r, &files, a.json);
     }
     if !a.json {

@@ -142,10 +142,7 @@ fn tracking(a: StudyArgs) -> Result<(), CliError> {
         }
         tracking_figure(*plant, rows, &out)?;
         for r in rows {
-            crate::report::run_report::write_run(
-                &super::view(&r.result),
-                &out.join(&r.result.scene),
-            )?;
+            crate::report::run_report::write_run(&r.result, &out.join(&r.result.scene))?;
         }
     }
     finish(&out, "tracking", &to_json(&summary), &text, a.json)
@@ -325,7 +322,7 @@ fn racing(a: StudyArgs) -> Result<(), CliError> {
         crate::report::lap_time_figure::lap_time_figure(*plant, rows, &horizons, &out)?;
         for r in rows.iter().filter(|r| r.horizon == 15 || r.horizon == 25) {
             crate::report::run_report::write_run(
-                &super::view(&r.result),
+                &r.result,
                 &out.join(format!("{}-h{}", r.result.scene, r.horizon)),
             )?;
         }

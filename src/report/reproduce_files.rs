@@ -3,8 +3,9 @@
 
 use std::path::{Path, PathBuf};
 
-use super::run_report::{write_run, RunView};
+use super::run_report::write_run;
 use super::ReportError;
+use crate::study::RunResult;
 
 /// Writes `text` to `path`, creating its folder.
 pub fn write_text(path: &Path, text: &str) -> Result<(), ReportError> {
@@ -24,7 +25,7 @@ pub fn write_text(path: &Path, text: &str) -> Result<(), ReportError> {
 /// outer ticks (the `outer_tick` column is 1), the rate at which the controller acts, and the
 /// SVG copies of its figures are removed (the PNGs stay); returns the files left.
 pub fn write_run_csv(
-    r: &RunView,
+    r: &RunResult,
     dir: &Path,
     full_rate: bool,
 ) -> Result<Vec<PathBuf>, ReportError> {

@@ -5,42 +5,20 @@
 use super::{CsvTable, Figure, Panel, ReportError};
 use crate::sim::columns::{self as col, Column};
 use crate::sim::Record;
+use crate::study::RunResult;
 use std::borrow::Cow;
 use std::path::{Path, PathBuf};
-
-/// What the report of one run shows: its labels, its record and the overlays of its path figure.
-#[derive(Clone, Debug)]
-pub struct RunView<'a> {
-    /// Scene name.
-    pub scene: &'a str,
-    /// Robot name.
-    pub robot: &'a str,
-    /// Plant name (`lpv`, `nonlinear`, `physics`).
-    pub plant: &'a str,
-    /// The time series.
-    pub record: &'a Record,
-    /// Track borders (polylines, m), empty without a track.
-    pub borders: &'a [Vec<(f64, f64)>],
-    /// The MPC's prediction horizon H_p (shown in the titles); `None` without an MPC.
-    pub mpc_horizon: Option<usize>,
-    /// Predicted horizons (polylines, m) to draw on the path, empty without an MPC.
-    pub horizons: &'a [Vec<(f64, f64)>],
-    /// How the run ended (`completed`, `off_track`, `aborted`, ...), shown in the titles.
-    pub outcome: String,
-    /// True when the task was done; otherwise the path marks where the run ended.
-    pub completed: bool,
-}
 
 /// Writes `<robot>-<plant>.csv` and `<robot>-<plant>-{path,errors,voltages,velocities}` figures
 /// (SVG and PNG) into `dir`, and for a race `<robot>-<plant>-along-s` (v, omega and friction use
 /// against the progress along the centre line); returns the files written.
-pub fn write_run(r: &RunView, dir: &Path) -> Result<Vec<PathBuf>, ReportError> {
+pub fn write_run(r: &RunResult, dir: &Path) -> Result<Vec<PathBuf>, ReportError> {
     std::fs::create_dir_all(dir).map_err(|e| ReportError::CreateDir {
         path: dir.to_path_buf(),
         source: e,
     })?;
-    let rec = r.record;
-    let stem = format!("{}-{}", r.robot, r.plant);
+    let rec = &r.record;
+    let stem = format!("{}-{}", r.robot, r.plant.name());
     // Every file below is `dir` joined with the stem and a fixed suffix: checking the stem's CSV
     // checks them all.
     let csv = crate::scene::names::join_inside(dir, &format!("{stem}.csv")).map_err(|why| {
@@ -135,20 +113,23 @@ fn csv_table(rec: &Record) -> CsvTable {
 }
 
 /// A run figure's title: scene, robot, plant, H_p (racing) and outcome.
-pub fn run_title(r: &RunView) -> String {
+pub fn run_title(r: &RunResult) -> String {
     let horizon = r
         .mpc_horizon
         .map_or(String::new(), |h| format!(", H_p = {h}"));
     format!(
         "{} — {} on the {} plant{horizon}: {}",
-        r.scene, r.robot, r.plant, r.outcome
+        r.scene,
+        r.robot,
+        r.plant.name(),
+        r.label()
     )
 }
 
 /// The path panel: track borders, reference, faint predicted horizons, the driven path on top,
 /// and a marker where an unfinished run ended.
-fn path_panel(r: &RunView) -> Panel {
-    let rec = r.record;
+fn path_panel(r: &RunResult) -> Panel {
+    let rec = &r.record;
     let mut path = Panel::new("Path", "x (m)", "y (m)").equal_aspect();
     for (i, b) in r.borders.iter().enumerate() {
         let label = if i == 0 { "track border" } else { "" };
@@ -181,10 +162,11 @@ fn path_panel(r: &RunView) -> Panel {
         )
         .with_color(1),
     );
-    if let (false, Some(&x), Some(&y)) = (r.completed, rec.x.last(), rec.y.last()) {
+    let completed = r.outcome.is_completed();
+    if let (false, Some(&x), Some(&y)) = (completed, rec.x.last(), rec.y.last()) {
         path = path.series(
             super::Series::new(
-                format!("run ended here ({})", r.outcome),
+                format!("run ended here ({})", r.label()),
                 vec![x],
                 vec![y],
                 super::SeriesStyle::Points,

@@ -86,6 +86,11 @@ impl TrackLimits {
         Some(v)
     }
 
+    /// The track the rule applies to.
+    pub fn track(&self) -> &Track {
+        &self.track
+    }
+
     /// The arc length of a point's projection on the centre line, m.
     pub fn s_of(&mut self, x: f64, y: f64) -> f64 {
         let p = self.track.project(&nalgebra::Vector2::new(x, y), self.hint);

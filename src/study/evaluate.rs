@@ -1,12 +1,131 @@
-//! Evaluating a run: the typed metrics of its record, and its outcome flags.
+//! Evaluating a run: everything derived from its record — the typed metrics of its task, its
+//! flags, its outcome and notes — computed once here, into the [`RunResult`] that the report,
+//! the studies and the sweeps read.
 
-use super::metrics::{CommonMetrics, RacingMetrics, TrackingMetrics};
+use super::flags::Flags;
+use super::metrics::{CommonMetrics, Metrics, RacingMetrics, TrackingMetrics};
+use super::run::{run_settings, Simulated};
 use crate::control::mpc::MpcStats;
 use crate::plant::PlantEvent;
+use crate::plant::PlantKind;
 use crate::robot::Robot;
+use crate::scene::{Scene, SceneTask};
 use crate::sim::columns::{Column, DELTA_E, THETA_E, X_E, Y_E};
 use crate::sim::Record;
+use crate::sim::{Outcome, TrackLimitMode};
 use crate::track::{analyse_run, Footprint, Track};
+
+/// The result of one run.
+#[derive(Clone, Debug)]
+pub struct RunResult {
+    /// Scene name.
+    pub scene: String,
+    /// Robot name (from the scene).
+    pub robot: String,
+    /// Plant it ran on.
+    pub plant: PlantKind,
+    /// The time series.
+    pub record: Record,
+    /// The metrics of the run's task.
+    pub metrics: Metrics,
+    /// How the run ended.
+    pub outcome: Outcome,
+    /// What happened on the way (saturation, slip), with when.
+    pub flags: Flags,
+    /// Human-readable notes (how a bad end happened, guideline warnings).
+    pub notes: Vec<String>,
+    /// Track borders (for figures), empty without a track.
+    pub borders: Vec<Vec<(f64, f64)>>,
+    /// The racing MPC's prediction horizon H_p; `None` without an MPC.
+    pub mpc_horizon: Option<usize>,
+    /// MPC predicted horizons (x, y), one every [`super::observers::HORIZON_EVERY`] steps; empty
+    /// without an MPC.
+    pub horizons: Vec<Vec<(f64, f64)>>,
+    /// A race's settings as run (horizon, contact, mu, v_max, border inset, track limits and
+    /// the MPC's options); `None` for other tasks.
+    pub settings: Option<serde_json::Value>,
+}
+
+impl RunResult {
+    /// The outcome's name, the cause of the run's end (`completed`, `off_track`, `aborted`,
+    /// ...); the flags raised on the way are in `flags`, each with its time.
+    pub fn label(&self) -> String {
+        self.outcome.name().to_string()
+    }
+}
+
+/// Evaluates the simulated run of robot `case` of `scene` on `plant`: its metrics, flags,
+/// outcome and notes.
+pub fn evaluate(scene: &Scene, case: usize, plant: PlantKind, sim: Simulated) -> RunResult {
+    let Simulated {
+        record,
+        mut notes,
+        walls,
+        mut race,
+    } = sim;
+    let (_, robot) = &scene.robots[case];
+    let metrics = match (&scene.task, &race) {
+        (SceneTask::Racing { .. }, Some(r)) => Metrics::Racing(racing_metrics(
+            &record,
+            r.limits.track(),
+            robot,
+            &r.stats,
+            &r.step_ms,
+        )),
+        (SceneTask::Tracking { reference, .. }, _) => {
+            let w_r = reference.max_curvature() * reference.speed;
+            Metrics::Tracking(tracking_metrics(&record, w_r))
+        }
+        _ => Metrics::Commands(common_metrics(&record)),
+    };
+    let outcome = record.outcome.clone().unwrap_or(Outcome::Completed);
+    if let (Some(b), Some(&used)) = (scene.effects.battery, record.charge_used_ah.last()) {
+        if used > b.capacity_ah {
+            notes.push(format!(
+                "note: the battery ran past empty ({used:.3} A h drawn of {} A h): its open \
+                 circuit stayed at voltage_empty = {} V",
+                b.capacity_ah, b.voltage_empty
+            ));
+        }
+    }
+    if let Some(why) = outcome.describe() {
+        notes.push(why);
+    }
+    let limits = race.as_mut().map(|r| &mut r.limits);
+    let first_violation = limits.as_ref().and_then(|l| l.first);
+    let flags = match limits {
+        Some(l) => {
+            let mode = l.mode;
+            let flags = Flags::of(&record, Some(&mut |x, y| l.s_of(x, y)), first_violation);
+            if let (Some(v), TrackLimitMode::Count) = (first_violation, mode) {
+                notes.push(format!(
+                    "track limits (Count): first violation at t = {:.3} s, s = {:.2} m, {:.3} m \
+                     beyond the border; the race went on",
+                    v.t, v.s, v.depth
+                ));
+            }
+            flags
+        }
+        None => Flags::of(&record, None, None),
+    };
+    RunResult {
+        scene: scene.name.clone(),
+        robot: scene.robots[case].0.name.clone(),
+        plant,
+        flags,
+        settings: run_settings(scene, case, plant),
+        record,
+        metrics,
+        outcome,
+        notes,
+        borders: walls,
+        mpc_horizon: match &scene.task {
+            SceneTask::Racing { mpc, .. } => Some(mpc.horizon),
+            _ => None,
+        },
+        horizons: race.map(|r| r.horizons).unwrap_or_default(),
+    }
+}
 
 /// Friction use above which a real robot would slip.
 pub const SLIP_THRESHOLD: f64 = 1.0;

@@ -1,56 +1,27 @@
 //! Running one robot of a scene on one plant, in three steps: [`build`] the plant, the inner loop
-//! and the task's outer loop; [`crate::sim::simulate`] them; evaluate the record into typed
-//! metrics, an [`Outcome`] and [`Flags`].
+//! and the task's outer loop; simulate them ([`simulate_setup`], [`crate::sim::simulate`]);
+//! evaluate the record ([`super::evaluate::evaluate`]) into a [`RunResult`].
 
-use super::evaluate::{common_metrics, racing_metrics, tracking_metrics};
-use super::flags::Flags;
-use super::metrics::Metrics;
+pub use super::evaluate::RunResult;
 use super::observers::RacingCapture;
-use crate::control::mpc::RacingMpc;
+use crate::control::mpc::{MpcStats, RacingMpc};
 use crate::control::{Command, OuterLoop, PiController, ScriptedCommands, TrackingController};
 use crate::model::{LpvPlant, Pose};
 use crate::plant::{build_plant, Plant, PlantKind};
 use crate::scene::schema::{sequence_at, CommandPiece};
 use crate::scene::{Scene, SceneTask};
 use crate::sim::{
-    simulate, simulate_on_track, Observer, OnOuterTick, Outcome, Record, SimConfig, TrackLimitMode,
+    simulate, simulate_on_track, Observer, OnOuterTick, Record, SimConfig, TrackLimitMode,
     TrackLimits,
 };
 use std::path::PathBuf;
 
-/// The result of one run.
-#[derive(Clone, Debug)]
-pub struct RunResult {
-    /// Scene name.
-    pub scene: String,
-    /// Robot name (from the scene).
-    pub robot: String,
-    /// Plant it ran on.
-    pub plant: PlantKind,
-    /// The time series.
-    pub record: Record,
-    /// The metrics of the run's task.
-    pub metrics: Metrics,
-    /// How the run ended.
-    pub outcome: Outcome,
-    /// What happened on the way (saturation, slip), with when.
-    pub flags: Flags,
-    /// Human-readable notes (how a bad end happened, guideline warnings).
-    pub notes: Vec<String>,
-    /// Track borders (for figures), empty without a track.
-    pub borders: Vec<Vec<(f64, f64)>>,
-    /// The racing MPC's prediction horizon H_p; `None` without an MPC.
-    pub mpc_horizon: Option<usize>,
-    /// MPC predicted horizons (x, y), one every [`super::observers::HORIZON_EVERY`] steps; empty
-    /// without an MPC.
-    pub horizons: Vec<Vec<(f64, f64)>>,
-    /// A race's settings as run (horizon, contact, mu, v_max, border inset, track limits and
-    /// the MPC's options); `None` for other tasks.
-    pub settings: Option<serde_json::Value>,
-}
-
 /// The settings a race ran with, for its JSON: every option that changes the lap.
-fn race_settings(scene: &Scene, case: usize, plant: PlantKind) -> Option<serde_json::Value> {
+pub(super) fn race_settings(
+    scene: &Scene,
+    case: usize,
+    plant: PlantKind,
+) -> Option<serde_json::Value> {
     let SceneTask::Racing {
         mpc, track_limits, ..
     } = &scene.task
@@ -87,7 +58,11 @@ fn race_settings(scene: &Scene, case: usize, plant: PlantKind) -> Option<serde_j
 /// The settings of a run for its JSON: a race's ([`race_settings`]), and `effects` with the
 /// effective values when the scene has an `effects` section that changes anything; `None` for
 /// other runs.
-fn run_settings(scene: &Scene, case: usize, plant: PlantKind) -> Option<serde_json::Value> {
+pub(super) fn run_settings(
+    scene: &Scene,
+    case: usize,
+    plant: PlantKind,
+) -> Option<serde_json::Value> {
     let race = race_settings(scene, case, plant);
     if scene.effects == crate::plant::effects::EffectsSpec::default() {
         return race;
@@ -98,14 +73,6 @@ fn run_settings(scene: &Scene, case: usize, plant: PlantKind) -> Option<serde_js
     };
     obj.insert("effects".into(), scene.effects.echo(scene.inner.rate_hz));
     Some(serde_json::Value::Object(obj))
-}
-
-impl RunResult {
-    /// The outcome's name, the cause of the run's end (`completed`, `off_track`, `aborted`,
-    /// ...); the flags raised on the way are in `flags`, each with its time.
-    pub fn label(&self) -> String {
-        self.outcome.name().to_string()
-    }
 }
 
 /// Options of a run beyond the scene.
@@ -266,7 +233,8 @@ pub fn run_case(
     run_case_with(scene, case, plant, &RunOptions::default(), on_tick)
 }
 
-/// [`run_case`] with options (QP dumps).
+/// [`run_case`] with options (QP dumps): [`build`], [`simulate_setup`], then
+/// [`super::evaluate::evaluate`].
 pub fn run_case_with(
     scene: &Scene,
     case: usize,
@@ -274,26 +242,54 @@ pub fn run_case_with(
     opts: &RunOptions,
     on_tick: impl FnMut(f64),
 ) -> RunResult {
-    let mut s = build(scene, case, plant);
+    let setup = build(scene, case, plant);
+    let simulated = simulate_setup(setup, scene, case, opts, on_tick);
+    super::evaluate::evaluate(scene, case, plant, simulated)
+}
+
+/// What a race adds to its record for the evaluation.
+pub struct RaceRun {
+    /// The track-limit rule as it stands at the end of the run (its first violation).
+    pub limits: TrackLimits,
+    /// The MPC's counters at the end.
+    pub stats: MpcStats,
+    /// Wall time of each MPC step, ms (not part of the record: it differs from run to run).
+    pub step_ms: Vec<f64>,
+    /// Predicted horizons (x, y), one every [`super::observers::HORIZON_EVERY`] steps.
+    pub horizons: Vec<Vec<(f64, f64)>>,
+}
+
+/// A run simulated and not yet evaluated.
+pub struct Simulated {
+    /// The time series and the outcome.
+    pub record: Record,
+    /// Notes made while building and running.
+    pub notes: Vec<String>,
+    /// Track walls (closed polylines, m), empty without a track.
+    pub walls: Vec<Vec<(f64, f64)>>,
+    /// The race's extras; `None` for other tasks.
+    pub race: Option<RaceRun>,
+}
+
+/// Simulates `s` (built from robot `case` of `scene`); `on_tick` gets the simulated time at
+/// every outer tick.
+pub fn simulate_setup(
+    mut s: Setup,
+    scene: &Scene,
+    case: usize,
+    opts: &RunOptions,
+    on_tick: impl FnMut(f64),
+) -> Simulated {
     let mut progress = OnOuterTick(on_tick);
-    let mut limits: Option<TrackLimits> = None;
-    let (record, metrics, horizons) = match &mut s.outer {
-        Outer::Commands(c) => {
-            let rec = run(&mut s.plant, &mut s.inner, c, &s.sim, &mut progress);
-            let m = Metrics::Commands(common_metrics(&rec));
-            (rec, m, Vec::new())
-        }
-        Outer::Tracking(c) => {
-            let rec = run(&mut s.plant, &mut s.inner, c, &s.sim, &mut progress);
-            let w_r = match &scene.task {
-                SceneTask::Tracking { reference, .. } => {
-                    reference.max_curvature() * reference.speed
-                }
-                _ => 0.0,
-            };
-            let m = Metrics::Tracking(tracking_metrics(&rec, w_r));
-            (rec, m, Vec::new())
-        }
+    let (record, race) = match &mut s.outer {
+        Outer::Commands(c) => (
+            run(&mut s.plant, &mut s.inner, c, &s.sim, &mut progress),
+            None,
+        ),
+        Outer::Tracking(c) => (
+            run(&mut s.plant, &mut s.inner, c, &s.sim, &mut progress),
+            None,
+        ),
         Outer::Racing(mpc) => {
             let mut capture = RacingCapture::new(opts.dump_qp.clone());
             let (_, robot) = &scene.robots[case];
@@ -302,14 +298,14 @@ pub fn run_case_with(
                 _ => TrackLimitMode::Stop,
             };
             let footprint = crate::track::Footprint::of(robot);
-            let mut lim = TrackLimits::new(mpc.track().clone(), footprint, mode);
+            let mut limits = TrackLimits::new(mpc.track().clone(), footprint, mode);
             let rec = simulate_on_track(
                 s.plant.as_mut(),
                 &mut s.inner,
                 mpc.as_mut(),
                 &s.sim,
                 &mut (&mut progress, &mut capture),
-                Some(&mut lim),
+                Some(&mut limits),
             );
             if capture.dump_errors > 0 {
                 s.notes.push(format!(
@@ -317,57 +313,20 @@ pub fn run_case_with(
                     capture.dump_errors
                 ));
             }
-            let (_, robot) = &scene.robots[case];
-            let track = mpc.track();
-            let stats = mpc.stats();
-            let m = Metrics::Racing(racing_metrics(&rec, track, robot, &stats, &capture.step_ms));
-            limits = Some(lim);
-            (rec, m, capture.horizons)
+            let race = RaceRun {
+                limits,
+                stats: mpc.stats(),
+                step_ms: capture.step_ms,
+                horizons: capture.horizons,
+            };
+            (rec, Some(race))
         }
     };
-    let outcome = record.outcome.clone().unwrap_or(Outcome::Completed);
-    if let (Some(b), Some(&used)) = (scene.effects.battery, record.charge_used_ah.last()) {
-        if used > b.capacity_ah {
-            s.notes.push(format!(
-                "note: the battery ran past empty ({used:.3} A h drawn of {} A h): its open \
-                 circuit stayed at voltage_empty = {} V",
-                b.capacity_ah, b.voltage_empty
-            ));
-        }
-    }
-    if let Some(why) = outcome.describe() {
-        s.notes.push(why);
-    }
-    let first_violation = limits.as_ref().and_then(|l| l.first);
-    let flags = match limits.as_mut() {
-        Some(l) => Flags::of(&record, Some(&mut |x, y| l.s_of(x, y)), first_violation),
-        None => Flags::of(&record, None, None),
-    };
-    if let (Some(v), Some(l)) = (first_violation, &limits) {
-        if l.mode == TrackLimitMode::Count {
-            s.notes.push(format!(
-                "track limits (Count): first violation at t = {:.3} s, s = {:.2} m, {:.3} m \
-                 beyond the border; the race went on",
-                v.t, v.s, v.depth
-            ));
-        }
-    }
-    RunResult {
-        scene: scene.name.clone(),
-        robot: scene.robots[case].0.name.clone(),
-        plant,
-        flags,
-        settings: run_settings(scene, case, plant),
+    Simulated {
         record,
-        metrics,
-        outcome,
         notes: s.notes,
-        borders: s.walls,
-        mpc_horizon: match &scene.task {
-            SceneTask::Racing { mpc, .. } => Some(mpc.horizon),
-            _ => None,
-        },
-        horizons,
+        walls: s.walls,
+        race,
     }
 }
 
