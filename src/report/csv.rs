@@ -1,4 +1,5 @@
-//! CSV tables of f64 columns, written with shortest round-trip number formatting.
+//! CSV tables of f64 columns, written with shortest round-trip number formatting: the `csv`
+//! crate quotes and joins the fields, [`format_value`] writes each number.
 
 use std::path::Path;
 
@@ -22,15 +23,6 @@ pub fn format_value(v: f64) -> String {
         String::new()
     } else {
         v.to_string()
-    }
-}
-
-/// Quote a header field if it contains a comma, quote or line break (RFC 4180).
-fn quote_header(h: &str) -> String {
-    if h.contains([',', '"', '\n', '\r']) {
-        format!("\"{}\"", h.replace('"', "\"\""))
-    } else {
-        h.to_string()
     }
 }
 
@@ -67,23 +59,28 @@ impl CsvTable {
         Ok(n)
     }
 
-    /// The CSV text: a header row, then one line per row, each ending in `\n`.
+    /// The CSV text: a header row, then one line per row, each ending in `\n`; a field with a
+    /// comma, quote or line break is quoted (RFC 4180), and so is a row whose only cell is
+    /// empty (`""`: a blank line would be skipped by readers). A table without columns is one
+    /// empty line.
     pub fn to_csv_string(&self) -> Result<String, ReportError> {
         let n = self.rows()?;
-        let mut out = String::new();
-        let header: Vec<String> = self.headers.iter().map(|h| quote_header(h)).collect();
-        out.push_str(&header.join(","));
-        out.push('\n');
-        for r in 0..n {
-            for (c, col) in self.columns.iter().enumerate() {
-                if c > 0 {
-                    out.push(',');
-                }
-                out.push_str(&format_value(col[r]));
-            }
-            out.push('\n');
+        if self.headers.is_empty() {
+            return Ok("\n".to_string());
         }
-        Ok(out)
+        let invalid = |e: &dyn std::fmt::Display| ReportError::InvalidTable(e.to_string());
+        let mut w = csv::WriterBuilder::new()
+            .flexible(true)
+            .from_writer(Vec::new());
+        w.write_record(&self.headers).map_err(|e| invalid(&e))?;
+        let mut row = Vec::with_capacity(self.columns.len());
+        for r in 0..n {
+            row.clear();
+            row.extend(self.columns.iter().map(|col| format_value(col[r])));
+            w.write_record(&row).map_err(|e| invalid(&e))?;
+        }
+        let bytes = w.into_inner().map_err(|e| invalid(&e))?;
+        String::from_utf8(bytes).map_err(|e| invalid(&e))
     }
 
     /// Write the table to `path` (the parent directory must exist).
