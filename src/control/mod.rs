@@ -7,6 +7,7 @@ pub mod loop_analysis;
 pub mod mpc;
 pub mod outer;
 pub mod pi;
+pub mod telemetry;
 pub mod tracking;
 pub mod weights;
 
@@ -16,7 +17,8 @@ pub use inner_margins::InnerMargins;
 pub use loop_analysis::{
     closed_loop_system, ChannelMetrics, LoopAnalysis, LoopTransfers, PaperTable2, Peak, Peaks,
 };
-pub use outer::{Command, OuterLoop, ScriptedCommands};
+pub use outer::{Command, OuterLoop, OuterStatus, ScriptedCommands};
 pub use pi::{Discretization, PiController, PiGains};
+pub use telemetry::{RacingTelemetry, Telemetry, TrackingTelemetry};
 pub use tracking::{TrackingController, TrackingDesign, TrackingGains};
 pub use weights::{Weight, Weights};

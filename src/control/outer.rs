@@ -1,6 +1,7 @@
 //! The outer loop's interface: whatever sets (v_c, omega_c) for the inner loop — the Lyapunov
 //! tracker, the racing MPC or a scripted sequence — sees only a [`Measurement`].
 
+use super::Telemetry;
 use crate::plant::Measurement;
 
 /// The command the outer loop sends the inner loop.
@@ -16,23 +17,29 @@ pub struct Command {
 pub trait OuterLoop: Send {
     /// The command for the next outer period, from the current measurement.
     fn command(&mut self, m: &Measurement) -> Command;
-    /// Named values to record at each outer tick (held between ticks), e.g. tracking errors.
-    fn telemetry(&self) -> Vec<(&'static str, f64)> {
-        Vec::new()
+    /// What to record at each outer tick (held between ticks), e.g. tracking errors.
+    fn telemetry(&self) -> Telemetry {
+        Telemetry::None
     }
-    /// True when the task is over (reference finished, laps done); the run then completes.
-    fn finished(&self, _m: &Measurement) -> bool {
-        false
+    /// Where the task stands at measurement `m`, asked at every outer tick before
+    /// [`OuterLoop::command`]: anything but [`OuterStatus::Running`] ends the run.
+    fn status(&self, _m: &Measurement) -> OuterStatus {
+        OuterStatus::Running
     }
-    /// A reason to stop early that is the outer loop's to report (e.g. left the track).
-    fn abort(&self) -> Option<String> {
-        None
-    }
-    /// What blew up inside the controller (a non-finite or runaway prediction), when something
-    /// did: the run then ends as diverged, not aborted.
-    fn diverged(&self) -> Option<String> {
-        None
-    }
+}
+
+/// Where an outer loop's task stands; the simulator ends the run on anything but `Running`.
+#[derive(Clone, Debug, PartialEq)]
+pub enum OuterStatus {
+    /// The task goes on.
+    Running,
+    /// The task is over (reference finished, laps done): the run completes.
+    Finished,
+    /// The outer loop stops the run for a reason of the task (e.g. the robot left the track).
+    Aborted(String),
+    /// Something blew up inside the controller (a non-finite or runaway prediction): the run
+    /// ends as diverged, not aborted.
+    Diverged(String),
 }
 
 /// A scripted outer loop: a piecewise-defined command as a function of time.

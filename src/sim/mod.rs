@@ -3,6 +3,7 @@
 //! plant advances in `plant_substeps` steps per inner sample. Everything is recorded at the inner
 //! rate; [`Observer`]s watch every tick. A bad end (divergence) is an [`Outcome`], never a panic.
 
+pub mod columns;
 mod observer;
 mod outcome;
 mod record;
@@ -13,7 +14,7 @@ pub use outcome::Outcome;
 pub use record::Record;
 pub use track_limit::{TrackLimitMode, TrackLimits, Violation};
 
-use crate::control::{Command, OuterLoop, PiController};
+use crate::control::{Command, OuterLoop, OuterStatus, PiController, Telemetry};
 use crate::plant::{Feedback, Measurement, Plant, PlantEvent};
 
 /// Rates and duration of a run.
@@ -140,13 +141,12 @@ fn runaway(m: &Measurement) -> Option<String> {
 
 /// The end the outer loop asks for at an outer tick: done, blown up, or stopped.
 fn outer_end<O: OuterLoop + ?Sized>(outer: &O, m: &Measurement) -> Option<Outcome> {
-    if outer.finished(m) {
-        return Some(Outcome::Completed);
+    match outer.status(m) {
+        OuterStatus::Running => None,
+        OuterStatus::Finished => Some(Outcome::Completed),
+        OuterStatus::Diverged(why) => Some(Outcome::Diverged { t: m.t, why }),
+        OuterStatus::Aborted(why) => Some(Outcome::Aborted { t: m.t, why }),
     }
-    if let Some(why) = outer.diverged() {
-        return Some(Outcome::Diverged { t: m.t, why });
-    }
-    outer.abort().map(|why| Outcome::Aborted { t: m.t, why })
 }
 
 /// Moves the plant's events into the record; the end of the run when the chassis hit a wall and
@@ -170,7 +170,7 @@ fn wall_hit(plant: &mut dyn Plant, rec: &mut Record, cfg: &SimConfig) -> Option<
     }
 }
 
-/// Runs `outer` and `inner` on `plant` until `cfg.t_final`, the outer loop's `finished`, or a bad
+/// Runs `outer` and `inner` on `plant` until `cfg.t_final`, the outer loop's end of its task, or a bad
 /// end, telling `observer` about every tick.
 pub fn simulate<O, V>(
     plant: &mut dyn Plant,
@@ -214,7 +214,7 @@ where
     // Commands computed but not landed yet, with the sample each lands at (in order).
     let mut in_flight: std::collections::VecDeque<(usize, Command)> =
         std::collections::VecDeque::new();
-    let mut telemetry: Vec<(&'static str, f64)> = Vec::new();
+    let mut telemetry = Telemetry::None;
     let mut outcome = None;
     for k in 0..=n_steps {
         let mut m = plant.measurement();
@@ -265,7 +265,7 @@ where
             rec.charge_used_ah.push(s.charge_used_ah);
         }
         rec.outer_tick.push(tick);
-        rec.push_telemetry(&telemetry);
+        rec.push_telemetry(telemetry);
         if let Some(lim) = limits.as_deref_mut() {
             if let Some(v) = lim.check(m.t, &m.pose) {
                 if lim.mode == TrackLimitMode::Stop {
