@@ -1,5 +1,7 @@
 //! The report layer's files and figures (`src/report`).
 
 mod csv;
+mod csv_bytes;
 mod figures;
 mod no_nan;
+mod run_csv_columns;
