@@ -34,6 +34,7 @@ pub mod run_report;
 pub mod run_summary;
 pub mod sweep_figures;
 pub mod sweep_summary;
+pub mod validate_figures;
 
 pub use csv::{format_value, write_rows, CsvTable};
 pub use error::ReportError;

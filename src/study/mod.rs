@@ -17,6 +17,7 @@ pub mod slide_onset;
 pub mod study_summary;
 pub mod tracking;
 pub mod validate;
+pub mod validate_study;
 pub mod validate_summary;
 pub mod verdict;
 
