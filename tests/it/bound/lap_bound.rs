@@ -24,10 +24,7 @@ fn diffdrive(args: &[&str]) -> std::process::Output {
 }
 
 fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("lap-bound-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
+    crate::support::scratch::fresh_dir("lap-bound", name)
 }
 
 /// The wheels' share of the weight of `robot` with its caster at the chassis end on the

@@ -15,10 +15,7 @@ fn repo(rel: &str) -> PathBuf {
 }
 
 fn temp(tag: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("diffdrive-outputs-{}-{tag}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
+    crate::support::scratch::fresh_dir("outputs", tag)
 }
 
 fn diffdrive(args: &[&str], dir: &Path) -> (Option<i32>, String) {

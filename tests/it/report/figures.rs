@@ -10,16 +10,7 @@ use diffdrive::report::{
 
 /// A fresh, unique output directory under the system temp dir.
 fn out_dir(name: &str) -> PathBuf {
-    let nanos = std::time::SystemTime::now()
-        .duration_since(std::time::UNIX_EPOCH)
-        .map(|d| d.as_nanos())
-        .unwrap_or(0);
-    let dir = std::env::temp_dir().join(format!(
-        "diffdrive-report-{name}-{}-{nanos}",
-        std::process::id()
-    ));
-    std::fs::create_dir_all(&dir).expect("temp dir");
-    dir
+    crate::support::scratch::fresh_dir("report", name)
 }
 
 /// Width and height from the PNG's IHDR chunk, after checking the signature.

@@ -5,3 +5,4 @@ pub mod hostile;
 pub mod independent;
 pub mod mpc_rig;
 pub mod pi;
+pub mod scratch;

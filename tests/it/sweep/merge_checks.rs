@@ -10,11 +10,7 @@ use std::process::{Command, Output};
 const HASH: &str = "0123456789abcdef";
 
 fn scratch(name: &str) -> PathBuf {
-    let dir =
-        std::env::temp_dir().join(format!("diffdrive-mergechk-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
+    crate::support::scratch::fresh_dir("mergechk", name)
 }
 
 fn manifest(hash: &str, shard: Option<(usize, usize)>) -> Manifest {
