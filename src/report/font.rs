@@ -1,4 +1,5 @@
-//! Registration of the bundled DejaVu Sans font with plotters' `ab_glyph` text support.
+//! The bundled DejaVu Sans font, registered with plotters' `ab_glyph` support, which measures
+//! text to lay figures out (the PNG rasteriser loads the same font, `raster.rs`).
 
 use std::sync::OnceLock;
 

@@ -233,7 +233,7 @@ impl Render for Heatmap {
         let area = if self.title.is_empty() {
             root.clone()
         } else {
-            // The bitmap text renderer draws glyphs a little above their layout box: leave room.
+            // A few pixels between the image's top edge and the title's glyphs.
             root.margin(6, 0, 0, 0)
                 .titled(&self.title, (FAMILY, TITLE_PX))?
         };

@@ -1,15 +1,16 @@
 //! Report layer: figures (SVG + PNG), heatmaps, CSV tables and JSON files.
 //!
-//! Figures are described declaratively ([`Figure`], [`Panel`], [`Series`], [`Heatmap`]) and drawn
-//! by plotters with the bundled DejaVu Sans font, so no system font library is needed.
+//! Figures are described declaratively ([`Figure`], [`Panel`], [`Series`], [`Heatmap`]), drawn
+//! once to SVG by plotters and rasterised to PNG by resvg, both with the bundled DejaVu Sans font,
+//! so no system font library is needed.
 
-mod bitmap_text;
 mod clip;
 mod contour;
 mod font;
 mod heatmap_legend;
 mod legend;
 mod output;
+mod raster;
 mod render;
 mod series_draw;
 

@@ -1,14 +1,14 @@
-//! Writing anything drawable to `<stem>.svg` and `<stem>.png` with the same drawing code.
+//! Writing anything drawable to `<stem>.svg`, and to `<stem>.png` by rasterising that SVG.
 
 use std::path::{Path, PathBuf};
 
 use plotters::coord::Shift;
-use plotters::prelude::{BitMapBackend, DrawingArea, DrawingBackend, IntoDrawingArea, SVGBackend};
+use plotters::prelude::{DrawingArea, DrawingBackend, IntoDrawingArea, SVGBackend};
 use plotters::style::WHITE;
 
-use super::bitmap_text::TextFix;
 use super::error::{DrawError, ReportError};
 use super::font::ensure_font;
+use super::raster::svg_to_png;
 
 /// Smallest accepted image side in pixels (smaller images cannot hold axes and labels).
 pub(crate) const MIN_SIDE: u32 = 100;
@@ -66,7 +66,8 @@ pub(crate) fn svg_string<R: Render>(
     Ok((svg, out))
 }
 
-/// Write `<dir>/<stem>.svg` and `<dir>/<stem>.png`, creating `dir` if needed.
+/// Write `<dir>/<stem>.svg` and `<dir>/<stem>.png`, creating `dir` if needed. The item is drawn
+/// once; the PNG is that SVG rasterised, so both files hold the same picture.
 pub(crate) fn save_both<R: Render>(
     item: &R,
     dir: &Path,
@@ -81,19 +82,16 @@ pub(crate) fn save_both<R: Render>(
         source,
     })?;
     let svg_path = dir.join(format!("{stem}.svg"));
-    std::fs::write(&svg_path, svg).map_err(|source| ReportError::Write {
-        path: svg_path.clone(),
-        source,
-    })?;
-
     let png_path = dir.join(format!("{stem}.png"));
-    {
-        let root = TextFix(BitMapBackend::new(&png_path, (width, height))).into_drawing_area();
-        root.fill(&WHITE)
-            .map_err(|e| DrawError::from(e).at(png_path.clone()))?;
-        item.render(&root).map_err(|e| e.at(png_path.clone()))?;
-        root.present()
-            .map_err(|e| DrawError::from(e).at(png_path.clone()))?;
+    let png = svg_to_png(&svg).map_err(|message| ReportError::Draw {
+        path: png_path.clone(),
+        message,
+    })?;
+    for (path, bytes) in [(&svg_path, svg.as_bytes()), (&png_path, png.as_slice())] {
+        std::fs::write(path, bytes).map_err(|source| ReportError::Write {
+            path: path.clone(),
+            source,
+        })?;
     }
     Ok(vec![svg_path, png_path])
 }
