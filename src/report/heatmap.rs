@@ -24,7 +24,7 @@ pub const CONTINUOUS_LEVELS: usize = 64;
 /// How cell values are turned into colours.
 #[derive(Debug, Clone, PartialEq)]
 pub enum HeatKind {
-    /// A viridis-like colour scale with a colour bar; `log` colours by `log10(z)` (cells with
+    /// The viridis colour scale with a colour bar; `log` colours by `log10(z)` (cells with
     /// `z <= 0` are then undefined). Non-finite cells (and |z| > 1e100, or z outside
     /// [1e-100, 1e100] for `log`) are grey and labelled "undefined".
     Continuous {
