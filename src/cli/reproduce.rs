@@ -193,18 +193,13 @@ fn figure_blocks(out: &Path, files: &[PathBuf]) -> Vec<Block> {
         .iter()
         .filter(|f| f.extension().is_some_and(|e| e == "png"))
         .map(|f| {
-            // A stability map's caption is made from its own grid (what it shows, not what the
-            // paper expects it to show).
-            let grid = f.with_file_name("stability_max_real_pole.csv");
-            let from_data = f
-                .file_name()
-                .is_some_and(|n| n == "stability.png")
-                .then(|| std::fs::read_to_string(&grid).ok())
-                .flatten()
-                .and_then(|text| crate::report::reproduce_doc::stability_caption(&text));
+            // A map's caption is made from its own grid (what it shows, not what the paper
+            // expects it to show).
+            let beside = |name: &str| std::fs::read_to_string(f.with_file_name(name)).ok();
             Block::Figure {
                 src: rel(f),
-                caption: from_data.unwrap_or_else(|| caption(&rel(f))),
+                caption: crate::report::reproduce_doc::data_caption(&rel(f), beside)
+                    .unwrap_or_else(|| caption(&rel(f))),
             }
         })
         .collect()

@@ -65,17 +65,89 @@ pub fn stability_caption(csv: &str) -> Option<String> {
     })
 }
 
+/// The caption of the DC-gain map from its grid (`dc_gain.csv`: columns d, v_eq, the DC gain of
+/// delta_e -> omega, empty where the plant is unstable or the gain cannot be computed): how
+/// many points have no gain (drawn grey) and the range the colour scale spans. `None` when the
+/// text is not such a grid.
+pub fn dc_gain_caption(csv: &str) -> Option<String> {
+    let mut points = 0usize;
+    let mut blank = 0usize;
+    let mut not_positive = 0usize;
+    let mut range: Option<(f64, f64)> = None;
+    for line in csv.lines().skip(1) {
+        let cells: Vec<&str> = line.split(',').collect();
+        let [d, v, g] = cells[..] else {
+            return None;
+        };
+        d.parse::<f64>().ok()?;
+        v.parse::<f64>().ok()?;
+        points += 1;
+        match g.parse::<f64>() {
+            // The map colours log10 of the gain: a gain that is not positive has no colour.
+            Ok(g) if super::range::on_log_axis(g) => {
+                range = Some(range.map_or((g, g), |(lo, hi)| (lo.min(g), hi.max(g))));
+            }
+            Ok(g) if g.is_finite() => not_positive += 1,
+            _ => blank += 1,
+        }
+    }
+    if points == 0 {
+        return None;
+    }
+    let head = "DC gain map of delta_e -> omega over d and v_eq (Figure 3), log colour scale.";
+    let span = |(lo, hi): (f64, f64)| {
+        format!(
+            "from {} to {} (rad/s)/V",
+            number_text(&json!(lo)),
+            number_text(&json!(hi))
+        )
+    };
+    let odd = if not_positive > 0 {
+        format!(" {not_positive} points have a gain that is not positive and are grey too.")
+    } else {
+        String::new()
+    };
+    Some(match (blank, range) {
+        (_, None) => format!(
+            "{head} None of its {points} grid points has a positive DC gain, so the map is all \
+             grey ({blank} without a gain: unstable or singular; {not_positive} not positive)."
+        ),
+        (0, Some(r)) => format!(
+            "{head} All {points} grid points are stable and have a DC gain, {}.{odd}",
+            span(r)
+        ),
+        (_, Some(r)) => format!(
+            "{head} {blank} of {points} grid points have no DC gain (the plant is unstable \
+             there, or the gain is singular) and are grey; the others range {}.{odd}",
+            span(r)
+        ),
+    })
+}
+
+/// The caption of figure `file` (a path relative to the report) made from the data it shows,
+/// where `reproduce` writes that data beside it: `read(name)` gives the text of the file `name`
+/// in the figure's folder. `None` for figures without such data.
+pub fn data_caption(file: &str, read: impl Fn(&str) -> Option<String>) -> Option<String> {
+    let name = file.rsplit('/').next().unwrap_or(file);
+    match name {
+        "stability.png" => stability_caption(&read("stability_max_real_pole.csv")?),
+        "dc_gain.png" => dc_gain_caption(&read("dc_gain.csv")?),
+        _ => None,
+    }
+}
+
 /// What a figure written by `reproduce` shows and what to look for, from its file name.
 pub fn caption(file: &str) -> String {
     let name = file.rsplit('/').next().unwrap_or(file);
     let text = if name.starts_with("stability") {
         "Stability map of the linear model, eq. (3), over the c.g. offset d and the speed v_eq \
-         (Figure 2). Look for the unstable region at d < 0 above about 1.35 m/s (claims C3, C4)."
+         (Figure 2)."
     } else if name.starts_with("dc_gain_lines") {
         "DC gain of delta_e -> omega against d, one line per v_eq (Figure 3). Look for the gain \
          growing as d decreases towards marginal stability (C5, C6)."
     } else if name.starts_with("dc_gain") {
-        "DC gain map of delta_e -> omega over d and v_eq (Figure 3); unstable points left blank."
+        "DC gain map of delta_e -> omega over d and v_eq (Figure 3), log colour scale; grey \
+         cells (if any) have no DC gain."
     } else if name.starts_with("sigma") {
         "Open-loop singular values of P1 and P2 against frequency (Figure 4); sigma_min dashed. \
          Look for sigma_min near -20 dB and P2's sigma_max about 20 dB above P1's (C9)."
