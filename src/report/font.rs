@@ -7,8 +7,10 @@ use plotters::style::FontStyle;
 
 use super::error::ReportError;
 
-/// The font family name figures use for all their text.
-pub(crate) const FAMILY: &str = "sans-serif";
+/// The font family figures name for all their text (the SVG's `font-family`): the bundled font
+/// first, so that a browser with DejaVu Sans draws the SVG as the PNG and the layout assume,
+/// then the generic family for one without it.
+pub(crate) const FAMILY: &str = "DejaVu Sans, sans-serif";
 
 /// The bundled DejaVu Sans (`assets/`, Bitstream Vera licence).
 pub(crate) const DEJAVU_SANS: &[u8] = include_bytes!("../../assets/DejaVuSans.ttf");

@@ -3,8 +3,9 @@
 //!
 //! Text is shaped with the bundled DejaVu Sans alone: no system font is loaded, so the PNG has the
 //! same bytes on every machine, and a fresh machine without fonts still gets its labels. The
-//! generic family the figures name (`sans-serif`) resolves to that font, and so does any other
-//! family: usvg falls back to the generic serif family, which is mapped to it too.
+//! figures name that font's family first (`font.rs`); the generic sans-serif family resolves to
+//! it too, and so does any other family: usvg falls back to the generic serif family, which is
+//! mapped to it as well.
 
 use std::sync::{Arc, OnceLock};
 
