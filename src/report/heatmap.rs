@@ -24,7 +24,7 @@ pub const CONTINUOUS_LEVELS: usize = 64;
 /// How cell values are turned into colours.
 #[derive(Debug, Clone, PartialEq)]
 pub enum HeatKind {
-    /// A viridis-like colour scale with a colour bar; `log` colours by `log10(z)` (cells with
+    /// The viridis colour scale with a colour bar; `log` colours by `log10(z)` (cells with
     /// `z <= 0` are then undefined). Non-finite cells (and |z| > 1e100, or z outside
     /// [1e-100, 1e100] for `log`) are grey and labelled "undefined".
     Continuous {
@@ -233,7 +233,7 @@ impl Render for Heatmap {
         let area = if self.title.is_empty() {
             root.clone()
         } else {
-            // The bitmap text renderer draws glyphs a little above their layout box: leave room.
+            // A few pixels between the image's top edge and the title's glyphs.
             root.margin(6, 0, 0, 0)
                 .titled(&self.title, (FAMILY, TITLE_PX))?
         };
