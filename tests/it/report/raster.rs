@@ -8,18 +8,9 @@ use std::path::{Path, PathBuf};
 use diffdrive::report::palette::{BINARY_FALSE, BINARY_TRUE};
 use diffdrive::report::{Figure, HeatKind, Heatmap, Panel};
 
-/// A fresh, unique output directory under the system temp dir.
+/// A fresh output directory under the system temp dir.
 fn out_dir(name: &str) -> PathBuf {
-    let nanos = std::time::SystemTime::now()
-        .duration_since(std::time::UNIX_EPOCH)
-        .map(|d| d.as_nanos())
-        .unwrap_or(0);
-    let dir = std::env::temp_dir().join(format!(
-        "diffdrive-raster-{name}-{}-{nanos}",
-        std::process::id()
-    ));
-    std::fs::create_dir_all(&dir).expect("temp dir");
-    dir
+    crate::support::scratch::fresh_dir("raster", name)
 }
 
 /// A decoded PNG as 8-bit RGB rows.
