@@ -280,10 +280,21 @@ impl Render for Heatmap {
                 true_label,
                 false_label,
             } => {
-                let mut rows = vec![
-                    (Some(BINARY_TRUE), true_label.as_str()),
-                    (Some(BINARY_FALSE), false_label.as_str()),
-                ];
+                // A swatch only for a class the map has: an all-stable map does not show an
+                // "unstable" entry.
+                let has = |t: bool| {
+                    cells
+                        .iter()
+                        .flatten()
+                        .any(|&c| matches!(c, Cell::Level(k) if (k == 1) == t))
+                };
+                let mut rows = Vec::new();
+                if has(true) {
+                    rows.push((Some(BINARY_TRUE), true_label.as_str()));
+                }
+                if has(false) {
+                    rows.push((Some(BINARY_FALSE), false_label.as_str()));
+                }
                 rows.extend(extras);
                 draw_legend_rows(&side, &self.colorbar_label, &rows)
             }

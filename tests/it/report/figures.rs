@@ -350,3 +350,35 @@ fn a_log_colour_bar_under_a_decade_has_tick_labels() {
         assert!(bar.len() >= 3, "log {log}: bar ticks {bar:?}");
     }
 }
+
+/// The legend of a binary map lists only the classes its cells have: a grid of one class
+/// has no swatch for the other, a mixed grid has both.
+#[test]
+fn a_binary_legend_lists_only_the_classes_on_the_map() {
+    let dir = out_dir("binary-legend");
+    let map = |z: Vec<Vec<f64>>| Heatmap {
+        title: "classes".into(),
+        x_label: "x".into(),
+        y_label: "y".into(),
+        x: vec![0.0, 1.0, 2.0],
+        y: vec![0.0, 1.0],
+        z,
+        colorbar_label: String::new(),
+        kind: HeatKind::Binary {
+            true_label: "class-yes".into(),
+            false_label: "class-no".into(),
+        },
+        contour_zero: false,
+    };
+    let legend_of = |z: Vec<Vec<f64>>, stem: &str| {
+        let paths = map(z).save(&dir, stem).expect("binary save");
+        let svg = read_svg(&paths[0]);
+        (svg.contains("class-yes"), svg.contains("class-no"))
+    };
+    assert_eq!(legend_of(vec![vec![1.0; 3]; 2], "all-yes"), (true, false));
+    assert_eq!(legend_of(vec![vec![-1.0; 3]; 2], "all-no"), (false, true));
+    assert_eq!(
+        legend_of(vec![vec![1.0, -1.0, 1.0], vec![1.0; 3]], "mixed"),
+        (true, true)
+    );
+}
