@@ -67,16 +67,12 @@ pub fn run(a: ValidateArgs) -> Result<(), CliError> {
     Ok(())
 }
 
-/// The unit of a compared signal.
+/// The unit of a compared signal, from the record's column table.
 fn signal_unit(signal: &str) -> &'static str {
-    match signal {
-        "v" => "m/s",
-        "omega" => "rad/s",
-        "x" | "y" => "m",
-        "theta" => "rad",
-        "i_r" | "i_l" => "A",
-        _ => "?",
-    }
+    crate::sim::columns::COLUMNS
+        .iter()
+        .find(|c| c.name == signal)
+        .map_or("?", |c| c.unit)
 }
 
 fn print_text(

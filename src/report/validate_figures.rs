@@ -3,6 +3,7 @@
 
 use super::{Figure, Panel, ReportError, Series, SeriesStyle};
 use crate::scene::Scene;
+use crate::sim::columns;
 use crate::study::grip_map::GripPoint;
 use crate::study::validate::{signal, Departure};
 use crate::study::validate_study::{ValidateStudy, GRIP_RADII};
@@ -30,22 +31,18 @@ fn overlay_figures(
     for (case, _) in &scene.robots {
         let mine: Vec<_> = runs.iter().filter(|r| r.robot == case.name).collect();
         let mut panels = Vec::new();
-        for (s, unit) in [
-            ("v", "m/s"),
-            ("omega", "rad/s"),
-            ("i_r", "A"),
-            ("theta", "rad"),
-        ] {
-            let mut p = Panel::new(s, "t (s)", format!("{s} ({unit})"));
+        for c in [columns::V, columns::OMEGA, columns::I_R, columns::THETA] {
+            let mut p = Panel::new(c.name, "t (s)", c.axis());
             for r in &mine {
                 p = p.line(
                     r.plant.name(),
                     r.record.t.clone(),
-                    signal(&r.record, s).to_vec(),
+                    signal(&r.record, &c).into_owned(),
                 );
             }
-            let tol = coincidence_tolerance(mine.iter().map(|r| signal(&r.record, s)));
-            panels.push(p.mark_coincident(tol, unit));
+            let curves: Vec<_> = mine.iter().map(|r| signal(&r.record, &c)).collect();
+            let tol = coincidence_tolerance(curves.iter().map(|s| &s[..]));
+            panels.push(p.mark_coincident(tol, c.unit));
         }
         panels.push(path_panel(&mine));
         Figure::grid(

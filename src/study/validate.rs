@@ -10,24 +10,25 @@ use crate::model::{LpvPlant, Pose};
 use crate::plant::PlantKind;
 use crate::plant::{build_plant, LpvModelPlant, Plant};
 use crate::scene::Scene;
+use crate::sim::columns::{self, Column};
 use crate::sim::{simulate, Record, SimConfig};
 use rayon::prelude::*;
+use std::borrow::Cow;
 
-/// The signals compared.
-pub const SIGNALS: [&str; 7] = ["v", "omega", "x", "y", "theta", "i_r", "i_l"];
+/// The signals compared, from the record's column table (name, unit, accessor).
+pub const SIGNALS: [Column; 7] = [
+    columns::V,
+    columns::OMEGA,
+    columns::X,
+    columns::Y,
+    columns::THETA,
+    columns::I_R,
+    columns::I_L,
+];
 
-/// A signal of a record by name.
-pub fn signal<'a>(r: &'a Record, name: &str) -> &'a [f64] {
-    match name {
-        "v" => &r.v,
-        "omega" => &r.omega,
-        "x" => &r.x,
-        "y" => &r.y,
-        "theta" => &r.theta,
-        "i_r" => &r.i_r,
-        "i_l" => &r.i_l,
-        _ => &[],
-    }
+/// The values of column `c` in `r` (empty when `r` does not have it).
+pub fn signal<'a>(r: &'a Record, c: &Column) -> Cow<'a, [f64]> {
+    c.values(r).unwrap_or(Cow::Borrowed(&[]))
 }
 
 /// The difference of one signal between two plants.
@@ -64,7 +65,8 @@ pub fn difference(a: &[f64], b: &[f64]) -> (f64, f64) {
     (mx, (ss / n as f64).sqrt())
 }
 
-fn range(x: &[f64]) -> f64 {
+/// max - min of `x` (NaN-free input; -inf for an empty one).
+pub fn range(x: &[f64]) -> f64 {
     let lo = x.iter().copied().fold(f64::INFINITY, f64::min);
     let hi = x.iter().copied().fold(f64::NEG_INFINITY, f64::max);
     hi - lo
@@ -89,17 +91,17 @@ pub fn validate(scene: &Scene) -> (Vec<RunResult>, Vec<Comparison>) {
             (PlantKind::Lpv, PlantKind::Physics),
             (PlantKind::Nonlinear, PlantKind::Physics),
         ] {
-            for s in SIGNALS {
-                let (ra, rb) = (&of(a).record, &of(b).record);
-                let (max_abs, rms) = difference(signal(ra, s), signal(rb, s));
+            for c in &SIGNALS {
+                let (sa, sb) = (signal(&of(a).record, c), signal(&of(b).record, c));
+                let (max_abs, rms) = difference(&sa, &sb);
                 cmp.push(Comparison {
                     a,
                     b,
                     robot: case.name.clone(),
-                    signal: s,
+                    signal: c.name,
                     max_abs,
                     rms,
-                    range: range(signal(rb, s)),
+                    range: range(&sb),
                 });
             }
         }

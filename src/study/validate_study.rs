@@ -4,8 +4,9 @@
 //! coefficients against the nonlinear model, and the grip map of the scene's first robot.
 
 use super::grip_map::{grip_map, GripPoint};
-use super::validate::SIGNALS;
-use super::validate::{departure_study, difference, signal, validate, Comparison, Departure};
+use super::validate::{
+    departure_study, difference, range, signal, validate, Comparison, Departure, SIGNALS,
+};
 use super::validate_summary::CoulombRow;
 use super::{run_case, RunResult};
 use crate::plant::{PlantKind, WheelContact};
@@ -93,19 +94,17 @@ fn coulomb_against_nonlinear(scene: &Scene, runs: &[RunResult]) -> Vec<CoulombRo
             s.plant.wheel_contact = WheelContact::Coulomb;
             s.robots[i].1.contact.friction_coefficient = mu;
             let r = run_case(&s, i, PlantKind::Physics, |_| {});
-            for sig in SIGNALS {
-                let (max_abs, rms) = difference(signal(&r.record, sig), signal(&nl.record, sig));
-                let b = signal(&nl.record, sig);
-                let lo = b.iter().copied().fold(f64::INFINITY, f64::min);
-                let hi = b.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+            for c in &SIGNALS {
+                let (a, b) = (signal(&r.record, c), signal(&nl.record, c));
+                let (max_abs, rms) = difference(&a, &b);
                 out.push(CoulombRow {
                     robot: case.name.clone(),
                     mu,
-                    signal: sig,
+                    signal: c.name,
                     outcome: r.label(),
                     max_abs,
                     rms,
-                    range: hi - lo,
+                    range: range(&b),
                 });
             }
         }
