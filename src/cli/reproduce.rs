@@ -407,20 +407,15 @@ fn effects_section(plants: &[PlantKind], out: &Path, doc: &mut Doc) -> Result<()
     std::fs::create_dir_all(&dir)
         .map_err(|e| CliError::Runtime(format!("cannot create {}: {e}", dir.display())))?;
     doc.heading(2, "Real-robot effects (study effects)");
-    doc.para(
-        "P1 (D-I) and P2 (D-II) with the c.g. at d = -4..+4 cm on the pi/3 tracking scene and the \
-         ORCA x5 race (H_p = 15, recommended MPC), with the effects off, at a realistic set \
-         (4096-tick encoders read to 0.5 tick, 4 ms actuation and 20 ms compute delay, 10-bit \
-         PWM, an 8S battery of 0.4 ohm) and at twice each effect; then the compute delay, with \
-         the other effects realistic, at which each design loses its lap (bisection on [0, 0.4] \
-         s). docs/effects.md explains each effect.",
-    );
-    for (header, rows) in super::study_effects::report_tables(&study) {
+    doc.para(crate::report::effects_report::description());
+    for (header, rows) in crate::report::effects_report::report_tables(&study) {
         doc.push(Block::Table { header, rows });
     }
     let mut files = Vec::new();
     for &p in plants {
-        files.extend(super::study_effects::effects_figure(&study, p, &dir)?);
+        files.extend(crate::report::effects_report::effects_figure(
+            &study, p, &dir,
+        )?);
     }
     doc.blocks.extend(figure_blocks(out, &files));
     Ok(())

@@ -17,6 +17,7 @@ mod series_draw;
 pub mod claim_text;
 pub mod csv;
 pub mod doc;
+pub mod effects_report;
 pub mod error;
 pub mod figure;
 pub mod heatmap;
