@@ -35,7 +35,8 @@ pub struct RunArgs {
     #[arg(long, default_value_t = crate::scene::run_size::DEFAULT_MAX_SAMPLES)]
     pub max_samples: f64,
     /// Skip the lap-time bounds of a race (`diffdrive bound`; about 3 s per robot the first
-    /// time, cached in the output folder): the race JSON's gaps are then null.
+    /// time, cached in the output folder): the race JSON's gaps are then null. A race that
+    /// completes no lap skips them anyway (there is no lap time to compare).
     #[arg(long)]
     pub no_bound: bool,
 }
@@ -75,38 +76,33 @@ pub fn run(a: RunArgs) -> Result<(), CliError> {
         .collect();
     let multi = indicatif::MultiProgress::new();
     let duration = scene.duration();
-    // The lap-time bounds of each race robot (cached in the output folder), unless --no-bound.
-    let bounds: Vec<Option<crate::bound::LapBounds>> = (0..scene.robots.len())
-        .map(|i| {
-            if a.no_bound {
-                return None;
-            }
-            crate::study::lap_gap::bounds_for(&scene, i, &out).unwrap_or_else(|why| {
-                eprintln!("note: no lap-time bounds for robot {i}: {why}");
-                None
-            })
-        })
-        .collect();
-    let results: Vec<RunResult> = jobs
+    let mut results: Vec<(usize, RunResult)> = jobs
         .par_iter()
         .map(|&(i, p)| {
             let label = format!("{} {}", scene.robots[i].0.name, p.name());
             let pb = multi.add(progress_bar(duration, &label, a.json));
             let dump_qp = dump_dirs.get(&(i, p)).cloned();
             let opts = RunOptions { dump_qp };
-            let mut r = run_case_with(&scene, i, p, &opts, |t| {
+            let r = run_case_with(&scene, i, p, &opts, |t| {
                 pb.set_position((t * 1000.0) as u64)
             });
-            if let Some(b) = &bounds[i] {
-                crate::study::lap_gap::attach(&mut r, b);
-            }
             pb.finish_and_clear();
-            r
+            (i, r)
         })
         .collect();
     // The bars are cleared before the summary is printed, so the two never interleave.
     let _ = multi.clear();
-    for r in &results {
+    // The lap-time bounds of each race that completed a lap, cached in the output folder (the
+    // plants of one robot share them), unless --no-bound.
+    for (i, r) in &mut results {
+        if a.no_bound {
+            break;
+        }
+        if let Err(why) = crate::study::lap_gap::attach_if_lapped(r, &scene, *i, &out) {
+            eprintln!("note: no lap-time bounds for robot {i}: {why}");
+        }
+    }
+    for (_, r) in &results {
         let files = write_run(r, &out)?;
         print_result(r, &files, a.json);
     }

@@ -322,10 +322,9 @@ fn check_race(
     Ok(())
 }
 
-/// Refuses laps that could not even begin before `max_time`: a lap encircles the track's inner
-/// border, so it is at least as long as the perimeter of that border's convex hull (the
-/// shorter of the two borders' hulls is taken), and it is driven at most at v_max, so lap k
-/// starts no earlier than (k - 1) times that length over v_max.
+/// Refuses laps that could not even begin before `max_time`: a lap is at least
+/// [`Track::min_lap_length`](crate::track::Track::min_lap_length) long and is driven at most at
+/// v_max, so lap k starts no earlier than (k - 1) times that length over v_max.
 fn check_laps_fit(
     track: &crate::track::Track,
     laps: usize,
@@ -333,7 +332,7 @@ fn check_laps_fit(
     v_max: f64,
     at: &Locator,
 ) -> Result<(), SceneError> {
-    let lap = hull_perimeter(track.left_border()).min(hull_perimeter(track.right_border()));
+    let lap = track.min_lap_length();
     let first_start_of_last = (laps.saturating_sub(1)) as f64 * lap / v_max;
     if laps > 1
         && first_start_of_last >= max_time
@@ -422,43 +421,6 @@ fn check_mpc_ranges(mpc: &MpcSpec, at: &Locator) -> Result<(), SceneError> {
         .check_count(u64::from(mpc.solver.equilibrate_max_iter))
         .map_err(|w| at.err("solver.equilibrate_max_iter", w))?;
     Ok(())
-}
-
-/// Perimeter of the convex hull of `points`, m (Andrew's monotone chain).
-fn hull_perimeter(points: &[nalgebra::Vector2<f64>]) -> f64 {
-    let mut p: Vec<(f64, f64)> = points.iter().map(|v| (v.x, v.y)).collect();
-    p.sort_by(|a, b| a.partial_cmp(b).unwrap_or(std::cmp::Ordering::Equal));
-    p.dedup();
-    if p.len() < 2 {
-        return 0.0;
-    }
-    let cross = |o: (f64, f64), a: (f64, f64), b: (f64, f64)| {
-        (a.0 - o.0) * (b.1 - o.1) - (a.1 - o.1) * (b.0 - o.0)
-    };
-    let mut hull: Vec<(f64, f64)> = Vec::with_capacity(2 * p.len());
-    for pass in 0..2 {
-        let start = hull.len();
-        let iter: Box<dyn Iterator<Item = &(f64, f64)>> = if pass == 0 {
-            Box::new(p.iter())
-        } else {
-            Box::new(p.iter().rev())
-        };
-        for &q in iter {
-            while hull.len() >= start + 2
-                && cross(hull[hull.len() - 2], hull[hull.len() - 1], q) <= 0.0
-            {
-                hull.pop();
-            }
-            hull.push(q);
-        }
-        hull.pop();
-    }
-    (0..hull.len())
-        .map(|i| {
-            let (a, b) = (hull[i], hull[(i + 1) % hull.len()]);
-            (b.0 - a.0).hypot(b.1 - a.1)
-        })
-        .sum()
 }
 
 fn load_race_track(

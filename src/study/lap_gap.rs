@@ -22,6 +22,29 @@ pub fn bounds_for(scene: &Scene, case: usize, dir: &Path) -> Result<Option<LapBo
         .map_err(|e| e.to_string())
 }
 
+/// Attaches the bounds of robot `case` of race `scene` (through the cache in `dir`) to `r` when
+/// the run completed a lap, and does nothing otherwise: the gaps compare a lap time with the
+/// bounds, so a race that ends before its first lap (a short `max_time`, a crash) has nothing
+/// to compare and its `lower_bound_s` and `reference_lap_s` stay null, without spending the
+/// bound's SOCPs. Returns why, when the bounds could not be computed.
+pub fn attach_if_lapped(
+    r: &mut RunResult,
+    scene: &Scene,
+    case: usize,
+    dir: &Path,
+) -> Result<(), String> {
+    let super::Metrics::Racing(m) = &r.metrics else {
+        return Ok(());
+    };
+    if !m.lap_time_s.is_finite() {
+        return Ok(());
+    }
+    if let Some(b) = bounds_for(scene, case, dir)? {
+        attach(r, &b);
+    }
+    Ok(())
+}
+
 /// Writes the lap's gaps to `b` into `r`'s racing metrics (NaN, written as null, without a lap),
 /// and a note when the lap beats the reference or the bound.
 pub fn attach(r: &mut RunResult, b: &LapBounds) {

@@ -30,7 +30,7 @@ fn is_timing(name: &str) -> bool {
     name.starts_with("mpc_step_ms")
 }
 
-/// Runs robot 0 of `scene` on `plant`; a race gets its lap-time bounds
+/// Runs robot 0 of `scene` on `plant`; a race that completes a lap gets its lap-time bounds
 /// ([`crate::study::lap_gap`]) through the cache in `bounds_cache`, when one is given.
 pub fn run_one(
     scene: &Scene,
@@ -39,9 +39,8 @@ pub fn run_one(
 ) -> CaseOutcome {
     let mut r = run_case(scene, 0, plant, |_| {});
     if let Some(dir) = bounds_cache {
-        if let Ok(Some(b)) = crate::study::lap_gap::bounds_for(scene, 0, dir) {
-            crate::study::lap_gap::attach(&mut r, &b);
-        }
+        // A bound that cannot be computed leaves the case's gaps null, as in `run`.
+        let _ = crate::study::lap_gap::attach_if_lapped(&mut r, scene, 0, dir);
     }
     let mut metrics = BTreeMap::new();
     let mut timings = BTreeMap::new();

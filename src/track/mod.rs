@@ -22,6 +22,7 @@
 //! - [`projection`]: nearest-point projection and distance outside the track;
 //! - [`violations`]: the footprint-outside-the-track definition;
 //! - [`fit`]: whether a robot fits on a track;
+//! - [`hull`]: convex-hull perimeters and the shortest possible lap;
 //! - `laps`: progress and lap counting.
 //!
 //! Files are RON (`scenes/tracks/*.ron`), loaded by [`crate::scene::load_track`] with errors that
@@ -31,6 +32,7 @@ pub mod build;
 mod error;
 pub mod fit;
 pub mod geometry;
+pub mod hull;
 mod laps;
 pub mod projection;
 pub mod violations;
@@ -42,6 +44,7 @@ pub use build::{
 pub use error::TrackError;
 pub use fit::{check_fits, TooNarrow};
 pub use geometry::{left_normal, Track};
+pub use hull::hull_perimeter;
 pub use laps::{analyse_run, LapCounter, LapReport, ProgressTracker};
 pub use projection::{Projection, PROJECTION_WINDOW};
 pub use violations::{track_violations, Footprint, ViolationStats};

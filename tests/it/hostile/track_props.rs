@@ -1,10 +1,13 @@
-//! Property tests of hostile track files and racing scenes for `run` (on the LPV plant).
+//! Property tests of hostile track files and racing scenes for `run` (on the LPV plant) and
+//! `bound`.
 //!
 //! Each case starts from a valid racing scene (a short race: `max_time: 0.5`, `horizon: 5`) on a
 //! valid track (a 16-gon of radius 10 m, 2 m wide, or the bundled ORCA track, both scaled x5), mutates the track
 //! file or the scene (a number replaced by a value from the pool of extremes, the name replaced
 //! by an unsafe one, a line deleted or duplicated), runs `diffdrive run` in a fresh folder with
-//! or without `--out`, and asserts what `tests/it/hostile/props.rs` asserts: it returns within the
+//! or without `--out` (a race that short completes no lap, so it computes no lap-time bounds),
+//! or `diffdrive bound` (which computes them on the mutated track), and asserts what
+//! `tests/it/hostile/props.rs` asserts: it returns within the
 //! time limit, does not panic, exits 0 or 2 (2 with a message naming the mutated file when the
 //! input is certainly bad), prints no 40-digit number, and leaves no file outside the case's
 //! input and output folders. `DIFFDRIVE_PROPTEST_CASES` and `DIFFDRIVE_PROPTEST_RANDOM` work as
@@ -182,6 +185,15 @@ fn apply(src: &str, m: &Mutation) -> (String, bool) {
     }
 }
 
+/// Which command a case runs.
+#[derive(Clone, Copy, Debug)]
+enum Cmd {
+    /// `run SCENE --plant lpv --json`, with `--out` or without.
+    Run { with_out: bool },
+    /// `bound SCENE --out DIR`.
+    Bound,
+}
+
 /// Runs one case: `mutate_track` picks which file is mutated.
 fn run_case(
     n: usize,
@@ -189,7 +201,7 @@ fn run_case(
     track: &str,
     m: &Mutation,
     mutate_track: bool,
-    with_out: bool,
+    cmd: Cmd,
 ) -> Result<(), TestCaseError> {
     let case = Case::new(tag, n);
     let scene = race_scene();
@@ -202,7 +214,10 @@ fn run_case(
     };
     case.write("track.ron", &track_text);
     let scene = case.write("scene.ron", &scene_text);
-    let args = case.run_lpv_args(scene, with_out);
+    let args = match cmd {
+        Cmd::Run { with_out } => case.run_lpv_args(scene, with_out),
+        Cmd::Bound => vec!["bound".to_string(), scene, "--out".into(), case.out()],
+    };
     let (code, err) = case.run(&args)?;
     // A bad track is reported in the track file, or (when it is unreadable as a whole) in the
     // scene at its `track` field: either names the file.
@@ -225,7 +240,23 @@ fn run_survives_hostile_track_files() {
         .run(&strategy, |(use_orca, m, with_out)| {
             let n = n.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
             let track = if use_orca { &orca } else { &poly };
-            run_case(n, "track", track, &m, true, with_out)
+            run_case(n, "track", track, &m, true, Cmd::Run { with_out })
+        })
+        .unwrap();
+}
+
+#[test]
+fn bound_survives_hostile_track_files() {
+    let poly = polygon_track();
+    let orca = source("scenes/tracks/orca.ron");
+    // Mostly the 16-gon: its bound takes tens of milliseconds, ORCA's about a second.
+    let strategy = (prop_oneof![9 => Just(false), 1 => Just(true)], mutation());
+    let n = std::sync::atomic::AtomicUsize::new(0);
+    runner(40)
+        .run(&strategy, |(use_orca, m)| {
+            let n = n.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+            let track = if use_orca { &orca } else { &poly };
+            run_case(n, "bound", track, &m, true, Cmd::Bound)
         })
         .unwrap();
 }
@@ -238,7 +269,7 @@ fn run_survives_hostile_racing_scenes() {
     runner(100)
         .run(&strategy, |(m, with_out)| {
             let n = n.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-            run_case(n, "race", &poly, &m, false, with_out)
+            run_case(n, "race", &poly, &m, false, Cmd::Run { with_out })
         })
         .unwrap();
 }

@@ -2,5 +2,6 @@
 
 mod claims;
 mod guideline;
+mod lap_gap;
 mod racing_verdicts;
 mod verdicts;

@@ -2,4 +2,5 @@
 
 mod fit;
 mod geometry;
+mod hull;
 mod parry_reference;

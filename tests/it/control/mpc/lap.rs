@@ -93,48 +93,14 @@ fn report(name: &str, r: &LapResult) {
     );
 }
 
-/// Perimeter of the convex hull of `pts` (monotone chain), m.
-fn hull_perimeter(pts: &[nalgebra::Vector2<f64>]) -> f64 {
-    let mut p: Vec<(f64, f64)> = pts.iter().map(|v| (v.x, v.y)).collect();
-    p.sort_by(|a, b| a.partial_cmp(b).unwrap());
-    let cross = |o: (f64, f64), a: (f64, f64), b: (f64, f64)| {
-        (a.0 - o.0) * (b.1 - o.1) - (a.1 - o.1) * (b.0 - o.0)
-    };
-    let mut hull: Vec<(f64, f64)> = Vec::new();
-    for pass in 0..2 {
-        let start = hull.len();
-        let it: Vec<_> = if pass == 0 {
-            p.clone()
-        } else {
-            p.iter().rev().cloned().collect()
-        };
-        for q in it {
-            while hull.len() >= start + 2
-                && cross(hull[hull.len() - 2], hull[hull.len() - 1], q) <= 0.0
-            {
-                hull.pop();
-            }
-            hull.push(q);
-        }
-        hull.pop();
-    }
-    (0..hull.len())
-        .map(|i| {
-            let (a, b) = (hull[i], hull[(i + 1) % hull.len()]);
-            (b.0 - a.0).hypot(b.1 - a.1)
-        })
-        .sum()
-}
-
 /// The lap time against the horizon (the paper's Fig. 10, left), for both robots.
 #[test]
 fn lap_time_against_horizon() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let track = load_track(&root.join("scenes/tracks/orca.ron"), 5.0).unwrap();
     // Every lap winds once around the track's inner border, so its path is at least the
-    // perimeter of that border's convex hull (a closed curve around a set is no shorter than
-    // the set's convex hull); the inner border is the one with the smaller hull.
-    let inner = hull_perimeter(track.left_border()).min(hull_perimeter(track.right_border()));
+    // perimeter of that border's convex hull (checked against closed forms in track::hull).
+    let inner = track.min_lap_length();
     // The border inset: the axle centre is kept this far inside the borders, so the footprint
     // (l x w about the axle centre) cannot leave the track while the axle centre keeps it.
     let inset = 0.5 * 0.28f64.hypot(0.25);
