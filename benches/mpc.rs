@@ -28,7 +28,7 @@ struct Rig {
 
 impl Rig {
     fn new(horizon: usize, base: MpcConfig) -> Rig {
-        let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+        let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
         let robot = Robot::table1().with_cg_offset(-0.04);
         let track = load_track(&root.join("scenes/tracks/orca.ron"), 5.0).unwrap();
         let pose = track.start_pose();

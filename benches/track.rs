@@ -28,7 +28,7 @@ fn weaving_lap(t: &Track) -> (Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>) {
 }
 
 fn bench_track(c: &mut Criterion) {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
     let t = load_track(&root.join("scenes/tracks/orca.ron"), 5.0).unwrap();
     let (ts, xs, ys, th) = weaving_lap(&t);
     let fp = Footprint {
