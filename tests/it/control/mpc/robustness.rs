@@ -199,3 +199,31 @@ fn a_failed_qp_costs_at_most_two_solves_on_the_next_tick() {
     assert!(st.solves - before <= 2, "{} solves", st.solves - before);
     assert_eq!(st.reinit_solves, st.solves - before);
 }
+
+#[test]
+fn a_divergence_outranks_leaving_the_track() {
+    use diffdrive::control::{OuterLoop, OuterStatus};
+    let (track, pose) = common::orca();
+    let width = track.min_width();
+    let robot = Robot::table1().with_cg_offset(0.04);
+    let mut mpc = RacingMpc::new(track, robot.clone(), PiGains::D1, MpcConfig::default());
+    let plant = LpvModelPlant::new(robot, pose, 1.0 / 15.0);
+    // 50 m off the start (ORCA x5 is about 20 m across): beyond the border by far more than
+    // the track's width, the abort limit.
+    let mut m = plant.measurement();
+    m.pose.x += 50.0;
+    mpc.command(&m);
+    let OuterStatus::Aborted(why) = mpc.status(&m) else {
+        panic!("off the track: {:?}", mpc.status(&m))
+    };
+    assert!(why.contains("left the track"), "{why} (limit {width} m)");
+    // The next measurement is not finite: the controller has diverged, and that is what it
+    // reports, though it is still off the track.
+    m.t += 1.0 / 15.0;
+    m.v = f64::NAN;
+    mpc.command(&m);
+    let OuterStatus::Diverged(why) = mpc.status(&m) else {
+        panic!("a divergence is reported first: {:?}", mpc.status(&m))
+    };
+    assert!(why.contains("not finite"), "{why}");
+}
