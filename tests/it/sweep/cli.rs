@@ -61,6 +61,20 @@ fn full() -> &'static PathBuf {
     })
 }
 
+/// Creates `dir` with the full run's lap-time bound cache in it. The quick sweep's folders all
+/// need the same bounds (one track, four robots, one v_max), so a folder seeded this way runs
+/// only the races: what the tests below check is how cases are split, resumed and merged. The
+/// comparison with the full run, whose bounds were computed, then also checks that a cached
+/// bound gives the same bytes as a computed one.
+fn seeded(dir: &Path) {
+    let cache = dir.join("bound-cache");
+    std::fs::create_dir_all(&cache).unwrap();
+    for e in std::fs::read_dir(full().join("bound-cache")).expect("the full run's bound cache") {
+        let e = e.unwrap();
+        std::fs::copy(e.path(), cache.join(e.file_name())).unwrap();
+    }
+}
+
 fn lines(dir: &Path) -> Vec<String> {
     std::fs::read_to_string(dir.join("results.jsonl"))
         .expect("results.jsonl")
@@ -106,6 +120,7 @@ fn the_full_run_has_every_case_once_in_order_with_outputs() {
 fn shards_0_and_1_of_2_merged_equal_the_full_run() {
     let (a, b, m) = (scratch("shard0"), scratch("shard1"), scratch("merged"));
     for (k, d) in [("0/2", &a), ("1/2", &b)] {
+        seeded(d);
         ok(&run(&[
             "sweep",
             s(&quick()),
@@ -147,7 +162,7 @@ fn an_interrupted_sweep_resumed_equals_the_uninterrupted_one() {
     let d = scratch("resumed");
     // A run killed after three cases, in the middle of writing the fourth: copy the full run's
     // manifest and its first three lines plus half of the fourth.
-    std::fs::create_dir_all(&d).unwrap();
+    seeded(&d);
     let f = full();
     let l = lines(f);
     std::fs::copy(f.join("sweep.json"), d.join("sweep.json")).unwrap();
