@@ -34,8 +34,8 @@ pub struct RunArgs {
     /// limits).
     #[arg(long, default_value_t = crate::scene::run_size::DEFAULT_MAX_SAMPLES)]
     pub max_samples: f64,
-    /// Skip the lap-time bounds of a race (`diffdrive bound`; about 3 s per robot the first
-    /// time, cached in the output folder): the race JSON's gaps are then null. A race that
+    /// Skip the lap-time bounds of a race (`diffdrive bound`; about 1.5 s per robot on ORCA x5
+    /// the first time, cached in the output folder): the race JSON's gaps are then null. A race that
     /// completes no lap skips them anyway (there is no lap time to compare).
     #[arg(long)]
     pub no_bound: bool,
@@ -94,12 +94,11 @@ pub fn run(a: RunArgs) -> Result<(), CliError> {
     let _ = multi.clear();
     // The lap-time bounds of each race that completed a lap, cached in the output folder (the
     // plants of one robot share them), unless --no-bound.
-    for (i, r) in &mut results {
-        if a.no_bound {
-            break;
-        }
-        if let Err(why) = crate::study::lap_gap::attach_if_lapped(r, &scene, *i, &out) {
-            eprintln!("note: no lap-time bounds for robot {i}: {why}");
+    if !a.no_bound {
+        for (i, r) in &mut results {
+            if let Err(why) = crate::study::lap_gap::attach_if_lapped(r, &scene, *i, &out) {
+                eprintln!("note: no lap-time bounds for robot {i}: {why}");
+            }
         }
     }
     for (_, r) in &results {
