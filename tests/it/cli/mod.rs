@@ -3,4 +3,5 @@
 mod exit_codes;
 mod exit_statuses;
 mod inner_and_tune;
+mod run_bounds;
 mod run_determinism;
