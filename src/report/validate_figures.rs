@@ -32,16 +32,12 @@ fn overlay_figures(
         let mine: Vec<_> = runs.iter().filter(|r| r.robot == case.name).collect();
         let mut panels = Vec::new();
         for c in [columns::V, columns::OMEGA, columns::I_R, columns::THETA] {
-            let mut p = Panel::new(c.name, "t (s)", c.axis());
-            for r in &mine {
-                p = p.line(
-                    r.plant.name(),
-                    r.record.t.clone(),
-                    signal(&r.record, &c).into_owned(),
-                );
-            }
             let curves: Vec<_> = mine.iter().map(|r| signal(&r.record, &c)).collect();
             let tol = coincidence_tolerance(curves.iter().map(|s| &s[..]));
+            let mut p = Panel::new(c.name, "t (s)", c.axis());
+            for (r, curve) in mine.iter().zip(curves) {
+                p = p.line(r.plant.name(), r.record.t.clone(), curve.into_owned());
+            }
             panels.push(p.mark_coincident(tol, c.unit));
         }
         panels.push(path_panel(&mine));
