@@ -157,6 +157,7 @@ impl Record {
     pub fn delta_e_at(&self, i: usize) -> f64 {
         self.e_r[i] - self.e_l[i]
     }
+
     /// The inner loop's inputs and the plant's slip telemetry of the step that led to this sample.
     pub(crate) fn push_contact(&mut self, meas: (f64, f64), tel: Option<SlipTelemetry>) {
         self.v_meas.push(meas.0);
